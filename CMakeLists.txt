@@ -1,0 +1,44 @@
+# clvr: out-of-core OpenCL volume renderer. The top level only sets options and
+# hands off to the folders; see README.md for the architecture.
+cmake_minimum_required(VERSION 3.22)
+project(clvr VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CLVR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CLVR_BUILD_TOOLS "Build the benchmarks in tools/" ON)
+option(CLVR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+find_package(OpenCL REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+# Warnings and the floating-point rule every target shares. Contraction is off
+# so the host reference computes sample positions with the same roundings as
+# the kernels (which say FP_CONTRACT OFF): see kernels/shared/sampling.h.
+add_library(clvr_options INTERFACE)
+target_compile_options(clvr_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wno-missing-field-initializers -ffp-contract=off)
+if(CLVR_SANITIZE)
+  target_compile_options(clvr_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(clvr_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/EmbedKernels.cmake)
+add_subdirectory(src)
+if(CLVR_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(CLVR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,48 @@
+// Brick grid arithmetic shared by every BrickSource.
+#include "store/brick_source.h"
+
+#include "util/error.h"
+
+namespace clvr {
+
+static int64_t ceilDiv(int64_t a, int64_t b) { return (a + b - 1) / b; }
+
+Index3 BrickSource::brickGrid() const {
+  const Index3& d = info().dims;
+  const int64_t b = brickSize();
+  return {ceilDiv(d[0], b), ceilDiv(d[1], b), ceilDiv(d[2], b)};
+}
+
+int64_t BrickSource::brickCount() const {
+  const Index3 g = brickGrid();
+  return g[0] * g[1] * g[2];
+}
+
+int64_t BrickSource::brickIndex(const Index3& b) const {
+  const Index3 g = brickGrid();
+  CLVR_CHECK(b[0] >= 0 && b[0] < g[0] && b[1] >= 0 && b[1] < g[1] && b[2] >= 0 && b[2] < g[2]);
+  return (b[2] * g[1] + b[1]) * g[0] + b[0];
+}
+
+std::vector<BrickInfo> layoutBricks(const VolumeInfo& v, int64_t brick_size, int ghost) {
+  CLVR_CHECK(brick_size > 0 && ghost >= 0);
+  const Index3 g{ceilDiv(v.dims[0], brick_size), ceilDiv(v.dims[1], brick_size), ceilDiv(v.dims[2], brick_size)};
+  std::vector<BrickInfo> bricks;
+  bricks.reserve(size_t(g[0] * g[1] * g[2]));
+  for (int64_t bz = 0; bz < g[2]; ++bz)
+    for (int64_t by = 0; by < g[1]; ++by)
+      for (int64_t bx = 0; bx < g[0]; ++bx) {
+        BrickInfo b;
+        const Index3 idx{bx, by, bz};
+        for (int a = 0; a < 3; ++a) {
+          b.core.lo[a] = idx[a] * brick_size;
+          b.core.hi[a] = std::min(v.dims[a], b.core.lo[a] + brick_size);
+        }
+        b.data = growClamped(b.core, ghost, v.dims);
+        b.bytes = uint64_t(b.data.count()) * uint64_t(dtypeBytes(v.dtype));
+        bricks.push_back(b);
+      }
+  return bricks;
+}
+
+}  // namespace clvr

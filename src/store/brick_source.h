@@ -1,0 +1,56 @@
+// The one interface through which the renderer sees volume data: a grid of
+// bricks, each readable alone with its ghost voxels. A bricked store on disk,
+// a raw file read in place and an in-memory volume all implement it, so
+// in-core and out-of-core data take the same path from here on.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/volume_info.h"
+
+namespace clvr {
+
+/// One brick: the samples it owns (`core`, half-open) and the samples stored
+/// with it (`data`: core grown by the ghost width, clamped to the volume).
+struct BrickInfo {
+  Box3 core;
+  Box3 data;
+  uint64_t offset = 0;  ///< byte offset in the store's data file (stores only)
+  uint64_t bytes = 0;   ///< data.count() * dtypeBytes
+  bool has_range = false;
+  float vmin = 0.0f;    ///< value range over `data`, in the data's own units
+  float vmax = 0.0f;
+  uint64_t hash = 0;    ///< XXH3-64 of the stored bytes (stores only; 0 = none)
+};
+
+/// A volume cut into bricks of `brickSize()` samples per axis (the last brick
+/// on an axis may be smaller). Brick (bx, by, bz) has index (bz*gy + by)*gx + bx.
+class BrickSource {
+ public:
+  virtual ~BrickSource() = default;
+
+  virtual const VolumeInfo& info() const = 0;
+  /// Core edge length of a brick in samples.
+  virtual int64_t brickSize() const = 0;
+  /// Ghost width in samples stored on every inner face.
+  virtual int ghost() const = 0;
+  /// Bricks per axis.
+  Index3 brickGrid() const;
+  int64_t brickCount() const;
+  int64_t brickIndex(const Index3& b) const;
+  virtual const BrickInfo& brick(int64_t index) const = 0;
+  /// Reads brick `index`'s data box into `out` (x fastest, then y, then z),
+  /// resizing it to brick(index).bytes. One sequential read for a store.
+  virtual void readBrick(int64_t index, std::vector<std::byte>& out) const = 0;
+  /// What this source reads from, for messages ("store 'x.clvr'").
+  virtual std::string describe() const = 0;
+};
+
+/// Brick infos for a grid of bricks over `v` (core and data boxes only).
+std::vector<BrickInfo> layoutBricks(const VolumeInfo& v, int64_t brick_size, int ghost);
+
+}  // namespace clvr
