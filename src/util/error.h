@@ -29,14 +29,17 @@ namespace detail {
 template <typename... Args>
 std::string fmt(const Args&... args) {
   std::ostringstream s;
-  (s << ... << args);
+  if constexpr (sizeof...(Args) > 0) (s << ... << args);
   return s.str();
 }
 
 }  // namespace clvr
 
 /// Invariant check, active in every build: a failure is a bug in clvr.
-#define CLVR_CHECK(cond, ...)                                                      \
+/// CLVR_CHECK(cond) or CLVR_CHECK(cond, parts...) with parts for the message.
+/// (The extra "" lets C++17 -Wpedantic accept a check without message parts.)
+#define CLVR_CHECK(...) CLVR_CHECK_IMPL_(__VA_ARGS__, "")
+#define CLVR_CHECK_IMPL_(cond, ...)                                                \
   do {                                                                             \
     if (!(cond)) ::clvr::detail::checkFailed(#cond, __FILE__, __LINE__, ::clvr::fmt(__VA_ARGS__)); \
   } while (0)
