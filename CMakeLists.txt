@@ -15,12 +15,14 @@ option(CLVR_BUILD_TOOLS "Build the benchmarks in tools/" ON)
 option(CLVR_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 find_package(OpenCL REQUIRED)
-find_package(OpenImageIO REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# pkg-config rather than OpenImageIOConfig.cmake: Debian 12's config names
+# /usr/include/opencv4, which exists only with libopencv-dev installed.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # Warnings and the floating-point rule every target shares. Contraction is off
 # so the host reference computes sample positions with the same roundings as

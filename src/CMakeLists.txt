@@ -10,7 +10,7 @@ clvr_embed_kernels(clvr_core)
 target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels)
 target_compile_definitions(clvr_core PUBLIC CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120
   CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL OpenImageIO::OpenImageIO glm::glm
+target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL PkgConfig::OIIO glm::glm
   nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -1,0 +1,94 @@
+/* Ray casts one block into its block image.
+ * Launch: 2D over the block's screen footprint (blk.footprint.zw), one
+ * work-item per pixel. Each ray takes exactly the samples the block owns
+ * (shared/sampling.h), classifies them through the transfer-function table
+ * and composites them front to back.
+ * Inputs: the camera, the block, its voxels (a 3D image or a buffer, chosen
+ * by STORAGE_IMAGE / STORAGE_BUFFER), the table.
+ * Output: premultiplied RGBA for each footprint pixel in block_image (row
+ * pitch cam.width), and the samples taken added to counters.
+ * Build options: -DVOXEL_T=uchar|ushort|short|float, -DSTORAGE_IMAGE or
+ * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates). */
+#pragma OPENCL FP_CONTRACT OFF
+#include "shared/types.h"
+#include "shared/sampling.h"
+
+#if defined(STORAGE_IMAGE)
+#define VOLUME_PARAM __read_only image3d_t vol
+__constant sampler_t kNearest = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_NEAREST;
+__constant sampler_t kLinear = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_TO_EDGE | CLK_FILTER_LINEAR;
+#elif defined(STORAGE_BUFFER)
+#define VOLUME_PARAM __global const VOXEL_T* vol
+#else
+#error "define STORAGE_IMAGE or STORAGE_BUFFER"
+#endif
+
+/* Voxel (x, y, z) of the block's data, local indices, clamped to the data. */
+inline float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z) {
+  x = clamp(x, 0, blk->data_dims.x - 1);
+  y = clamp(y, 0, blk->data_dims.y - 1);
+  z = clamp(z, 0, blk->data_dims.z - 1);
+#if defined(STORAGE_IMAGE)
+  return read_imagef(vol, kNearest, (int4)(x, y, z, 0)).x * blk->value_scale;
+#else
+  const size_t i = ((size_t)z * (size_t)blk->data_dims.y + (size_t)y) * (size_t)blk->data_dims.x + (size_t)x;
+  return (float)vol[i];
+#endif
+}
+
+/* The data value at voxel position x (global voxel coordinates). */
+inline float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
+#if defined(STORAGE_IMAGE) && defined(FILTER_LINEAR)
+  const float4 p = (float4)(x[0] - (float)blk->data_lo.x + 0.5f, x[1] - (float)blk->data_lo.y + 0.5f,
+                            x[2] - (float)blk->data_lo.z + 0.5f, 0.0f);
+  return read_imagef(vol, kLinear, p).x * blk->value_scale;
+#else
+  int i0[3];
+  float f[3];
+  clvr_trilinear_base(x, i0, f);
+  const int lx = i0[0] - blk->data_lo.x, ly = i0[1] - blk->data_lo.y, lz = i0[2] - blk->data_lo.z;
+  float c[8];
+  c[0] = fetch(vol, blk, lx, ly, lz);
+  c[1] = fetch(vol, blk, lx + 1, ly, lz);
+  c[2] = fetch(vol, blk, lx, ly + 1, lz);
+  c[3] = fetch(vol, blk, lx + 1, ly + 1, lz);
+  c[4] = fetch(vol, blk, lx, ly, lz + 1);
+  c[5] = fetch(vol, blk, lx + 1, ly, lz + 1);
+  c[6] = fetch(vol, blk, lx, ly + 1, lz + 1);
+  c[7] = fetch(vol, blk, lx + 1, ly + 1, lz + 1);
+  return clvr_trilinear(c, f);
+#endif
+}
+
+__kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PARAM,
+                            __global const float4* tf, __global float4* block_image,
+                            __global uint* counters) {
+  const int gx = get_global_id(0), gy = get_global_id(1);
+  if (gx >= blk.footprint.z || gy >= blk.footprint.w) return;
+  const int px = blk.footprint.x + gx, py = blk.footprint.y + gy;
+
+  float o[3], d[3];
+  clvr_pixel_ray(&cam, px, py, o, d);
+  const float lo[3] = {blk.own_lo.x, blk.own_lo.y, blk.own_lo.z};
+  const float hi[3] = {blk.own_hi.x, blk.own_hi.y, blk.own_hi.z};
+  const int closed[3] = {blk.own_closed.x, blk.own_closed.y, blk.own_closed.z};
+
+  float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  uint taken = 0;
+  int n0, n1;
+  if (clvr_sample_range(o, d, lo, hi, blk.step, 0x7fffff00, &n0, &n1)) {
+    for (int n = n0; n <= n1; ++n) {
+      float x[3];
+      clvr_sample_position(o, d, n, blk.step, x);
+      if (!clvr_owns(x, lo, hi, closed)) continue;
+      float rgba[4];
+      clvr_classify(tf, blk.tf_size, blk.tf_lo, blk.tf_scale, sample_value(vol, &blk, x), rgba);
+      clvr_under(acc, rgba);
+      ++taken;
+      if (acc[3] >= blk.ert) break;
+    }
+  }
+  block_image[(size_t)py * (size_t)cam.width + (size_t)px] = (float4)(acc[0], acc[1], acc[2], acc[3]);
+  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
+  atomic_add(&counters[group & blk.counter_mask], taken);
+}

@@ -1,0 +1,60 @@
+// The device stage's entry: picks an OpenCL device, holds its context and
+// queue, reads the limits the partition must respect, and builds the embedded
+// kernels through a per-device program cache.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cl/opencl.h"
+
+namespace clvr {
+
+/// What the partition and residency manager need to know about a device.
+struct DeviceLimits {
+  std::string name;
+  std::string platform;
+  bool is_cpu = false;
+  bool images = false;
+  uint64_t global_mem = 0;
+  uint64_t max_alloc = 0;
+  size_t image3d_max[3] = {0, 0, 0};
+  size_t max_work_group = 1;
+  bool correctly_rounded_sqrt = false;
+};
+
+/// One line per OpenCL device: "0: NAME (PLATFORM, CPU|GPU, N MiB)".
+std::vector<std::string> listDevices();
+
+/// An OpenCL device with its context, an in-order profiling queue and its
+/// built programs.
+class DeviceContext {
+ public:
+  /// Opens device `index` of listDevices(); -1 picks the default (the first
+  /// GPU, else the first device). Throws InputError when there is none.
+  explicit DeviceContext(int index = -1);
+
+  const DeviceLimits& limits() const { return limits_; }
+  cl::Context& context() { return context_; }
+  cl::Device& device() { return device_; }
+  cl::CommandQueue& queue() { return queue_; }
+
+  /// The program of embedded kernel `name` built with `options` (defines),
+  /// from the in-process cache, the on-disk binary cache or a fresh build.
+  cl::Program& program(const std::string& name, const std::string& options);
+  /// How many programs were compiled from source by this context (tests).
+  int sourceBuilds() const { return source_builds_; }
+
+ private:
+  cl::Device device_;
+  cl::Context context_;
+  cl::CommandQueue queue_;
+  DeviceLimits limits_;
+  std::map<std::string, cl::Program> programs_;
+  int source_builds_ = 0;
+};
+
+}  // namespace clvr

@@ -1,0 +1,157 @@
+// Slot pool with LRU eviction and a device-memory ledger.
+#include "cl/residency.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "cl/cl_error.h"
+#include "util/error.h"
+
+namespace clvr {
+
+const char* storageName(Storage s) { return s == Storage::Image ? "image" : "buffer"; }
+
+Storage autoStorage(const DeviceLimits& limits) {
+  return (limits.is_cpu || !limits.images) ? Storage::Buffer : Storage::Image;
+}
+
+void DeviceMemoryLedger::allocate(uint64_t bytes, const char* what) {
+  if (live_ + bytes > limit_)
+    throw BudgetError(fmt("device memory budget of ", limit_, " bytes exceeded: ", what, " needs ", bytes,
+                          " bytes with ", live_, " already in use"));
+  live_ += bytes;
+  peak_ = std::max(peak_, live_);
+}
+
+void DeviceMemoryLedger::release(uint64_t bytes) {
+  CLVR_CHECK(bytes <= live_);
+  live_ -= bytes;
+}
+
+LedgerBuffer::LedgerBuffer(DeviceContext& dev, DeviceMemoryLedger& ledger, cl_mem_flags flags, uint64_t bytes,
+                           const char* what)
+    : ledger_(&ledger), bytes_(bytes) {
+  ledger.allocate(bytes, what);
+  try {
+    buffer_ = cl::Buffer(dev.context(), flags, std::max<uint64_t>(bytes, 16));
+  } catch (...) {
+    ledger.release(bytes);
+    ledger_ = nullptr;
+    throw;
+  }
+}
+
+LedgerBuffer::~LedgerBuffer() {
+  if (ledger_) ledger_->release(bytes_);
+}
+
+LedgerBuffer::LedgerBuffer(LedgerBuffer&& o) noexcept
+    : buffer_(std::move(o.buffer_)), ledger_(o.ledger_), bytes_(o.bytes_) {
+  o.ledger_ = nullptr;
+}
+
+LedgerBuffer& LedgerBuffer::operator=(LedgerBuffer&& o) noexcept {
+  if (this != &o) {
+    if (ledger_) ledger_->release(bytes_);
+    buffer_ = std::move(o.buffer_);
+    ledger_ = o.ledger_;
+    bytes_ = o.bytes_;
+    o.ledger_ = nullptr;
+  }
+  return *this;
+}
+
+uint64_t slotBytes(Storage s, DType t, const SlotShape& shape) {
+  const Index3& d = shape.dims;
+  const uint64_t voxels = s == Storage::Image ? uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) : shape.voxels;
+  return voxels * uint64_t(dtypeBytes(t));
+}
+
+static cl::ImageFormat imageFormat(DType t) {
+  switch (t) {
+    case DType::U8: return {CL_R, CL_UNORM_INT8};
+    case DType::U16: return {CL_R, CL_UNORM_INT16};
+    case DType::I16: return {CL_R, CL_SNORM_INT16};
+    case DType::F32: return {CL_R, CL_FLOAT};
+  }
+  return {CL_R, CL_FLOAT};
+}
+
+ResidencyManager::ResidencyManager(DeviceContext& dev, DeviceMemoryLedger& ledger, Storage storage, DType dtype,
+                                   const SlotShape& shape, int max_slots)
+    : dev_(dev),
+      ledger_(ledger),
+      storage_(storage),
+      dtype_(dtype),
+      shape_(shape),
+      max_slots_(max_slots),
+      slot_bytes_(slotBytes(storage, dtype, shape)) {
+  CLVR_CHECK(max_slots >= 1);
+}
+
+ResidencyManager::~ResidencyManager() {
+  for (size_t i = 0; i < slots_.size(); ++i) ledger_.release(slot_bytes_);
+}
+
+int ResidencyManager::takeSlot() {
+  if (int(slots_.size()) < max_slots_) {
+    ledger_.allocate(slot_bytes_, "a block slot");
+    Slot s;
+    try {
+      if (storage_ == Storage::Image)
+        s.image = cl::Image3D(dev_.context(), CL_MEM_READ_ONLY, imageFormat(dtype_), size_t(shape_.dims[0]),
+                            size_t(shape_.dims[1]), size_t(shape_.dims[2]));
+      else
+        s.buffer = cl::Buffer(dev_.context(), CL_MEM_READ_ONLY, size_t(slot_bytes_));
+    } catch (const cl::Error& e) {
+      ledger_.release(slot_bytes_);
+      // Out of device memory with slots already in hand: use those instead.
+      if (!isOutOfDeviceMemory(e.err()) || slots_.empty()) throw;
+      max_slots_ = int(slots_.size());
+      return takeSlot();
+    }
+    slots_.push_back(std::move(s));
+    return int(slots_.size()) - 1;
+  }
+  const int victim = lru_.back();
+  lru_.pop_back();
+  slot_of_block_.erase(slots_[size_t(victim)].block);
+  slots_[size_t(victim)].block = -1;
+  ++evictions_;
+  return victim;
+}
+
+cl::Memory& ResidencyManager::acquire(int block_id, const Index3& dims, const std::function<const std::byte*()>& load,
+                                      bool* uploaded) {
+  if (storage_ == Storage::Image)
+    CLVR_CHECK(dims[0] <= shape_.dims[0] && dims[1] <= shape_.dims[1] && dims[2] <= shape_.dims[2], "block ",
+               block_id, " does not fit its slot");
+  else
+    CLVR_CHECK(uint64_t(dims[0] * dims[1] * dims[2]) <= shape_.voxels, "block ", block_id, " does not fit its slot");
+  if (auto it = slot_of_block_.find(block_id); it != slot_of_block_.end()) {
+    lru_.remove(it->second);
+    lru_.push_front(it->second);
+    if (uploaded) *uploaded = false;
+    return slots_[size_t(it->second)].mem();
+  }
+  const int slot = takeSlot();
+  const std::byte* data = load();
+  const auto t0 = std::chrono::steady_clock::now();
+  const size_t bpv = size_t(dtypeBytes(dtype_));
+  cl::CommandQueue& q = dev_.queue();
+  if (storage_ == Storage::Image) {
+    q.enqueueWriteImage(slots_[size_t(slot)].image, CL_TRUE, {0, 0, 0}, {size_t(dims[0]), size_t(dims[1]), size_t(dims[2])},
+                        size_t(dims[0]) * bpv, size_t(dims[0] * dims[1]) * bpv, data);
+  } else {
+    q.enqueueWriteBuffer(slots_[size_t(slot)].buffer, CL_TRUE, 0, size_t(dims[0] * dims[1] * dims[2]) * bpv, data);
+  }
+  upload_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bytes_uploaded_ += uint64_t(dims[0] * dims[1] * dims[2]) * bpv;
+  slots_[size_t(slot)].block = block_id;
+  slot_of_block_[block_id] = slot;
+  lru_.push_front(slot);
+  if (uploaded) *uploaded = true;
+  return slots_[size_t(slot)].mem();
+}
+
+}  // namespace clvr

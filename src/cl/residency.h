@@ -1,0 +1,122 @@
+// The device residency manager: keeps blocks on the device in a pool of
+// reusable slots (3D images or buffers), uploads a block only when it is not
+// resident, evicts the least recently used block when the pool is full, and
+// counts every byte of device memory clvr allocates against --device-mem.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <list>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "cl/device_context.h"
+#include "io/volume_info.h"
+
+namespace clvr {
+
+/// How a block's voxels live on the device.
+enum class Storage {
+  Image,   ///< a CL_R 3D image (CL_UNORM_INT8/16, CL_SNORM_INT16 or CL_FLOAT)
+  Buffer,  ///< a plain buffer, trilinear in the kernel
+};
+/// "image" or "buffer".
+const char* storageName(Storage s);
+/// The `auto` rule: buffers on CPU devices (PoCL's image sampling is a
+/// software path, 4.6x slower than buffer trilinear there) and on devices
+/// without images; 3D images everywhere else.
+Storage autoStorage(const DeviceLimits& limits);
+
+/// Every byte of device memory clvr holds, against a limit.
+class DeviceMemoryLedger {
+ public:
+  explicit DeviceMemoryLedger(uint64_t limit) : limit_(limit) {}
+  /// Records `bytes` more; throws BudgetError if that would pass the limit.
+  void allocate(uint64_t bytes, const char* what);
+  void release(uint64_t bytes);
+  uint64_t limit() const { return limit_; }
+  uint64_t live() const { return live_; }
+  uint64_t peak() const { return peak_; }
+
+ private:
+  uint64_t limit_;
+  uint64_t live_ = 0;
+  uint64_t peak_ = 0;
+};
+
+/// A buffer whose size is entered in a ledger for as long as it lives.
+class LedgerBuffer {
+ public:
+  LedgerBuffer() = default;
+  LedgerBuffer(DeviceContext& dev, DeviceMemoryLedger& ledger, cl_mem_flags flags, uint64_t bytes, const char* what);
+  ~LedgerBuffer();
+  LedgerBuffer(LedgerBuffer&& o) noexcept;
+  LedgerBuffer& operator=(LedgerBuffer&& o) noexcept;
+  LedgerBuffer(const LedgerBuffer&) = delete;
+  LedgerBuffer& operator=(const LedgerBuffer&) = delete;
+  cl::Buffer& get() { return buffer_; }
+  uint64_t bytes() const { return bytes_; }
+
+ private:
+  cl::Buffer buffer_;
+  DeviceMemoryLedger* ledger_ = nullptr;
+  uint64_t bytes_ = 0;
+};
+
+/// The shape every slot of a pool has: images hold any block of at most
+/// `dims` voxels per axis; buffers any block of at most `voxels` voxels.
+struct SlotShape {
+  Index3 dims{0, 0, 0};
+  uint64_t voxels = 0;
+};
+/// Device bytes of one slot of `shape`.
+uint64_t slotBytes(Storage s, DType t, const SlotShape& shape);
+
+/// A pool of up to `max_slots` slots of one shape. Slots are created on first
+/// need and then reused: creating a device object costs ~50x more than
+/// writing into one (first-touch page faults on PoCL).
+class ResidencyManager {
+ public:
+  ResidencyManager(DeviceContext& dev, DeviceMemoryLedger& ledger, Storage storage, DType dtype,
+                   const SlotShape& shape, int max_slots);
+  ~ResidencyManager();
+
+  /// The device memory object holding block `block_id`, whose data box has
+  /// `dims` voxels. When the block is not resident, `load` is called for its
+  /// bytes (x fastest) and they are uploaded, evicting the least recently
+  /// used block if every slot is taken. `*uploaded` says which happened.
+  cl::Memory& acquire(int block_id, const Index3& dims, const std::function<const std::byte*()>& load,
+                      bool* uploaded);
+
+  Storage storage() const { return storage_; }
+  int slotCount() const { return int(slots_.size()); }
+  uint64_t bytesUploaded() const { return bytes_uploaded_; }
+  double uploadSeconds() const { return upload_seconds_; }
+  int evictions() const { return evictions_; }
+
+ private:
+  struct Slot {
+    cl::Image3D image;  // the slot's memory when storage is Image ...
+    cl::Buffer buffer;  // ... or Buffer
+    int block = -1;
+    cl::Memory& mem() { return image() ? static_cast<cl::Memory&>(image) : buffer; }
+  };
+  int takeSlot();
+
+  DeviceContext& dev_;
+  DeviceMemoryLedger& ledger_;
+  Storage storage_;
+  DType dtype_;
+  SlotShape shape_;
+  int max_slots_;
+  uint64_t slot_bytes_;
+  std::vector<Slot> slots_;
+  std::list<int> lru_;  // slot indices, most recently used first
+  std::unordered_map<int, int> slot_of_block_;
+  uint64_t bytes_uploaded_ = 0;
+  double upload_seconds_ = 0.0;
+  int evictions_ = 0;
+};
+
+}  // namespace clvr

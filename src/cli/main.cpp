@@ -1,0 +1,243 @@
+// The `clvr` command line: render, convert and devices. Every error ends here
+// as one line on stderr and a non-zero exit; outputs are written atomically
+// after the work succeeds, so a failure leaves no file behind.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include "cl/cl_error.h"
+#include "cl/device_context.h"
+#include "cli/options.h"
+#include "image/image_writer.h"
+#include "io/procedural.h"
+#include "io/raw_region_reader.h"
+#include "render/cl_renderer.h"
+#include "render/reference_renderer.h"
+#include "store/memory_source.h"
+#include "store/raw_source.h"
+#include "store/store_source.h"
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+constexpr int64_t kDemoSize = 128;
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+RawDesc rawDescFor(const std::string& path, const RawFlags& flags) {
+  if (endsWith(path, ".json")) return readRawSidecar(path);
+  return rawDescFromFlags(path, flags);
+}
+
+std::unique_ptr<BrickSource> openInput(const RenderOptions& o) {
+  if (o.demo) {
+    VolumeInfo v;
+    v.dims = {kDemoSize, kDemoSize, kDemoSize};
+    v.dtype = DType::U8;
+    return std::make_unique<MemorySource>(sampleField(v, demoField), v, 32, 2);
+  }
+  if (o.input.empty()) throw InputError("render: give an input (store, .json sidecar or raw file) or --demo");
+  if (!std::filesystem::exists(o.input)) throw InputError(fmt("'", o.input, "': no such file or directory"));
+  if (isStore(o.input)) return std::make_unique<StoreSource>(o.input);
+  return std::make_unique<RawSource>(rawDescFor(o.input, o.raw));
+}
+
+/// Writes `text` to `path` through a temporary file and a rename.
+void writeTextAtomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp = target.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw InputError(fmt("--stats '", path, "': cannot write the file"));
+    }
+  }
+  std::filesystem::rename(tmp, target);
+}
+
+void addRawFlags(CLI::App* cmd, RawFlags& raw) {
+  cmd->add_option("--dims", raw.dims, "raw input: samples per axis X,Y,Z");
+  cmd->add_option("--dtype", raw.dtype, "raw input: uint8, uint16, int16 or float32");
+  cmd->add_option("--spacing", raw.spacing, "raw input: sample spacing SX,SY,SZ (default 1,1,1)");
+  cmd->add_option("--origin", raw.origin, "raw input: world position of sample 0 (default 0,0,0)");
+  cmd->add_option("--header", raw.header_bytes, "raw input: bytes to skip before the samples");
+  cmd->add_flag("--big-endian", raw.big_endian, "raw input: samples are big-endian");
+}
+
+int runRender(RenderOptions& o, const std::string& size, const std::string& eye, const std::string& center,
+              const std::string& up, const std::string& orbit, const std::string& device_mem,
+              const std::string& host_mem, const std::string& storage, const std::string& filter,
+              const std::string& background) {
+  RenderSettings& s = o.settings;
+  checkImagePath(o.output);
+  {
+    const auto x = size.find('x');
+    size_t used = 0;
+    try {
+      if (x == std::string::npos) throw std::invalid_argument("");
+      s.width = std::stoi(size.substr(0, x), &used);
+      if (used != x) throw std::invalid_argument("");
+      s.height = std::stoi(size.substr(x + 1), &used);
+      if (used != size.size() - x - 1) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw InputError(fmt("--size '", size, "': expected WIDTHxHEIGHT, e.g. 512x512"));
+    }
+    if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
+      throw InputError(fmt("--size '", size, "': each side must be in 1..16384"));
+  }
+  if (!eye.empty() || !center.empty() || !up.empty()) {
+    if (eye.empty()) throw InputError("--center and --up need --eye");
+    s.camera.eye = parseVec3(eye, "--eye");
+    if (!center.empty()) s.camera.center = parseVec3(center, "--center");
+    if (!up.empty()) s.camera.up = parseVec3(up, "--up");
+  }
+  if (!orbit.empty()) {
+    if (!eye.empty()) throw InputError("--orbit and --eye are exclusive: give one camera");
+    std::string o3 = orbit;
+    if (std::count(o3.begin(), o3.end(), ',') == 1) o3 += ",3";
+    const glm::dvec3 a = parseVec3(o3, "--orbit");
+    s.camera.azimuth = a.x;
+    s.camera.elevation = a.y;
+    s.camera.distance = a.z;
+  }
+  if (!device_mem.empty()) s.device_mem = parseBytes(device_mem, "--device-mem");
+  if (!host_mem.empty()) s.host_mem = parseBytes(host_mem, "--host-mem");
+  if (storage == "image") s.storage = StorageChoice::Image;
+  else if (storage == "buffer") s.storage = StorageChoice::Buffer;
+  else if (storage != "auto") throw InputError(fmt("--storage '", storage, "': expected image, buffer or auto"));
+  if (filter == "manual") s.filter = Filter::Manual;
+  else if (filter != "hardware") throw InputError(fmt("--filter '", filter, "': expected hardware or manual"));
+  if (!background.empty()) s.background = parseVec3(background, "--background");
+  if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
+  if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
+
+  std::unique_ptr<BrickSource> src = openInput(o);
+  const VolumeInfo& v = src->info();
+  if (s.step > 0.0 && s.step < 1e-4 * std::min({v.spacing.x, v.spacing.y, v.spacing.z}))
+    throw InputError(fmt("--step ", s.step, ": below 1e-4 of the spacing; that many samples is not a render"));
+  // Presets span the data's value range: the dtype's range for integers, the
+  // bricks' recorded range (else 0..1) for floats.
+  double vlo = 0.0, vhi = 255.0;
+  if (v.dtype == DType::U16) vhi = 65535.0;
+  if (v.dtype == DType::I16) vlo = -32768.0, vhi = 32767.0;
+  if (v.dtype == DType::F32) {
+    vlo = 0.0, vhi = 1.0;
+    bool first = true;
+    for (int64_t i = 0; i < src->brickCount(); ++i) {
+      const BrickInfo& b = src->brick(i);
+      if (!b.has_range) continue;
+      vlo = first ? b.vmin : std::min<double>(vlo, b.vmin);
+      vhi = first ? b.vmax : std::max<double>(vhi, b.vmax);
+      first = false;
+    }
+    if (!(vhi > vlo)) vhi = vlo + 1.0;
+  }
+  s.tf = loadTransferFunction(o.tf.empty() ? (o.demo ? "demo" : "grey") : o.tf, vlo, vhi);
+
+  RenderStats stats;
+  ImageRGBA img;
+  if (o.reference) {
+    img = renderReference(*src, s, &stats);
+  } else {
+    DeviceContext dev(o.device);
+    img = renderOpenCL(*src, dev, s, &stats);
+  }
+  writeImage(o.output, img, s.background);
+  if (!o.stats.empty()) writeTextAtomically(o.stats, stats.toJson().dump(2) + "\n");
+  std::cerr << "clvr: wrote " << o.output << " (" << s.width << "x" << s.height << ", " << stats.blocks_rendered
+            << " of " << stats.blocks_total << " blocks, " << stats.total_s << " s on " << stats.device << ")\n";
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"clvr: out-of-core OpenCL volume renderer"};
+  app.require_subcommand(1);
+
+  RenderOptions ro;
+  std::string size = "512x512", eye, center, up, orbit, device_mem, host_mem, storage = "auto", filter = "hardware",
+              background;
+  CLI::App* render = app.add_subcommand("render", "render a volume to an image");
+  render->add_option("input", ro.input, "store directory, .json sidecar, or raw file (with --dims/--dtype)");
+  render->add_flag("--demo", ro.demo, "render the built-in procedural volume (no input file)");
+  render->add_option("-o,--output", ro.output, "output image (.png, .exr, .tif)")->required();
+  render->add_option("--size", size, "image size WxH (default 512x512)");
+  render->add_option("--eye", eye, "camera position X,Y,Z (world units)");
+  render->add_option("--center", center, "point looked at X,Y,Z (default: the volume's centre)");
+  render->add_option("--up", up, "up vector X,Y,Z (default 0,0,1)");
+  render->add_option("--orbit", orbit, "AZ,EL[,DIST]: orbit camera in degrees, DIST in bounding radii (default 30,20,3)");
+  render->add_option("--fov", ro.settings.camera.fov, "vertical field of view, degrees (default 30)");
+  render->add_option("--ortho", ro.settings.camera.ortho_half_height, "parallel projection of this half height");
+  render->add_option("--tf", ro.tf, "transfer function: JSON file or preset grey|fire|bone|demo");
+  render->add_option("--step", ro.settings.step, "sample distance, world units (default half the smallest spacing)");
+  render->add_option("--ert", ro.settings.ert, "early ray termination opacity in (0, 1] (default 1: only when opaque)");
+  render->add_option("--device-mem", device_mem, "device memory budget, e.g. 512M (default: half the device's)");
+  render->add_option("--host-mem", host_mem, "host brick cache budget (default 1G)");
+  render->add_option("--storage", storage, "block storage on the device: image|buffer|auto (default auto)");
+  render->add_option("--filter", filter, "image interpolation: hardware|manual (default hardware)");
+  render->add_option("--background", background, "background colour R,G,B in [0,1] (default 0,0,0)");
+  render->add_option("--stats", ro.stats, "write render statistics as JSON to this file");
+  render->add_option("--device", ro.device, "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
+  render->add_flag("--reference", ro.reference, "render with the C++ in-core reference renderer");
+  addRawFlags(render, ro.raw);
+
+  ConvertCommand cc;
+  std::string mem;
+  CLI::App* convert = app.add_subcommand("convert", "divide a volume into a bricked store");
+  convert->add_option("input", cc.input, "raw file (with --dims/--dtype) or .json sidecar")->required();
+  convert->add_option("output", cc.output, "store directory to create")->required();
+  convert->add_option("--brick", cc.options.brick_size, "brick edge in samples (default 64)");
+  convert->add_option("--ghost", cc.options.ghost, "ghost voxels on every inner face (default 2)");
+  convert->add_option("--mem", mem, "memory budget of the pass (default 256M)");
+  addRawFlags(convert, cc.raw);
+
+  app.add_subcommand("devices", "list the OpenCL devices");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (render->parsed())
+    return runRender(ro, size, eye, center, up, orbit, device_mem, host_mem, storage, filter, background);
+  if (convert->parsed()) {
+    if (!mem.empty()) cc.options.mem_bytes = parseBytes(mem, "--mem");
+    if (std::filesystem::exists(cc.output))
+      throw InputError(fmt("'", cc.output, "' already exists; remove it or choose another name"));
+    const RawDesc desc = rawDescFor(cc.input, cc.raw);
+    validateRawFile(desc);
+    const RawRegionReader reader(desc);
+    const ConvertReport r = convertToStore(reader, cc.output, cc.options);
+    std::cerr << "clvr: wrote " << cc.output << ": " << r.bricks << " bricks, " << r.bytes_read << " bytes read, "
+              << r.bytes_written << " written in " << r.seconds << " s\n";
+    return 0;
+  }
+  const auto devices = listDevices();
+  if (devices.empty()) throw InputError("no OpenCL device found: install an OpenCL driver (e.g. pocl-opencl-icd)");
+  for (const auto& line : devices) std::cout << line << "\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace clvr
+
+int main(int argc, char** argv) {
+  try {
+    return clvr::run(argc, argv);
+  } catch (const cl::Error& e) {
+    std::cerr << "clvr: error: " << clvr::describeClError(e) << "\n";
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    std::cerr << "clvr: error: " << msg << (msg.empty() || msg.back() != '\n' ? "\n" : "");
+  }
+  return 1;
+}

@@ -1,0 +1,82 @@
+// Image output through OpenImageIO.
+#include "image/image_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+std::string extensionOf(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+void checkImagePath(const std::string& path) {
+  const std::string ext = extensionOf(path);
+  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
+    throw InputError(fmt("-o '", path, "': unsupported image format '", ext, "' (expected .png, .exr or .tif)"));
+}
+
+std::vector<float> compositeOverBackground(const ImageRGBA& img, const glm::dvec3& bg) {
+  std::vector<float> rgb(size_t(img.width) * size_t(img.height) * 3);
+  for (size_t i = 0; i < rgb.size() / 3; ++i) {
+    const float* p = &img.rgba[i * 4];
+    for (int c = 0; c < 3; ++c) rgb[i * 3 + size_t(c)] = float(p[c] + (1.0 - p[3]) * bg[c]);
+  }
+  return rgb;
+}
+
+void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3& background) {
+  checkImagePath(path);
+  const std::string ext = extensionOf(path);
+  const std::vector<float> rgb = compositeOverBackground(img, background);
+  const std::filesystem::path target(path);
+  const std::filesystem::path tmp =
+      target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + ext);
+
+  OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+  std::vector<uint8_t> u8;
+  std::vector<uint16_t> u16;
+  const void* pixels = rgb.data();
+  if (ext == ".png") {
+    type = OIIO::TypeDesc::UINT8;
+    u8.resize(rgb.size());
+    for (size_t i = 0; i < rgb.size(); ++i) u8[i] = uint8_t(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255.0f));
+    pixels = u8.data();
+  } else if (ext == ".tif" || ext == ".tiff") {
+    type = OIIO::TypeDesc::UINT16;
+    u16.resize(rgb.size());
+    for (size_t i = 0; i < rgb.size(); ++i)
+      u16[i] = uint16_t(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 65535.0f));
+    pixels = u16.data();
+  }
+  auto out = OIIO::ImageOutput::create(tmp.string());
+  if (!out) throw InputError(fmt("-o '", path, "': OpenImageIO cannot write this format: ", OIIO::geterror()));
+  OIIO::ImageSpec spec(img.width, img.height, 3, type);
+  bool ok = out->open(tmp.string(), spec) && out->write_image(type, pixels) && out->close();
+  if (!ok) {
+    const std::string err = out->geterror();
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw InputError(fmt("-o '", path, "': cannot write the image (", err, ")"));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, target, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(fmt("-o '", path, "': cannot move the image into place (", ec.message(), ")"));
+  }
+}
+
+}  // namespace clvr

@@ -1,0 +1,156 @@
+// BSP construction by the scored split rule (bsp.h) and its traversal.
+#include "partition/bsp.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+struct Builder {
+  const BrickSource& src;
+  const PartitionLimits& limits;
+  const std::vector<uint8_t>& brick_empty;
+  BspTree& tree;
+  Index3 grid;
+  // Prefix sums of empty bricks over the grid for O(1) box counts.
+  std::vector<int64_t> empty_prefix;
+
+  int64_t prefixAt(int64_t x, int64_t y, int64_t z) const {
+    return empty_prefix[size_t((z * (grid[1] + 1) + y) * (grid[0] + 1) + x)];
+  }
+  int64_t emptyCount(const Box3& b) const {
+    const auto& l = b.lo;
+    const auto& h = b.hi;
+    return prefixAt(h[0], h[1], h[2]) - prefixAt(l[0], h[1], h[2]) - prefixAt(h[0], l[1], h[2]) -
+           prefixAt(h[0], h[1], l[2]) + prefixAt(l[0], l[1], h[2]) + prefixAt(l[0], h[1], l[2]) +
+           prefixAt(h[0], l[1], l[2]) - prefixAt(l[0], l[1], l[2]);
+  }
+
+  Box3 coreOf(const Box3& bricks) const {
+    Box3 c;
+    const int64_t b = src.brickSize();
+    for (int a = 0; a < 3; ++a) {
+      c.lo[a] = bricks.lo[a] * b;
+      c.hi[a] = std::min(src.info().dims[a], bricks.hi[a] * b);
+    }
+    return c;
+  }
+  Box3 dataOf(const Box3& bricks) const { return growClamped(coreOf(bricks), src.ghost(), src.info().dims); }
+  uint64_t bytesOf(const Box3& bricks) const {
+    return uint64_t(dataOf(bricks).count()) * uint64_t(dtypeBytes(src.info().dtype));
+  }
+  bool fits(const Box3& bricks) const {
+    const Box3 d = dataOf(bricks);
+    for (int a = 0; a < 3; ++a)
+      if (d.extent(a) > limits.max_block_dims[a]) return false;
+    return bytesOf(bricks) <= limits.max_block_bytes;
+  }
+
+  int build(const Box3& bricks) {
+    const int id = int(tree.nodes.size());
+    tree.nodes.push_back(BspNode{bricks});
+    const int64_t n = bricks.count();
+    const int64_t empties = emptyCount(bricks);
+    if (empties == n || fits(bricks)) {
+      BspLeaf leaf{bricks, coreOf(bricks), dataOf(bricks), bytesOf(bricks), empties == n};
+      tree.nodes[size_t(id)].leaf = int(tree.leaves.size());
+      tree.leaves.push_back(leaf);
+      return id;
+    }
+    if (n == 1)
+      throw BudgetError(fmt("one brick with ghosts (", bytesOf(bricks), " bytes, ", dataOf(bricks).extent(0), "x",
+                            dataOf(bricks).extent(1), "x", dataOf(bricks).extent(2),
+                            ") exceeds the block limit of ", limits.max_block_bytes, " bytes or ",
+                            limits.max_block_dims[0], "x", limits.max_block_dims[1], "x", limits.max_block_dims[2],
+                            " voxels"));
+    const int64_t longest = std::max({bricks.extent(0), bricks.extent(1), bricks.extent(2)});
+    double best = std::numeric_limits<double>::infinity();
+    int best_axis = -1;
+    int64_t best_split = 0;
+    for (int a = 0; a < 3; ++a) {
+      for (int64_t s = bricks.lo[a] + 1; s < bricks.hi[a]; ++s) {
+        Box3 lo = bricks, hi = bricks;
+        lo.hi[a] = s;
+        hi.lo[a] = s;
+        const double bl = double(bytesOf(lo)), bh = double(bytesOf(hi));
+        double score = std::max(bl, bh) / double(bytesOf(bricks));
+        int64_t separated = 0;
+        if (emptyCount(lo) == lo.count()) separated += lo.count();
+        if (emptyCount(hi) == hi.count()) separated += hi.count();
+        score -= 0.5 * double(separated) / double(n);
+        score += 0.1 * (1.0 - double(bricks.extent(a)) / double(longest));
+        if (score < best - 1e-12) {
+          best = score;
+          best_axis = a;
+          best_split = s;
+        }
+      }
+    }
+    CLVR_CHECK(best_axis >= 0);
+    Box3 lo = bricks, hi = bricks;
+    lo.hi[best_axis] = best_split;
+    hi.lo[best_axis] = best_split;
+    const int l = build(lo);
+    const int h = build(hi);
+    BspNode& node = tree.nodes[size_t(id)];
+    node.axis = best_axis;
+    node.split = best_split;
+    node.child[0] = l;
+    node.child[1] = h;
+    return id;
+  }
+};
+
+}  // namespace
+
+template <typename NearLow>
+void BspTree::visit(int node, const NearLow& near_low, std::vector<int>& out) const {
+  const BspNode& n = nodes[size_t(node)];
+  if (n.leaf >= 0) {
+    out.push_back(n.leaf);
+    return;
+  }
+  const bool low_first = near_low(n.axis, double(n.split * brick_size));
+  visit(n.child[low_first ? 0 : 1], near_low, out);
+  visit(n.child[low_first ? 1 : 0], near_low, out);
+}
+
+std::vector<int> BspTree::frontToBack(const glm::dvec3& eye) const {
+  std::vector<int> order;
+  order.reserve(leaves.size());
+  visit(0, [&](int axis, double plane) { return eye[axis] < plane; }, order);
+  return order;
+}
+
+std::vector<int> BspTree::frontToBackParallel(const glm::dvec3& dir) const {
+  std::vector<int> order;
+  order.reserve(leaves.size());
+  visit(0, [&](int axis, double) { return dir[axis] >= 0.0; }, order);
+  return order;
+}
+
+BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const std::vector<uint8_t>& brick_empty) {
+  BspTree tree;
+  tree.brick_size = src.brickSize();
+  Builder b{src, limits, brick_empty, tree, src.brickGrid(), {}};
+  const Index3 g = b.grid;
+  CLVR_CHECK(brick_empty.empty() || int64_t(brick_empty.size()) == g[0] * g[1] * g[2]);
+  b.empty_prefix.assign(size_t((g[0] + 1) * (g[1] + 1) * (g[2] + 1)), 0);
+  for (int64_t z = 1; z <= g[2]; ++z)
+    for (int64_t y = 1; y <= g[1]; ++y)
+      for (int64_t x = 1; x <= g[0]; ++x) {
+        const int64_t i = ((z - 1) * g[1] + (y - 1)) * g[0] + (x - 1);
+        const int64_t e = brick_empty.empty() ? 0 : brick_empty[size_t(i)];
+        b.empty_prefix[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)] =
+            e + b.prefixAt(x - 1, y, z) + b.prefixAt(x, y - 1, z) + b.prefixAt(x, y, z - 1) -
+            b.prefixAt(x - 1, y - 1, z) - b.prefixAt(x - 1, y, z - 1) - b.prefixAt(x, y - 1, z - 1) +
+            b.prefixAt(x - 1, y - 1, z - 1);
+      }
+  b.build(Box3{{0, 0, 0}, g});
+  return tree;
+}
+
+}  // namespace clvr

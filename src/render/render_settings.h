@@ -1,0 +1,43 @@
+// Everything one render needs besides the data: image size, camera,
+// classification, sampling and budgets, as filled by the CLI or a test.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "cl/residency.h"
+#include "render/camera.h"
+#include "render/transfer_function.h"
+
+namespace clvr {
+
+enum class StorageChoice { Auto, Image, Buffer };
+/// How image-stored blocks are interpolated: the image sampler's hardware
+/// trilinear (the design on GPUs), or nearest fetches and float trilinear in
+/// the kernel (exact everywhere). Buffers always use the latter.
+enum class Filter { Hardware, Manual };
+
+struct RenderSettings {
+  int width = 512, height = 512;
+  CameraSpec camera;
+  TransferFunction tf;
+  double step = 0.0;           ///< world units; 0 = 0.5 * min(spacing)
+  float ert = 1.0f;            ///< early ray termination opacity (1: only when opaque)
+  uint64_t device_mem = 0;     ///< 0 = half of CL_DEVICE_GLOBAL_MEM_SIZE
+  uint64_t host_mem = 1ull << 30;
+  StorageChoice storage = StorageChoice::Auto;
+  Filter filter = Filter::Hardware;
+  glm::dvec3 background{0.0, 0.0, 0.0};
+  int tf_table_size = 4096;
+
+  /// The step this render uses for a volume of `spacing`.
+  double stepFor(const glm::dvec3& spacing) const {
+    return step > 0.0 ? step : 0.5 * std::min(spacing.x, std::min(spacing.y, spacing.z));
+  }
+};
+
+}  // namespace clvr

@@ -1,0 +1,33 @@
+// What a render measured, written by --stats as one JSON object with the
+// keys CONVENTIONS.md names ("Outputs of clvr render").
+#pragma once
+
+#include <cstdint>
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace clvr {
+
+struct RenderStats {
+  double total_s = 0, io_s = 0, upload_s = 0, kernel_s = 0, composite_s = 0, partition_s = 0;
+  uint64_t bytes_read = 0;
+  int blocks_total = 0;
+  int blocks_rendered = 0;
+  std::map<std::string, int> blocks_culled;  ///< by reason: "empty", "frustum"
+  uint64_t device_mem_peak = 0;
+  uint64_t device_mem_limit = 0;
+  uint64_t host_mem_peak = 0;
+  uint64_t samples = 0;
+  std::string device;
+  std::string storage;
+  int slots = 0;
+  std::vector<std::array<int64_t, 3>> block_sizes;  ///< data-box voxels of every leaf
+
+  nlohmann::json toJson() const;
+};
+
+}  // namespace clvr

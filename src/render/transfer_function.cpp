@@ -1,0 +1,119 @@
+// Transfer function parsing, presets and the classification table.
+#include "render/transfer_function.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "util/error.h"
+
+namespace clvr {
+
+std::array<double, 4> TransferFunction::evaluate(double value) const {
+  const auto rgba = [](const std::array<double, 5>& p) { return std::array<double, 4>{p[1], p[2], p[3], p[4]}; };
+  if (value <= points.front()[0]) return rgba(points.front());
+  if (value >= points.back()[0]) return rgba(points.back());
+  const auto it = std::upper_bound(points.begin(), points.end(), value,
+                                   [](double v, const std::array<double, 5>& p) { return v < p[0]; });
+  const auto& b = *it;
+  const auto& a = *(it - 1);
+  const double w = b[0] > a[0] ? (value - a[0]) / (b[0] - a[0]) : 1.0;
+  std::array<double, 4> r;
+  for (int i = 0; i < 4; ++i) r[size_t(i)] = a[size_t(i) + 1] + (b[size_t(i) + 1] - a[size_t(i) + 1]) * w;
+  return r;
+}
+
+TransferFunction parseTransferFunction(const std::string& text, const std::string& what) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt(what, ": not valid JSON (", e.what(), ")"));
+  }
+  if (!j.is_object() || !j.contains("points") || !j["points"].is_array() || j["points"].empty())
+    throw InputError(fmt(what, ": expected {\"points\": [[v, r, g, b, a], ...]} with at least one point"));
+  TransferFunction tf;
+  for (const auto& p : j["points"]) {
+    if (!p.is_array() || p.size() != 5)
+      throw InputError(fmt(what, ": each point must be [value, r, g, b, a]"));
+    std::array<double, 5> q{};
+    for (size_t i = 0; i < 5; ++i) {
+      if (!p[i].is_number()) throw InputError(fmt(what, ": point entries must be numbers"));
+      q[i] = p[i].get<double>();
+      if (!std::isfinite(q[i])) throw InputError(fmt(what, ": point entries must be finite"));
+      if (i > 0 && (q[i] < 0.0 || q[i] > 1.0))
+        throw InputError(fmt(what, ": r, g, b, a must lie in [0, 1], got ", q[i]));
+    }
+    if (!tf.points.empty() && q[0] < tf.points.back()[0])
+      throw InputError(fmt(what, ": point values must be in increasing order"));
+    tf.points.push_back(q);
+  }
+  if (j.contains("unit_distance")) {
+    if (!j["unit_distance"].is_number() || !(j["unit_distance"].get<double>() > 0.0))
+      throw InputError(fmt(what, ": unit_distance must be a positive number"));
+    tf.unit_distance = j["unit_distance"].get<double>();
+  }
+  return tf;
+}
+
+TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi) {
+  // Presets are written over [0, 1] and stretched over the data's range.
+  std::vector<std::array<double, 5>> unit;
+  if (arg == "grey") {
+    unit = {{0.0, 0, 0, 0, 0}, {1.0, 1, 1, 1, 0.5}};
+  } else if (arg == "fire") {
+    unit = {{0.0, 0, 0, 0, 0}, {0.25, 0.6, 0.05, 0.0, 0.02}, {0.6, 1.0, 0.5, 0.0, 0.2}, {1.0, 1.0, 1.0, 0.8, 0.8}};
+  } else if (arg == "bone") {
+    unit = {{0.0, 0, 0, 0, 0}, {0.3, 0.5, 0.3, 0.2, 0}, {0.45, 0.9, 0.8, 0.7, 0.3}, {1.0, 1.0, 1.0, 1.0, 0.9}};
+  } else if (arg == "demo") {
+    unit = {{0.0, 0, 0, 0, 0},       {0.18, 0.1, 0.2, 0.6, 0.0}, {0.3, 0.2, 0.5, 1.0, 0.06},
+            {0.5, 0.1, 0.9, 0.6, 0.1}, {0.7, 1.0, 0.8, 0.2, 0.4}, {1.0, 1.0, 0.3, 0.1, 0.9}};
+  }
+  if (!unit.empty()) {
+    TransferFunction tf;
+    for (auto p : unit) {
+      p[0] = vlo + p[0] * (vhi - vlo);
+      tf.points.push_back(p);
+    }
+    return tf;
+  }
+  if (!std::filesystem::exists(arg))
+    throw InputError(fmt("--tf '", arg, "': no such file, and not a preset (grey, fire, bone, demo)"));
+  std::ifstream in(arg);
+  std::stringstream s;
+  s << in.rdbuf();
+  if (!in) throw InputError(fmt("--tf '", arg, "': cannot read the file"));
+  return parseTransferFunction(s.str(), arg);
+}
+
+TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
+  CLVR_CHECK(size >= 2 && !tf.points.empty() && step > 0.0);
+  TfTable t;
+  t.entries.resize(size_t(size));
+  const double lo = tf.lo(), hi = tf.hi();
+  for (int i = 0; i < size; ++i) {
+    const double v = hi > lo ? lo + (hi - lo) * double(i) / double(size - 1) : lo;
+    const auto c = tf.evaluate(v);
+    const double alpha = 1.0 - std::pow(1.0 - c[3], step / tf.unit_distance);
+    t.entries[size_t(i)] = {float(c[0] * alpha), float(c[1] * alpha), float(c[2] * alpha), float(alpha)};
+  }
+  t.lo = float(lo);
+  t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
+  return t;
+}
+
+bool TfTable::transparentOver(double vlo, double vhi) const {
+  const int n = int(entries.size());
+  const auto index = [&](double v) { return std::clamp((v - double(lo)) * double(scale), 0.0, double(n - 1)); };
+  const int i0 = int(std::floor(index(vlo)));
+  const int i1 = int(std::ceil(index(vhi)));
+  for (int i = i0; i <= i1; ++i)
+    if (entries[size_t(i)].w != 0.0f) return false;
+  return true;
+}
+
+}  // namespace clvr

@@ -1,0 +1,47 @@
+// The transfer function of CONVENTIONS.md: piecewise-linear RGBA control
+// points in data units, read from JSON or named presets, and the table the
+// kernels and the reference both classify through.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "io/volume_info.h"
+#include "shared/types.h"
+
+namespace clvr {
+
+/// Control points [value, r, g, b, a], sorted by value; `a` is the opacity of
+/// a slab `unit_distance` world units thick.
+struct TransferFunction {
+  std::vector<std::array<double, 5>> points;
+  double unit_distance = 1.0;
+
+  /// RGBA at `value`, piecewise linear, clamped outside the points.
+  std::array<double, 4> evaluate(double value) const;
+  double lo() const { return points.front()[0]; }
+  double hi() const { return points.back()[0]; }
+};
+
+/// Parses a JSON transfer function; throws InputError naming the file.
+TransferFunction parseTransferFunction(const std::string& json_text, const std::string& what);
+/// `arg` is a file path, or a preset name ("grey", "fire", "bone", "demo")
+/// laid over the value range [vlo, vhi].
+TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi);
+
+/// The sampled table: premultiplied colour and opacity corrected for `step`
+/// (alpha = 1 - (1 - a)^(step / unit_distance)) at `size` evenly spaced values
+/// from lo() to hi(). Linear interpolation between entries is the classifier.
+struct TfTable {
+  std::vector<clvr_float4> entries;
+  float lo = 0.0f;     ///< value of entry 0
+  float scale = 0.0f;  ///< entries per data unit: (size - 1) / (hi - lo), 0 for a single point
+
+  /// Whether every value in [vlo, vhi] classifies to zero opacity through this
+  /// table (what empty-space culling asks).
+  bool transparentOver(double vlo, double vhi) const;
+};
+TfTable buildTfTable(const TransferFunction& tf, double step, int size = 4096);
+
+}  // namespace clvr
