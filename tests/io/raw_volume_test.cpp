@@ -7,6 +7,7 @@
 
 #include "io/memory_region_reader.h"
 #include "io/raw_region_reader.h"
+#include "support/expect_throw.h"
 #include "support/temp_dir.h"
 #include "support/test_volumes.h"
 #include "util/error.h"
@@ -16,17 +17,7 @@ namespace {
 
 using test::TempDir;
 
-// Runs `f`, expects it to throw E, and returns the message.
-template <typename E, typename F>
-std::string messageOf(F f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return {};
-}
+using test::messageOf;
 
 std::string sidecarError(const TempDir& dir, const std::string& text) {
   const std::string path = dir.file("v.json");

@@ -1,0 +1,39 @@
+// An in-memory volume as bricks with value ranges, for tests, tools and
+// volumes generated on the fly.
+#pragma once
+
+#include <vector>
+
+#include "io/memory_region_reader.h"
+#include "store/brick_source.h"
+
+namespace clvr {
+
+/// Bricks over native-endian samples held in memory. Each brick's value range
+/// over its data box is computed at construction (has_range = true, except
+/// for an all-NaN float32 brick, which has no range).
+class MemorySource : public BrickSource {
+ public:
+  /// Takes `data` (info.bytes() bytes, x fastest); throws InputError if the
+  /// grid, the buffer size or the brick parameters are invalid.
+  MemorySource(std::vector<std::byte> data, const VolumeInfo& info, int64_t brick_size = 64, int ghost = 2);
+
+  const VolumeInfo& info() const override { return reader_.info(); }
+  int64_t brickSize() const override { return brick_size_; }
+  int ghost() const override { return ghost_; }
+  const BrickInfo& brick(int64_t index) const override;
+  void readBrick(int64_t index, std::vector<std::byte>& out) const override;
+  std::string describe() const override { return reader_.describe(); }
+  /// The same samples as a RegionReader, e.g. to convert them to a store.
+  const RegionReader& reader() const { return reader_; }
+  /// All samples of the volume.
+  const std::vector<std::byte>& data() const { return reader_.data(); }
+
+ private:
+  MemoryRegionReader reader_;
+  int64_t brick_size_;
+  int ghost_;
+  std::vector<BrickInfo> bricks_;
+};
+
+}  // namespace clvr

@@ -1,0 +1,52 @@
+// Reading bricks from a store directory.
+#include "store/store_source.h"
+
+#include <filesystem>
+
+#include <xxhash.h>
+
+#include "util/error.h"
+
+namespace clvr {
+
+namespace fs = std::filesystem;
+
+bool isStore(const std::string& path) {
+  std::error_code ec;
+  return fs::is_directory(path, ec) && fs::is_regular_file(fs::path(path) / kManifestFile, ec);
+}
+
+StoreSource::StoreSource(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir_, ec))
+    throw InputError(fmt(dir_, ": not a clvr store (expected a directory holding ", kManifestFile, " and ",
+                         kBricksFile, ")"));
+  const std::string manifest_path = (fs::path(dir_) / kManifestFile).string();
+  const std::string data_path = (fs::path(dir_) / kBricksFile).string();
+  if (!fs::exists(manifest_path, ec))
+    throw InputError(fmt(dir_, ": not a clvr store (no ", kManifestFile, " in it)"));
+  data_ = File::openRead(data_path);
+  manifest_ = readManifest(manifest_path, data_path, data_.size());
+}
+
+std::string StoreSource::describe() const { return fmt("store '", dir_, "'"); }
+
+const BrickInfo& StoreSource::brick(int64_t index) const {
+  CLVR_CHECK(index >= 0 && index < int64_t(manifest_.bricks.size()), index);
+  return manifest_.bricks[size_t(index)];
+}
+
+void StoreSource::readBrick(int64_t index, std::vector<std::byte>& out) const {
+  const BrickInfo& b = brick(index);
+  out.resize(b.bytes);
+  const uint64_t got = data_.readAt(b.offset, out.data(), b.bytes);
+  if (got != b.bytes)
+    throw InputError(fmt(data_.path(), ": file ended at byte ", b.offset + got, " inside brick ", index,
+                         " (truncated after the store was opened?)"));
+  const uint64_t hash = XXH3_64bits(out.data(), size_t(b.bytes));
+  if (hash != b.hash)
+    throw InputError(fmt(data_.path(), ": brick ", index, " is corrupt (XXH3-64 ", hashHex(hash),
+                         ", manifest says ", hashHex(b.hash), "); reconvert the volume"));
+}
+
+}  // namespace clvr

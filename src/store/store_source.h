@@ -1,0 +1,44 @@
+// Opening a brick store written by the volume divider (format in manifest.h)
+// and reading its bricks with one positioned read each, checked by hash.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/file_io.h"
+#include "store/brick_source.h"
+#include "store/manifest.h"
+
+namespace clvr {
+
+/// The BrickSource over a store directory: the out-of-core path.
+class StoreSource : public BrickSource {
+ public:
+  /// Opens and validates the store at `dir` (see readManifest); throws
+  /// InputError naming the store if it is missing, malformed, of another
+  /// version, or its bricks.bin is shorter than the manifest says.
+  explicit StoreSource(const std::string& dir);
+
+  const VolumeInfo& info() const override { return manifest_.info; }
+  int64_t brickSize() const override { return manifest_.brick_size; }
+  int ghost() const override { return manifest_.ghost; }
+  const BrickInfo& brick(int64_t index) const override;
+  /// One pread of the brick's bytes, then an XXH3-64 check against the
+  /// manifest; a mismatch throws InputError naming the brick and bricks.bin.
+  /// Safe to call from several threads.
+  void readBrick(int64_t index, std::vector<std::byte>& out) const override;
+  std::string describe() const override;
+  /// The store directory.
+  const std::string& path() const { return dir_; }
+
+ private:
+  std::string dir_;
+  File data_;
+  Manifest manifest_;
+};
+
+/// True if `path` is a directory holding a manifest.json, i.e. looks like a
+/// store; StoreSource still validates it. Lets the CLI tell stores from raw files.
+bool isStore(const std::string& path);
+
+}  // namespace clvr

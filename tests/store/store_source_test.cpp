@@ -1,0 +1,155 @@
+// Tests of opening stores: every kind of damaged or foreign store is refused
+// with a message naming the store and what is wrong.
+#include "store/store_source.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "io/memory_region_reader.h"
+#include "store/volume_divider.h"
+#include "support/expect_throw.h"
+#include "support/temp_dir.h"
+#include "support/test_volumes.h"
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+namespace fs = std::filesystem;
+using test::messageOf;
+using test::TempDir;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A small store of 4x3x2 bricks in `dir`/s, and the volume it holds.
+class StoreSourceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    data = test::randomVolume(v, 21);
+    convertToStore(MemoryRegionReader(data, v), store, ConvertOptions{16, 2, 1u << 20});
+  }
+  // Replaces the first `from` in the manifest with `to`.
+  void editManifest(const std::string& from, const std::string& to) {
+    std::string text = readFile(store + "/manifest.json");
+    const size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    test::writeTextFile(store + "/manifest.json", text);
+  }
+  std::string openError() {
+    return messageOf<InputError>([&] { StoreSource s(store); });
+  }
+
+  TempDir dir;
+  const VolumeInfo v = test::makeInfo(50, 40, 30, DType::U16);
+  std::vector<std::byte> data;
+  const std::string store = dir.file("s");
+};
+
+TEST_F(StoreSourceTest, ReadsEveryBrickWithItsGhosts) {
+  const StoreSource s(store);
+  EXPECT_EQ(s.brickCount(), 4 * 3 * 2);
+  EXPECT_EQ(s.describe(), "store '" + store + "'");
+  std::vector<std::byte> got;
+  for (int64_t i = 0; i < s.brickCount(); ++i) {
+    s.readBrick(i, got);
+    EXPECT_TRUE(got == test::extractBox(data, v, s.brick(i).data)) << i;
+    EXPECT_NE(s.brick(i).hash, 0u);
+  }
+}
+
+TEST_F(StoreSourceTest, RejectsACorruptedBrickNamingIt) {
+  const StoreSource s(store);
+  {
+    std::fstream f(store + "/bricks.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(std::streamoff(s.brick(5).offset + 77));
+    f.put('\x5a');
+  }
+  std::vector<std::byte> got;
+  EXPECT_NO_THROW(s.readBrick(4, got));
+  const std::string msg = messageOf<InputError>([&] { s.readBrick(5, got); });
+  EXPECT_NE(msg.find(store + "/bricks.bin: brick 5 is corrupt"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("reconvert"), std::string::npos) << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsManifestVersion2) {
+  editManifest("\"version\":1", "\"version\":2");
+  const std::string msg = openError();
+  EXPECT_NE(msg.find("manifest.json: unsupported store version 2 (this clvr reads version 1)"), std::string::npos)
+      << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsATruncatedBricksFile) {
+  fs::resize_file(store + "/bricks.bin", fs::file_size(store + "/bricks.bin") - 1);
+  const std::string msg = openError();
+  EXPECT_NE(msg.find(store + "/bricks.bin: file is"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("brick 23 needs"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsAMissingBricksFileOrManifest) {
+  fs::remove(store + "/bricks.bin");
+  EXPECT_NE(openError().find("bricks.bin: cannot open"), std::string::npos);
+  fs::remove(store + "/manifest.json");
+  EXPECT_NE(openError().find("not a clvr store (no manifest.json"), std::string::npos);
+  EXPECT_NE(messageOf<InputError>([&] { StoreSource s(dir.file("none")); }).find("not a clvr store"),
+            std::string::npos);
+}
+
+TEST_F(StoreSourceTest, RejectsAnotherFormatName) {
+  editManifest("\"clvr-store\"", "\"zarr\"");
+  EXPECT_NE(openError().find("format is \"zarr\" (expected \"clvr-store\")"), std::string::npos);
+}
+
+TEST_F(StoreSourceTest, RejectsMalformedManifestJson) {
+  editManifest("\"bricks\":[", "\"bricks\":[[");
+  const std::string msg = openError();
+  EXPECT_NE(msg.find("manifest.json: malformed JSON"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsAGridThatIsNotValid) {
+  editManifest("\"dims\":[50,40,30]", "\"dims\":[50,0,30]");
+  EXPECT_NE(openError().find("dims.y = 0"), std::string::npos);
+}
+
+TEST_F(StoreSourceTest, RejectsBricksThatDisagreeWithTheLayout) {
+  editManifest("\"brick_size\":16", "\"brick_size\":32");
+  EXPECT_NE(openError().find("expected an array of 4 bricks for brick size 32"), std::string::npos);
+}
+
+TEST_F(StoreSourceTest, RejectsABrickCoreThatDisagreesWithTheLayout) {
+  editManifest("{\"core\":[16,0,0,32,16,16]", "{\"core\":[16,0,0,33,16,16]");
+  const std::string msg = openError();
+  EXPECT_NE(msg.find("brick 1: core is [16,0,0,33,16,16] (expected [16,0,0,32,16,16]"), std::string::npos) << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsABadSizeRangeOrHash) {
+  const std::string manifest = readFile(store + "/manifest.json");
+  editManifest("\"bytes\":11664", "\"bytes\":11665");
+  EXPECT_NE(openError().find("brick 0: bytes is 11665 (expected 11664"), std::string::npos) << openError();
+  test::writeTextFile(store + "/manifest.json", manifest);
+  editManifest("\"hash\":\"", "\"hash\":\"x");
+  EXPECT_NE(openError().find("brick 0: hash is"), std::string::npos);
+  test::writeTextFile(store + "/manifest.json", manifest);
+  editManifest("\"range\":[", "\"range\":[\"low\",");
+  EXPECT_NE(openError().find("brick 0: range is"), std::string::npos);
+}
+
+TEST(IsStore, TellsStoreDirectoriesFromFiles) {
+  TempDir dir;
+  const VolumeInfo v = test::makeInfo(4, 4, 4, DType::U8);
+  convertToStore(MemoryRegionReader(test::randomVolume(v, 1), v), dir.file("s"), ConvertOptions{});
+  EXPECT_TRUE(isStore(dir.file("s")));
+  EXPECT_FALSE(isStore(dir.file("s/bricks.bin")));
+  EXPECT_FALSE(isStore(dir.path()));
+  EXPECT_FALSE(isStore(dir.file("missing")));
+}
+
+}  // namespace
+}  // namespace clvr
