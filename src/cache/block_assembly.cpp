@@ -1,0 +1,31 @@
+// Block assembly from brick cores.
+#include "cache/block_assembly.h"
+
+#include "io/box_copy.h"
+#include "io/region_reader.h"
+#include "util/error.h"
+
+namespace clvr {
+
+void assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& data_box, std::byte* out) {
+  CLVR_CHECK(&cache.source() == &src, "the cache reads ", cache.source().describe(), ", not ", src.describe());
+  checkBoxInVolume(data_box, src.info());
+  const int64_t B = src.brickSize();
+  const int s = dtypeBytes(src.info().dtype);
+  // Bricks whose cores meet data_box: indices lo/B .. (hi-1)/B on each axis.
+  Index3 b0, b1;
+  for (int a = 0; a < 3; ++a) {
+    b0[a] = data_box.lo[a] / B;
+    b1[a] = (data_box.hi[a] - 1) / B + 1;
+  }
+  for (int64_t bz = b0[2]; bz < b1[2]; ++bz)
+    for (int64_t by = b0[1]; by < b1[1]; ++by)
+      for (int64_t bx = b0[0]; bx < b1[0]; ++bx) {
+        const int64_t index = src.brickIndex({bx, by, bz});
+        const BrickInfo& b = src.brick(index);
+        const BrickCache::Brick data = cache.get(index);
+        copyBox(data->data(), b.data, out, data_box, intersect(data_box, b.core), s);
+      }
+}
+
+}  // namespace clvr

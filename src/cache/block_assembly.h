@@ -1,0 +1,18 @@
+// Assembling a render block's samples from the cached bricks that cover it:
+// the step between the cache stage and the device upload.
+#pragma once
+
+#include <cstddef>
+
+#include "cache/brick_cache.h"
+
+namespace clvr {
+
+/// Fills `out` (data_box.count() samples, x fastest) with the samples of
+/// `data_box`, which must be non-empty and inside the volume. For every brick
+/// whose core meets data_box it copies data_box ∩ core from that brick, read
+/// through `cache`; the cores tile the volume, so every sample is written
+/// exactly once. `src` must be the cache's source.
+void assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& data_box, std::byte* out);
+
+}  // namespace clvr

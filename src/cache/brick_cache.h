@@ -1,0 +1,76 @@
+// The host brick cache: the cache stage's least-recently-used set of bricks
+// read from a BrickSource, kept within a byte budget, with the I/O counters
+// that `--stats` reports (bytes_read, time_s.io, host_mem_peak).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
+#include <vector>
+
+#include "store/brick_source.h"
+
+namespace clvr {
+
+/// LRU cache of bricks. get() returns a shared pointer, so a brick handed out
+/// stays valid after it is evicted. The budget governs the bytes the cache
+/// itself holds (cachedBytes() <= budgetBytes()); liveBytes() counts, more
+/// honestly, every brick buffer still alive, cached or held by a caller after
+/// eviction, until its last pointer is released; peakBytes() is liveBytes()'s
+/// high-water mark. get() is thread-safe; reads are serialised under its lock.
+class BrickCache {
+ public:
+  using Brick = std::shared_ptr<const std::vector<std::byte>>;
+
+  /// Throws BudgetError if the source's largest brick exceeds `budget_bytes`.
+  BrickCache(const BrickSource& src, uint64_t budget_bytes);
+  BrickCache(const BrickCache&) = delete;
+  BrickCache& operator=(const BrickCache&) = delete;
+
+  /// Brick `brick`'s data box (see BrickSource::readBrick), from the cache or
+  /// read now, evicting least-recently-used bricks to make room.
+  Brick get(int64_t brick);
+
+  /// True if `brick` is in the cache now (does not count as a use).
+  bool contains(int64_t brick) const;
+  /// The source this cache reads from.
+  const BrickSource& source() const { return src_; }
+  uint64_t budgetBytes() const { return budget_; }
+  /// Bytes of the bricks the cache holds.
+  uint64_t cachedBytes() const;
+  /// Bytes of every brick buffer still alive (cached, or evicted but held).
+  uint64_t liveBytes() const;
+  /// The highest liveBytes() so far.
+  uint64_t peakBytes() const;
+  /// Bytes read from the source.
+  uint64_t bytesRead() const;
+  /// Seconds spent in BrickSource::readBrick.
+  double ioSeconds() const;
+  /// get() calls answered from the cache, and those that read.
+  int64_t hits() const;
+  int64_t misses() const;
+
+ private:
+  struct Accounting;  // shared with each brick's deleter, which may outlive the cache
+  struct Entry {
+    Brick data;
+    std::list<int64_t>::iterator lru;  // position in lru_
+  };
+
+  const BrickSource& src_;
+  uint64_t budget_;
+  std::shared_ptr<Accounting> acct_;
+  mutable std::mutex mutex_;
+  std::list<int64_t> lru_;  // most recently used first
+  std::unordered_map<int64_t, Entry> entries_;
+  uint64_t cached_ = 0;
+  uint64_t bytes_read_ = 0;
+  double io_seconds_ = 0.0;
+  int64_t hits_ = 0;
+  int64_t misses_ = 0;
+};
+
+}  // namespace clvr

@@ -1,0 +1,153 @@
+// Tests of the LRU brick cache, its accounting, and block assembly from bricks.
+#include "cache/brick_cache.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cache/block_assembly.h"
+#include "io/memory_region_reader.h"
+#include "store/memory_source.h"
+#include "store/store_source.h"
+#include "store/volume_divider.h"
+#include "support/expect_throw.h"
+#include "support/temp_dir.h"
+#include "support/test_volumes.h"
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+using test::messageOf;
+
+// 4 x 1 x 1 bricks of 16^3 uint8 without ghosts: 4096 bytes each.
+MemorySource fourBricks() {
+  const VolumeInfo v = test::makeInfo(64, 16, 16, DType::U8);
+  return MemorySource(test::randomVolume(v, 1), v, 16, 0);
+}
+
+TEST(BrickCache, EvictsTheLeastRecentlyUsedBrick) {
+  const MemorySource src = fourBricks();
+  BrickCache cache(src, 3 * 4096);
+  cache.get(0);
+  cache.get(1);
+  cache.get(2);
+  cache.get(0);  // 1 is now the least recently used
+  cache.get(3);
+  EXPECT_TRUE(cache.contains(0));
+  EXPECT_FALSE(cache.contains(1));
+  EXPECT_TRUE(cache.contains(2));
+  EXPECT_TRUE(cache.contains(3));
+  cache.get(1);  // evicts 2
+  EXPECT_FALSE(cache.contains(2));
+  EXPECT_TRUE(cache.contains(0));
+  EXPECT_EQ(cache.hits(), 1);
+  EXPECT_EQ(cache.misses(), 5);
+  EXPECT_EQ(cache.bytesRead(), 5u * 4096);
+  EXPECT_GE(cache.ioSeconds(), 0.0);
+}
+
+TEST(BrickCache, KeepsCachedBytesWithinTheBudget) {
+  const VolumeInfo v = test::makeInfo(50, 37, 29, DType::U16);
+  const MemorySource src(test::randomVolume(v, 2), v, 8, 2);
+  const uint64_t budget = 9 * src.brick(src.brickIndex({1, 1, 1})).bytes;
+  BrickCache cache(src, budget);
+  std::mt19937_64 rng(3);
+  std::vector<std::byte> expect;
+  for (int i = 0; i < 2000; ++i) {
+    const int64_t b = int64_t(rng() % uint64_t(src.brickCount()));
+    const BrickCache::Brick got = cache.get(b);
+    src.readBrick(b, expect);
+    ASSERT_TRUE(*got == expect) << b;
+    ASSERT_LE(cache.cachedBytes(), budget);
+  }
+  // Nothing held outside the cache, so live memory never exceeded the budget.
+  EXPECT_LE(cache.peakBytes(), budget);
+  EXPECT_EQ(cache.liveBytes(), cache.cachedBytes());
+  EXPECT_EQ(cache.hits() + cache.misses(), 2000);
+}
+
+TEST(BrickCache, CountsAnEvictedBrickUntilItIsReleased) {
+  const MemorySource src = fourBricks();
+  BrickCache cache(src, 2 * 4096);
+  BrickCache::Brick held = cache.get(0);
+  const std::vector<std::byte> copy = *held;
+  cache.get(1);
+  cache.get(2);  // evicts 0, which `held` keeps alive
+  EXPECT_FALSE(cache.contains(0));
+  EXPECT_EQ(cache.cachedBytes(), 2u * 4096);
+  EXPECT_EQ(cache.liveBytes(), 3u * 4096);
+  EXPECT_EQ(cache.peakBytes(), 3u * 4096);
+  EXPECT_TRUE(*held == copy);  // still valid after eviction
+  held.reset();
+  EXPECT_EQ(cache.liveBytes(), 2u * 4096);
+  EXPECT_EQ(cache.peakBytes(), 3u * 4096);
+}
+
+TEST(BrickCache, HandedOutBricksOutliveTheCache) {
+  const MemorySource src = fourBricks();
+  BrickCache::Brick held;
+  {
+    BrickCache cache(src, 4096);
+    held = cache.get(3);
+  }
+  std::vector<std::byte> expect;
+  src.readBrick(3, expect);
+  EXPECT_TRUE(*held == expect);
+}
+
+TEST(BrickCache, RejectsABudgetBelowTheLargestBrick) {
+  const MemorySource src = fourBricks();
+  const std::string msg = messageOf<BudgetError>([&] { BrickCache(src, 4095); });
+  EXPECT_NE(msg.find("budget of 4095 bytes is below the largest brick"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("4096 bytes"), std::string::npos) << msg;
+  EXPECT_NO_THROW(BrickCache(src, 4096));
+}
+
+// Boxes of every shape: whole volume, one sample, brick-aligned, random.
+std::vector<Box3> blockBoxes(const Index3& n) {
+  std::vector<Box3> boxes = {Box3{{0, 0, 0}, n}, Box3{{5, 6, 7}, {6, 7, 8}}, Box3{{16, 16, 0}, {32, 32, 16}},
+                             Box3{{15, 15, 15}, {17, 17, 17}}, Box3{{n[0] - 3, 0, 1}, {n[0], n[1], n[2] - 1}}};
+  std::mt19937_64 rng(17);
+  for (int i = 0; i < 30; ++i) {
+    Box3 b;
+    for (int a = 0; a < 3; ++a) {
+      const int64_t p = int64_t(rng() % uint64_t(n[a])), q = int64_t(rng() % uint64_t(n[a]));
+      b.lo[a] = std::min(p, q);
+      b.hi[a] = std::max(p, q) + 1;
+    }
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+TEST(BlockAssembly, AnyBoxEqualsDirectExtractionFromAStore) {
+  test::TempDir dir;
+  const VolumeInfo v = test::makeInfo(97, 61, 43, DType::U16);
+  const auto data = test::randomVolume(v, 23);
+  convertToStore(MemoryRegionReader(data, v), dir.file("s"), ConvertOptions{16, 2, 1u << 20});
+  const StoreSource store(dir.file("s"));
+  BrickCache cache(store, 6 * 20 * 20 * 20 * 2);  // small: assembly evicts as it goes
+  for (const Box3& b : blockBoxes(v.dims)) {
+    std::vector<std::byte> got(size_t(b.count()) * 2, std::byte(0xEE));
+    assembleBlock(cache, store, b, got.data());
+    ASSERT_TRUE(got == test::extractBox(data, v, b))
+        << "[" << b.lo[0] << "," << b.lo[1] << "," << b.lo[2] << ")-(" << b.hi[0] << "," << b.hi[1] << "," << b.hi[2];
+  }
+  EXPECT_GT(cache.hits(), 0);
+}
+
+TEST(BlockAssembly, WorksOnBricksWithoutGhosts) {
+  const VolumeInfo v = test::makeInfo(40, 33, 20, DType::F32);
+  const auto data = test::randomVolume(v, 29);
+  const MemorySource src(data, v, 8, 0);
+  BrickCache cache(src, 1u << 20);
+  for (const Box3& b : blockBoxes(v.dims)) {
+    std::vector<std::byte> got(size_t(b.count()) * 4);
+    assembleBlock(cache, src, b, got.data());
+    ASSERT_TRUE(got == test::extractBox(data, v, b));
+  }
+}
+
+}  // namespace
+}  // namespace clvr
