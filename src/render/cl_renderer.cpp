@@ -11,6 +11,7 @@
 #include "cache/brick_cache.h"
 #include "cl/cl_error.h"
 #include "cl/residency.h"
+#include "cl/shared_types.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -117,10 +118,16 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
   for (int a = 0; a < 3; ++a)
     pl.max_block_dims[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
-  // Image slots take the per-axis maximum of the blocks; if that shape passes
-  // the budget, ask for smaller blocks until it fits.
-  for (;;) {
-    plan.tree = buildBsp(src, pl, empty);
+  // Image slots take the per-axis maximum of the blocks' shapes. If that
+  // shape passes the budget, cap every axis at the cube that fits and, if
+  // still needed, ask for smaller blocks until it fits.
+  const int64_t bpv = dtypeBytes(v.dtype);
+  for (int attempt = 0;; ++attempt) {
+    if (attempt > 0) {
+      const int64_t cube = int64_t(std::cbrt(double(pl.max_block_bytes / uint64_t(bpv))) + 1e-9);
+      for (int a = 0; a < 3; ++a) pl.max_block_dims[a] = std::min<int64_t>(int64_t(lim.image3d_max[a]), cube);
+    }
+    plan.tree = buildBsp(src, pl, empty);  // throws once a single brick no longer fits
     SlotShape shape;
     for (const BspLeaf& leaf : plan.tree.leaves) {
       if (leaf.empty) continue;
@@ -130,14 +137,14 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     for (int a = 0; a < 3; ++a) shape.dims[a] = std::max<int64_t>(shape.dims[a], 1);
     shape.voxels = std::max<uint64_t>(shape.voxels, 1);
     const uint64_t bytes = slotBytes(plan.storage, v.dtype, shape);
-    if (bytes <= pl.max_block_bytes) {
+    if (bytes <= block_budget && bytes <= lim.max_alloc) {
       plan.slot = shape;
       int rendered = 0;
       for (const BspLeaf& leaf : plan.tree.leaves) rendered += leaf.empty ? 0 : 1;
       plan.slots = int(std::max<uint64_t>(1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), block_budget / bytes)));
       return plan;
     }
-    pl.max_block_bytes = pl.max_block_bytes / 4 * 3;  // buildBsp throws once a brick no longer fits
+    if (attempt > 0) pl.max_block_bytes = pl.max_block_bytes / 4 * 3;
   }
 }
 

@@ -1,0 +1,33 @@
+// Test volumes and settings shared by the renderer tests: analytic fields as
+// in-memory brick sources, and a budget helper that forces a partition.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "cl/device_context.h"
+#include "render/cl_renderer.h"
+#include "store/memory_source.h"
+
+namespace clvr::test {
+
+/// An n^3 volume of the named field ("smooth", "marschner-lobb", "demo") as
+/// an in-memory source with bricks of `brick` samples and ghost 2.
+std::unique_ptr<MemorySource> fieldVolume(const std::string& field, int64_t n, DType dtype, int64_t brick);
+
+/// Settings for a w x h image with a transfer function spanning [vlo, vhi].
+RenderSettings baseSettings(int w, int h, double vlo = 0.0, double vhi = 255.0);
+
+/// The device budget that leaves `block_bytes` for blocks after the frame
+/// buffers of `s` (so the partition must cut blocks of at most that size).
+uint64_t budgetForBlocks(const RenderSettings& s, uint64_t block_bytes);
+
+/// Renders on the test device and checks the result against the reference:
+/// returns the largest channel difference and fills `stats`.
+float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderStats* stats,
+                       const ImageRGBA* reference = nullptr);
+
+/// Mean alpha of an image (a test on a black image proves nothing).
+double meanAlpha(const ImageRGBA& img);
+
+}  // namespace clvr::test
