@@ -26,6 +26,9 @@ namespace clvr {
 namespace {
 
 constexpr int64_t kDemoSize = 128;
+// A raw file read in place gets 32^3 virtual bricks, small enough for tight
+// device budgets; a converted store keeps the bricks it was written with.
+constexpr int64_t kRawBrick = 32;
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -46,7 +49,7 @@ std::unique_ptr<BrickSource> openInput(const RenderOptions& o) {
   if (o.input.empty()) throw InputError("render: give an input (store, .json sidecar or raw file) or --demo");
   if (!std::filesystem::exists(o.input)) throw InputError(fmt("'", o.input, "': no such file or directory"));
   if (isStore(o.input)) return std::make_unique<StoreSource>(o.input);
-  return std::make_unique<RawSource>(rawDescFor(o.input, o.raw));
+  return std::make_unique<RawSource>(rawDescFor(o.input, o.raw), kRawBrick);
 }
 
 /// Writes `text` to `path` through a temporary file and a rename.

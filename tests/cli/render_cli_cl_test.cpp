@@ -1,0 +1,104 @@
+// `clvr render` end to end: the demo renders a non-empty image and stats with
+// the documented keys; a raw file and its converted store give the same
+// image; a device budget below the smallest block is a one-line error that
+// leaves no file behind.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/procedural.h"
+#include "support/run_clvr.h"
+#include "support/temp_dir.h"
+
+namespace clvr {
+namespace {
+
+std::vector<uint8_t> readPng(const std::string& path, int* w, int* h) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return {};
+  const OIIO::ImageSpec& spec = in->spec();
+  *w = spec.width;
+  *h = spec.height;
+  std::vector<uint8_t> px(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+  in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, px.data());
+  return px;
+}
+
+TEST(RenderCli, DemoWritesAnImageAndStats) {
+  test::TempDir dir;
+  const test::CommandResult r = test::runClvr(
+      {"render", "--demo", "--size", "96x64", "-o", dir.file("demo.png"), "--stats", dir.file("stats.json")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int w = 0, h = 0;
+  const auto px = readPng(dir.file("demo.png"), &w, &h);
+  ASSERT_EQ(w, 96);
+  ASSERT_EQ(h, 64);
+  int lit = 0;
+  for (uint8_t v : px) lit += v > 20;
+  EXPECT_GT(lit, int(px.size() / 20)) << "the demo image is nearly black";
+  std::ifstream in(dir.file("stats.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* k : {"total", "io", "upload", "kernel", "composite"}) EXPECT_TRUE(j["time_s"].contains(k)) << k;
+  for (const char* k : {"bytes_read", "device_mem_peak", "host_mem_peak", "samples", "device"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["blocks"].contains("culled"));
+  EXPECT_GE(j["blocks"]["rendered"].get<int>(), 1);
+  EXPECT_GT(j["samples"].get<uint64_t>(), 0u);
+}
+
+TEST(RenderCli, RawFileAndItsStoreRenderTheSameImage) {
+  test::TempDir dir;
+  VolumeInfo v;
+  v.dims = {70, 50, 40};
+  v.spacing = {1.0, 1.2, 2.0};
+  const auto bytes = sampleField(v, smoothField);
+  {
+    std::ofstream out(dir.file("vol.raw"), std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  }
+  const std::vector<std::string> raw_flags{"--dims", "70,50,40", "--dtype", "uint8", "--spacing", "1,1.2,2"};
+  std::vector<std::string> conv{"convert", dir.file("vol.raw"), dir.file("vol.clvr"), "--brick", "16"};
+  conv.insert(conv.end(), raw_flags.begin(), raw_flags.end());
+  ASSERT_EQ(test::runClvr(conv).exit_code, 0);
+
+  const std::vector<std::string> common{"--size", "48x40", "--orbit", "50,30", "--tf", "fire", "--device-mem", "200K"};
+  std::vector<std::string> a{"render", dir.file("vol.raw"), "-o", dir.file("raw.png")};
+  a.insert(a.end(), raw_flags.begin(), raw_flags.end());
+  a.insert(a.end(), common.begin(), common.end());
+  std::vector<std::string> b{"render", dir.file("vol.clvr"), "-o", dir.file("store.png"), "--stats", dir.file("s.json")};
+  b.insert(b.end(), common.begin(), common.end());
+  std::vector<std::string> c{"render", dir.file("vol.clvr"), "-o", dir.file("ref.png"), "--reference"};
+  c.insert(c.end(), common.begin(), common.end());
+  for (const auto* args : {&a, &b, &c}) {
+    const auto r = test::runClvr(*args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  int w, h;
+  const auto ia = readPng(dir.file("raw.png"), &w, &h), ib = readPng(dir.file("store.png"), &w, &h),
+             ic = readPng(dir.file("ref.png"), &w, &h);
+  ASSERT_FALSE(ia.empty());
+  int worst = 0;
+  for (size_t i = 0; i < ia.size(); ++i)
+    worst = std::max({worst, std::abs(int(ia[i]) - int(ib[i])), std::abs(int(ib[i]) - int(ic[i]))});
+  EXPECT_LE(worst, 1) << "8-bit images differ by more than one level";
+  std::ifstream in(dir.file("s.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_GE(j["blocks"]["total"].get<int>(), 2) << "200K should force several blocks";
+  EXPECT_LE(j["device_mem_peak"].get<uint64_t>(), 200u * 1024u);
+}
+
+TEST(RenderCli, DeviceBudgetTooSmallIsOneLineAndNoFile) {
+  test::TempDir dir;
+  const auto r = test::runClvr({"render", "--demo", "--size", "64x64", "--device-mem", "100K", "-o", dir.file("x.png")});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("too small"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(test::listDir(dir.path()), "");
+}
+
+}  // namespace
+}  // namespace clvr

@@ -1,0 +1,18 @@
+// Runs the built `clvr` executable as a user would, capturing its exit code
+// and output, so tests can check what the command line does with bad input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace clvr::test {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+/// Runs clvr with `args` (no shell), with standard input closed.
+CommandResult runClvr(const std::vector<std::string>& args);
+
+}  // namespace clvr::test
