@@ -4,9 +4,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "util/error.h"
 
@@ -20,14 +17,12 @@ std::string jsonSnippet(const json& value) {
   return s;
 }
 
-json readJsonObject(const std::string& path) {
+json readJsonObject(const std::string& path, const json::parser_callback_t& callback) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt(path, ": cannot open for reading (expected a JSON file)"));
-  std::ostringstream text;
-  text << in.rdbuf();
   json j;
   try {
-    j = json::parse(text.str());
+    j = json::parse(in, callback);
   } catch (const json::parse_error& e) {
     // nlohmann's message carries "line L, column C" and what it expected.
     std::string msg = e.what();

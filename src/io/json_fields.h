@@ -6,15 +6,17 @@
 #include <initializer_list>
 #include <string>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include "io/volume_info.h"
 
 namespace clvr {
 
-/// Reads and parses the JSON object in file `path`; throws InputError if the
-/// file is missing, unreadable, malformed, or not an object.
-nlohmann::json readJsonObject(const std::string& path);
+/// Reads and parses the JSON object in file `path` as a stream; throws
+/// InputError if the file is missing, unreadable, malformed, or not an object.
+/// `callback` (optional) sees each parse event and may drop values, e.g. to
+/// process the bricks of a large manifest one by one instead of keeping them.
+nlohmann::json readJsonObject(const std::string& path, const nlohmann::json::parser_callback_t& callback = nullptr);
 
 /// Throws InputError naming `what` and the first key of `obj` not in `allowed`,
 /// so a misspelt field is reported instead of silently taking its default.

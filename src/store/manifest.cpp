@@ -100,46 +100,75 @@ static std::string boxText(const Box3& b) {
   return fmt("[", b.lo[0], ",", b.lo[1], ",", b.lo[2], ",", b.hi[0], ",", b.hi[1], ",", b.hi[2], "]");
 }
 
-static void readBrick(const json& j, const BrickInfo expect, int64_t index, const std::string& what,
-                      const std::string& data_path, uint64_t data_bytes, BrickInfo& b) {
+// Type-checks brick `index`'s fields into a BrickInfo (core, offset, bytes,
+// range, hash); its agreement with the layout is checked once the grid is known.
+static BrickInfo parseBrick(const json& j, int64_t index, const std::string& what) {
   const std::string where = fmt(what, ": brick ", index);
-  if (!j.is_object()) throw InputError(fmt(where, " is ", jsonSnippet(j), " (expected an object)"));
   rejectUnknownFields(j, {"core", "offset", "bytes", "range", "hash"}, where);
-  b = expect;
+  BrickInfo b;
   const auto core = j.find("core");
   bool ok = core != j.end() && core->is_array() && core->size() == 6;
   for (size_t k = 0; ok && k < 6; ++k) {
     const json& c = (*core)[k];
-    ok = c.is_number_integer() && c.get<int64_t>() == (k < 3 ? expect.core.lo[k] : expect.core.hi[k - 3]);
+    ok = c.is_number_integer() && c.get<int64_t>() >= 0 && c.get<int64_t>() <= kMaxBrickSize;
+    if (ok) (k < 3 ? b.core.lo[k] : b.core.hi[k - 3]) = c.get<int64_t>();
   }
   if (!ok)
     throw InputError(fmt(where, ": core is ", core == j.end() ? std::string("missing") : jsonSnippet(*core),
-                         " (expected ", boxText(expect.core), " from the brick layout)"));
+                         " (expected [x0,y0,z0,x1,y1,z1] sample indices)"));
   b.offset = uint64_t(requireInt(j, "offset", where, 0, std::numeric_limits<int64_t>::max()));
-  const int64_t bytes = requireInt(j, "bytes", where, 0, std::numeric_limits<int64_t>::max());
-  if (uint64_t(bytes) != expect.bytes)
-    throw InputError(fmt(where, ": bytes is ", bytes, " (expected ", expect.bytes, " for its data box ",
-                         boxText(expect.data), ")"));
-  if (b.offset > data_bytes || b.bytes > data_bytes - b.offset)
-    throw InputError(fmt(data_path, ": file is ", data_bytes, " bytes, but brick ", index, " needs bytes [",
-                         b.offset, ", ", b.offset + b.bytes, ") (truncated store?)"));
+  b.bytes = uint64_t(requireInt(j, "bytes", where, 0, std::numeric_limits<int64_t>::max()));
   const auto range = j.find("range");
   if (range == j.end()) throw InputError(fmt(where, ": missing field 'range' (expected [min, max] or null)"));
   if (!range->is_null()) {
     ok = range->is_array() && range->size() == 2 && parseBound((*range)[0], b.vmin) &&
          parseBound((*range)[1], b.vmax) && b.vmin <= b.vmax;
-    if (!ok) throw InputError(fmt(where, ": range is ", jsonSnippet(*range), " (expected [min, max] with min <= max, or null)"));
+    if (!ok)
+      throw InputError(
+          fmt(where, ": range is ", jsonSnippet(*range), " (expected [min, max] with min <= max, or null)"));
     b.has_range = true;
   }
   const auto hash = j.find("hash");
   if (hash == j.end() || !parseHash(*hash, b.hash))
     throw InputError(fmt(where, ": hash is ", hash == j.end() ? std::string("missing") : jsonSnippet(*hash),
                          " (expected 16 hex digits of XXH3-64)"));
+  return b;
+}
+
+// Checks a parsed brick against its layout entry and the data file's size.
+static void checkBrick(const BrickInfo& got, const BrickInfo& expect, int64_t index, const std::string& what,
+                       const std::string& data_path, uint64_t data_bytes) {
+  const std::string where = fmt(what, ": brick ", index);
+  if (!(got.core == expect.core))
+    throw InputError(fmt(where, ": core is ", boxText(got.core), " (expected ", boxText(expect.core),
+                         " from the brick layout)"));
+  if (got.bytes != expect.bytes)
+    throw InputError(fmt(where, ": bytes is ", got.bytes, " (expected ", expect.bytes, " for its data box ",
+                         boxText(expect.data), ")"));
+  if (got.offset > data_bytes || got.bytes > data_bytes - got.offset)
+    throw InputError(fmt(data_path, ": file is ", data_bytes, " bytes, but brick ", index, " needs bytes [",
+                         got.offset, ", ", got.offset + got.bytes, ") (truncated store?)"));
 }
 
 Manifest readManifest(const std::string& manifest_path, const std::string& data_path, uint64_t data_bytes) {
   const std::string& what = manifest_path;
-  const json j = readJsonObject(manifest_path);
+  // A large volume has millions of bricks, and a parsed JSON object costs
+  // ~10x its BrickInfo, so each brick is checked and dropped as it is parsed.
+  std::vector<BrickInfo> parsed;
+  std::string top_key;
+  const auto onEvent = [&](int depth, json::parse_event_t event, json& value) {
+    if (depth == 1 && event == json::parse_event_t::key) top_key = value.get<std::string>();
+    if (depth != 2 || top_key != "bricks") return true;
+    if (event == json::parse_event_t::object_end) {
+      parsed.push_back(parseBrick(value, int64_t(parsed.size()), what));
+      return false;
+    }
+    if (event == json::parse_event_t::value || event == json::parse_event_t::array_end)
+      throw InputError(fmt(what, ": brick ", parsed.size(), " is ", jsonSnippet(value), " (expected an object)"));
+    return true;
+  };
+  const json j = readJsonObject(manifest_path, onEvent);
+
   const std::string format = requireString(j, "format", what);
   if (format != kStoreFormat)
     throw InputError(fmt(what, ": format is \"", format, "\" (expected \"", kStoreFormat, "\")"));
@@ -157,20 +186,27 @@ Manifest readManifest(const std::string& manifest_path, const std::string& data_
   m.ghost = int(requireInt(j, "ghost", what, 0, m.brick_size));
   validateBrickParams(m.brick_size, m.ghost, what);
 
-  // Count first: layoutBricks allocates one entry per brick, and validateVolumeInfo
-  // bounds the voxel count (hence the brick count) by 2^50, so this cannot overflow.
+  // validateVolumeInfo bounds the voxel count, hence the brick count, by 2^50.
   int64_t count = 1;
   for (int a = 0; a < 3; ++a) count *= (m.info.dims[a] + m.brick_size - 1) / m.brick_size;
   const auto bricks = j.find("bricks");
-  if (bricks == j.end() || !bricks->is_array() || int64_t(bricks->size()) != count)
-    throw InputError(fmt(what, ": field 'bricks' is ",
-                         bricks == j.end() ? std::string("missing")
-                         : bricks->is_array() ? fmt("an array of ", bricks->size())
-                                              : jsonSnippet(*bricks),
-                         " (expected an array of ", count, " bricks for brick size ", m.brick_size, ")"));
+  if (bricks == j.end() || !bricks->is_array())
+    throw InputError(fmt(what, ": field 'bricks' is ", bricks == j.end() ? std::string("missing") : jsonSnippet(*bricks),
+                         " (expected an array of ", count, " bricks)"));
+  if (int64_t(parsed.size()) != count)
+    throw InputError(fmt(what, ": field 'bricks' has ", parsed.size(), " bricks (expected ", count,
+                         " for brick size ", m.brick_size, ")"));
   m.bricks = layoutBricks(m.info, m.brick_size, m.ghost);
-  for (int64_t i = 0; i < count; ++i)
-    readBrick((*bricks)[size_t(i)], m.bricks[size_t(i)], i, what, data_path, data_bytes, m.bricks[size_t(i)]);
+  for (int64_t i = 0; i < count; ++i) {
+    BrickInfo& b = m.bricks[size_t(i)];
+    const BrickInfo& got = parsed[size_t(i)];
+    checkBrick(got, b, i, what, data_path, data_bytes);
+    b.offset = got.offset;
+    b.has_range = got.has_range;
+    b.vmin = got.vmin;
+    b.vmax = got.vmax;
+    b.hash = got.hash;
+  }
   return m;
 }
 

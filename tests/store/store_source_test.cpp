@@ -107,10 +107,15 @@ TEST_F(StoreSourceTest, RejectsAnotherFormatName) {
 }
 
 TEST_F(StoreSourceTest, RejectsMalformedManifestJson) {
-  editManifest("\"bricks\":[", "\"bricks\":[[");
+  const std::string manifest = readFile(store + "/manifest.json");
+  editManifest("\"bricks\":[", "\"bricks\":[,");
   const std::string msg = openError();
   EXPECT_NE(msg.find("manifest.json: malformed JSON"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line 1, column"), std::string::npos) << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  test::writeTextFile(store + "/manifest.json", manifest);
+  editManifest("{\"core\":[16,0,0", "7,{\"core\":[16,0,0");
+  EXPECT_NE(openError().find("manifest.json: brick 1 is 7 (expected an object)"), std::string::npos) << openError();
 }
 
 TEST_F(StoreSourceTest, RejectsAGridThatIsNotValid) {
@@ -120,7 +125,7 @@ TEST_F(StoreSourceTest, RejectsAGridThatIsNotValid) {
 
 TEST_F(StoreSourceTest, RejectsBricksThatDisagreeWithTheLayout) {
   editManifest("\"brick_size\":16", "\"brick_size\":32");
-  EXPECT_NE(openError().find("expected an array of 4 bricks for brick size 32"), std::string::npos);
+  EXPECT_NE(openError().find("has 24 bricks (expected 4 for brick size 32"), std::string::npos);
 }
 
 TEST_F(StoreSourceTest, RejectsABrickCoreThatDisagreesWithTheLayout) {

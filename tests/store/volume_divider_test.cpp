@@ -23,6 +23,10 @@
 #include "util/error.h"
 
 namespace clvr {
+
+// Names the dtype in test output instead of "1-byte object <01>" (found by ADL).
+static void PrintTo(DType t, std::ostream* os) { *os << dtypeName(t); }
+
 namespace {
 
 namespace fs = std::filesystem;
