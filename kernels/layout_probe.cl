@@ -16,4 +16,6 @@ __kernel void layout_probe(__global uint* out) {
   out[6] = OFFSET(ClvrBlock, step);
   out[7] = OFFSET(ClvrBlock, tf_size);
   out[8] = OFFSET(ClvrBlock, ert);
+  out[9] = OFFSET(ClvrBlock, macro_dims);
+  out[10] = OFFSET(ClvrBlock, leaf);
 }

@@ -4,9 +4,12 @@
  * (shared/sampling.h), classifies them through the transfer-function table
  * and composites them front to back.
  * Inputs: the camera, the block, its voxels (a 3D image or a buffer, chosen
- * by STORAGE_IMAGE / STORAGE_BUFFER), the table.
+ * by STORAGE_IMAGE / STORAGE_BUFFER), the table, and the block's macro-cell
+ * occupancy (src/render/macro_cells.h): runs of samples in empty cells are
+ * skipped, which is exact because each would have added zero.
  * Output: premultiplied RGBA for each footprint pixel in block_image (row
- * pitch cam.width), and the samples taken added to counters.
+ * pitch cam.width), the samples taken added to counters, and
+ * contributed[blk.leaf] set when any pixel got opacity.
  * Build options: -DVOXEL_T=uchar|ushort|short|float, -DSTORAGE_IMAGE or
  * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates). */
 #pragma OPENCL FP_CONTRACT OFF
@@ -61,8 +64,9 @@ inline float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
 }
 
 __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PARAM,
-                            __global const float4* tf, __global float4* block_image,
-                            __global uint* counters) {
+                            __global const float4* tf, __global const uchar* macro,
+                            __global float4* block_image, __global uint* counters,
+                            __global uint* contributed) {
   const int gx = get_global_id(0), gy = get_global_id(1);
   if (gx >= blk.footprint.z || gy >= blk.footprint.w) return;
   const int px = blk.footprint.x + gx, py = blk.footprint.y + gy;
@@ -81,6 +85,24 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
       float x[3];
       clvr_sample_position(o, d, n, blk.step, x);
       if (!clvr_owns(x, lo, hi, closed)) continue;
+      // The macro-cell of the sample's trilinear base voxel.
+      const int m = blk.macro_dims.w;
+      const int cx = ((int)floor(x[0]) - (int)lo[0]) / m;
+      const int cy = ((int)floor(x[1]) - (int)lo[1]) / m;
+      const int cz = ((int)floor(x[2]) - (int)lo[2]) / m;
+      if (!macro[(cz * blk.macro_dims.y + cy) * blk.macro_dims.x + cx]) {
+        // Jump to the last sample before the ray leaves the cell; every
+        // sample skipped lies inside it (one step of margin for rounding).
+        const float cell_lo[3] = {lo[0] + (float)(cx * m), lo[1] + (float)(cy * m), lo[2] + (float)(cz * m)};
+        float t_exit = 3.0e38f;
+        for (int a = 0; a < 3; ++a) {
+          if (d[a] > 0.0f) t_exit = fmin(t_exit, (cell_lo[a] + (float)m - o[a]) / d[a]);
+          else if (d[a] < 0.0f) t_exit = fmin(t_exit, (cell_lo[a] - o[a]) / d[a]);
+        }
+        const float last = floor(t_exit / blk.step) - 1.0f;
+        if (last > (float)n) n = (int)fmin(last, (float)n1);
+        continue;
+      }
       float rgba[4];
       clvr_classify(tf, blk.tf_size, blk.tf_lo, blk.tf_scale, sample_value(vol, &blk, x), rgba);
       clvr_under(acc, rgba);
@@ -89,6 +111,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
     }
   }
   block_image[(size_t)py * (size_t)cam.width + (size_t)px] = (float4)(acc[0], acc[1], acc[2], acc[3]);
+  if (acc[3] > 0.0f) contributed[blk.leaf] = 1u;  /* a benign race: every writer writes 1 */
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
   atomic_add(&counters[group & blk.counter_mask], taken);
 }

@@ -42,6 +42,7 @@ typedef struct {
   clvr_int4 data_dims;    /* voxels stored per axis */
   clvr_int4 slot_dims;    /* allocated size of the slot holding the data (images) */
   clvr_int4 footprint;    /* x0, y0, w, h: the pixels launched */
+  clvr_int4 macro_dims;   /* macro-cells per axis (xyz) and their edge in voxels (w) */
   float step;             /* world distance between samples */
   float value_scale;      /* normalized fetch (images) -> data units */
   float tf_lo;            /* data value at table entry 0 */
@@ -49,7 +50,7 @@ typedef struct {
   int tf_size;            /* entries in the transfer-function table */
   int counter_mask;       /* sample counters - 1 (a power of two minus one) */
   float ert;              /* stop a ray once its opacity reaches this */
-  int pad0;
+  int leaf;               /* the block's index, for its contribution flag */
 } ClvrBlock;
 
 #endif

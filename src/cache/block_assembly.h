@@ -15,4 +15,12 @@ namespace clvr {
 /// exactly once. `src` must be the cache's source.
 void assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& data_box, std::byte* out);
 
+/// Fills `out` with the samples of `data_box` from the bricks of the box
+/// `bricks` (brick-grid coordinates) alone, ghosts included: a block reads its
+/// own bricks and nothing else, so its ghost ring costs no extra brick reads.
+/// `data_box` must lie within those bricks' data boxes (a block's core grown
+/// by at most the ghost width); overlapping ghosts hold equal samples.
+void assembleBlockFromBricks(BrickCache& cache, const BrickSource& src, const Box3& bricks, const Box3& data_box,
+                             std::byte* out);
+
 }  // namespace clvr

@@ -2,6 +2,8 @@
 #include "partition/bsp.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 
 #include "util/error.h"
@@ -49,17 +51,29 @@ struct Builder {
     return bytesOf(bricks) <= limits.max_block_bytes;
   }
 
+  // The estimated cost of a box rendered as max(1, bytes / max) blocks (a
+  // fraction: ceil would favour lopsided cuts of boxes that must be cut
+  // again anyway); zero when it is wholly empty (culled unread).
+  double estimate(const Box3& bricks) const {
+    if (emptyCount(bricks) == bricks.count()) return 0.0;
+    const double bytes = double(bytesOf(bricks));
+    const double blocks = std::max(1.0, bytes / double(limits.max_block_bytes));
+    return blocks * limits.cost.block_s + bytes * limits.cost.byte_s;
+  }
+
   int build(const Box3& bricks) {
     const int id = int(tree.nodes.size());
     tree.nodes.push_back(BspNode{bricks});
     const int64_t n = bricks.count();
     const int64_t empties = emptyCount(bricks);
-    if (empties == n || fits(bricks)) {
+    const bool fits_here = fits(bricks);
+    const auto make_leaf = [&] {
       BspLeaf leaf{bricks, coreOf(bricks), dataOf(bricks), bytesOf(bricks), empties == n};
       tree.nodes[size_t(id)].leaf = int(tree.leaves.size());
       tree.leaves.push_back(leaf);
       return id;
-    }
+    };
+    if (empties == n || (fits_here && (empties == 0 || n == 1))) return make_leaf();
     if (n == 1)
       throw BudgetError(fmt("one brick with ghosts (", bytesOf(bricks), " bytes, ", dataOf(bricks).extent(0), "x",
                             dataOf(bricks).extent(1), "x", dataOf(bricks).extent(2),
@@ -67,7 +81,9 @@ struct Builder {
                             limits.max_block_dims[0], "x", limits.max_block_dims[1], "x", limits.max_block_dims[2],
                             " voxels"));
     const int64_t longest = std::max({bricks.extent(0), bricks.extent(1), bricks.extent(2)});
-    double best = std::numeric_limits<double>::infinity();
+    // Lexicographic: cost, then imbalance, then shortness of the axis.
+    const double inf = std::numeric_limits<double>::infinity();
+    std::array<double, 3> best{inf, inf, inf};
     int best_axis = -1;
     int64_t best_split = 0;
     for (int a = 0; a < 3; ++a) {
@@ -76,13 +92,13 @@ struct Builder {
         lo.hi[a] = s;
         hi.lo[a] = s;
         const double bl = double(bytesOf(lo)), bh = double(bytesOf(hi));
-        double score = std::max(bl, bh) / double(bytesOf(bricks));
-        int64_t separated = 0;
-        if (emptyCount(lo) == lo.count()) separated += lo.count();
-        if (emptyCount(hi) == hi.count()) separated += hi.count();
-        score -= 0.5 * double(separated) / double(n);
-        score += 0.1 * (1.0 - double(bricks.extent(a)) / double(longest));
-        if (score < best - 1e-12) {
+        const std::array<double, 3> score{estimate(lo) + estimate(hi), std::max(bl, bh) / double(bytesOf(bricks)),
+                                          1.0 - double(bricks.extent(a)) / double(longest)};
+        const double tol = best[0] < inf ? 1e-9 * std::max(1.0, best[0]) : 0.0;
+        const bool better = best_axis < 0 || score[0] < best[0] - tol ||
+                            (score[0] <= best[0] + tol &&
+                             (score[1] < best[1] - 1e-12 || (score[1] <= best[1] + 1e-12 && score[2] < best[2])));
+        if (better) {
           best = score;
           best_axis = a;
           best_split = s;
@@ -90,6 +106,7 @@ struct Builder {
       }
     }
     CLVR_CHECK(best_axis >= 0);
+    if (fits_here && best[0] >= estimate(bricks) * (1.0 - 1e-9)) return make_leaf();
     Box3 lo = bricks, hi = bricks;
     lo.hi[best_axis] = best_split;
     hi.lo[best_axis] = best_split;

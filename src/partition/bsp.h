@@ -2,17 +2,22 @@
 // grid whose leaves are blocks (boxes of bricks) of different sizes, each
 // small enough for the device, and the front-to-back order of its leaves.
 //
-// Split rule. A node that fits the limits (bytes with ghosts, and the
-// device's 3D-image size per axis) and is not wholly empty is a leaf; a wholly
-// empty node (every brick transparent under the transfer function) is a
-// culled leaf. A node that does not fit is cut by a plane on the brick grid,
-// chosen over every axis and every brick boundary by the lowest score
-//   max(bytes(left), bytes(right)) / bytes(node)           (balance, 0.5..1)
-//   - 0.5 * (bricks in a child that is wholly empty) / bricks(node)
-//   + 0.1 * (1 - extent(axis) / longest extent)              (compact blocks)
-// so planes fall where they separate empty from occupied space and otherwise
-// halve the node, preferring its longest axis. Planes on the brick grid keep
-// the tree small and cheap to build, while leaf sizes still adapt.
+// Split rule: a cost model. Rendering a set of leaves costs
+//   sum over leaves that are not wholly empty of
+//     block_s                    (launch, upload latency and compositing of one block)
+//   + bytes(leaf) * byte_s       (reading and uploading its data, ghosts included)
+// and nothing for wholly empty leaves, which are culled unread. Empty bricks
+// inside an occupied leaf are paid for as bytes. The tree is built top down
+// over the brick grid (split planes on brick boundaries: adaptive positions,
+// a bounded number of candidates, cheap to build). At each node every plane
+// on every axis is scored by the cost of its two children, each estimated as
+// max(1, bytes / max_block_bytes) blocks plus its bytes (zero when wholly
+// empty); ties go to the more balanced plane, then the longer axis. A node
+// that does not fit the limits (bytes with ghosts, and the device's 3D-image
+// size per axis) is always cut at its best plane; a node that fits is cut
+// only when its best plane costs less than the node as one block - that is,
+// when it separates enough empty space to pay for an extra block. A wholly
+// empty node is a culled leaf.
 #pragma once
 
 #include <cstdint>
@@ -24,10 +29,17 @@
 
 namespace clvr {
 
-/// What one block may be.
+/// The costs the split rule weighs, in seconds.
+struct CostModel {
+  double block_s = 1e-4;  ///< per block: launch, upload latency, compositing (measured per device)
+  double byte_s = 1e-9;   ///< per byte read and uploaded (~1 GB/s from page cache or disk)
+};
+
+/// What one block may be, and what blocks cost.
 struct PartitionLimits {
   uint64_t max_block_bytes = 0;    ///< data box (core + ghosts) in bytes
   Index3 max_block_dims{0, 0, 0};  ///< data box voxels per axis
+  CostModel cost;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.
@@ -66,6 +78,8 @@ class BspTree {
 
 /// Builds the tree over `src`'s bricks. `brick_empty[i]` marks brick i as
 /// transparent under the transfer function (may be empty: none are).
+/// Leaves the limits force are always cut; with no empty bricks, a volume
+/// that fits is one block.
 /// Throws BudgetError if a single brick with ghosts exceeds the limits.
 BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const std::vector<uint8_t>& brick_empty);
 

@@ -6,12 +6,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <list>
+#include <map>
 
 #include "cache/block_assembly.h"
 #include "cache/brick_cache.h"
 #include "cl/cl_error.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
+#include "partition/empty_space.h"
+#include "render/macro_cells.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -54,32 +58,81 @@ size_t roundUp(size_t v, size_t m) { return (v + m - 1) / m * m; }
 
 }  // namespace
 
+uint64_t fixedDeviceBytes(const BrickSource& src, const RenderSettings& s) {
+  const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+  // frame + block image, table, sample counters, one contribution flag per
+  // possible leaf (at most one per brick), the occlusion flag.
+  return 2 * pixels * 16 + uint64_t(s.tf_table_size) * 16 + kCounters * 4 + uint64_t(src.brickCount()) * 4 + 4;
+}
+
+uint64_t macroCellCount(const Box3& core) {
+  uint64_t n = 1;
+  for (int a = 0; a < 3; ++a) n *= uint64_t((core.extent(a) + kMacroCell - 1) / kMacroCell);
+  return n;
+}
+
+uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
+  uint64_t largest = 0;
+  for (int64_t i = 0; i < src.brickCount(); ++i) {
+    const BrickInfo& b = src.brick(i);
+    largest = std::max(largest, b.bytes + macroCellCount(b.core));
+  }
+  return fixedDeviceBytes(src, s) + largest;
+}
+
 Footprint blockFootprint(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi) {
   const int W = cam.width, H = cam.height;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   const double half_h = cam.ortho() ? cam.ortho_half_height : cam.tan_half_fov;
   const double half_w = half_h * cam.aspect();
   const double scale = std::max(glm::length(hi - lo), 1e-30);
-  for (int k = 0; k < 8; ++k) {
-    const glm::dvec3 p((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
-    const glm::dvec3 v = p - cam.eye;
-    double u = glm::dot(v, cam.right), w = glm::dot(v, cam.up);
-    if (!cam.ortho()) {
-      const double z = glm::dot(v, cam.forward);
-      if (z <= 1e-6 * scale) return Footprint{0, 0, W, H};  // corner at or behind the eye
-      u /= z;
-      w /= z;
-    }
-    // Invert u = ((px+0.5)/W*2-1)*half_w and v = (1-(py+0.5)/H*2)*half_h.
+  // Invert u = ((px+0.5)/W*2-1)*half_w and v = (1-(py+0.5)/H*2)*half_h for a
+  // point with camera coordinates (u, v) on the image plane.
+  const auto add = [&](double u, double w) {
     const double px = (u / half_w + 1.0) * 0.5 * W - 0.5;
     const double py = (1.0 - w / half_h) * 0.5 * H - 0.5;
     xmin = std::min(xmin, px);
     xmax = std::max(xmax, px);
     ymin = std::min(ymin, py);
     ymax = std::max(ymax, py);
+  };
+  glm::dvec3 corner[8];
+  double depth[8];
+  for (int k = 0; k < 8; ++k) {
+    corner[k] = glm::dvec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z) - cam.eye;
+    depth[k] = glm::dot(corner[k], cam.forward);
   }
-  const double x0 = std::max(0.0, std::floor(xmin) - 1.0), x1 = std::min(double(W - 1), std::ceil(xmax) + 1.0);
-  const double y0 = std::max(0.0, std::floor(ymin) - 1.0), y1 = std::min(double(H - 1), std::ceil(ymax) + 1.0);
+  if (cam.ortho()) {
+    for (const auto& c : corner) add(glm::dot(c, cam.right), glm::dot(c, cam.up));
+  } else {
+    const glm::dvec3 rel_lo = lo - cam.eye, rel_hi = hi - cam.eye;
+    const double m = 1e-9 * scale;
+    if (rel_lo.x <= m && rel_lo.y <= m && rel_lo.z <= m && rel_hi.x >= -m && rel_hi.y >= -m && rel_hi.z >= -m)
+      return Footprint{0, 0, W, H};  // the eye is in the box: rays start inside it
+    // The box's part in front of the near plane z = near is convex; its
+    // vertices are the corners in front and the edges' crossings of the plane.
+    const double near = 1e-7 * scale;
+    const auto project = [&](const glm::dvec3& c, double z) { add(glm::dot(c, cam.right) / z, glm::dot(c, cam.up) / z); };
+    bool any = false;
+    for (int k = 0; k < 8; ++k) {
+      if (depth[k] >= near) {
+        project(corner[k], depth[k]);
+        any = true;
+      }
+      for (int bit = 1; bit < 8; bit <<= 1) {
+        const int j = k | bit;
+        if (j == k || (depth[k] >= near) == (depth[j] >= near)) continue;
+        const double f = (near - depth[k]) / (depth[j] - depth[k]);
+        project(corner[k] + f * (corner[j] - corner[k]), near);
+      }
+    }
+    if (!any) return Footprint{};  // wholly behind the eye
+  }
+  // Pixels whose centres fall inside the projected box, widened by a hundredth
+  // of a pixel for the rounding of float rays (much less than that here).
+  constexpr double eps = 0.01;
+  const double x0 = std::max(0.0, std::ceil(xmin - eps)), x1 = std::min(double(W - 1), std::floor(xmax + eps));
+  const double y0 = std::max(0.0, std::ceil(ymin - eps)), y1 = std::min(double(H - 1), std::floor(ymax + eps));
   if (x0 > x1 || y0 > y1) return Footprint{};
   return Footprint{int(x0), int(y0), int(x1 - x0) + 1, int(y1 - y0) + 1};
 }
@@ -97,54 +150,56 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       break;
     case StorageChoice::Buffer: plan.storage = Storage::Buffer; break;
   }
-  const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
-  plan.fixed_bytes = 2 * pixels * 16 + table.entries.size() * 16 + kCounters * 4;
-
-  uint64_t smallest_block = 0;
-  for (int64_t i = 0; i < src.brickCount(); ++i) smallest_block = std::max(smallest_block, src.brick(i).bytes);
-  if (plan.device_mem < plan.fixed_bytes + smallest_block)
+  plan.fixed_bytes = fixedDeviceBytes(src, s);
+  const uint64_t minimum = minimumDeviceMemory(src, s);
+  if (plan.device_mem < minimum)
     throw BudgetError(fmt("--device-mem ", plan.device_mem, " bytes is too small: a ", s.width, "x", s.height,
                           " frame needs ", plan.fixed_bytes, " bytes and the largest single brick with ghosts ",
-                          smallest_block, "; use at least ", plan.fixed_bytes + smallest_block));
+                          minimum - plan.fixed_bytes, "; use at least ", minimum));
   const uint64_t block_budget = plan.device_mem - plan.fixed_bytes;
 
-  std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
-  for (int64_t i = 0; i < src.brickCount(); ++i) {
-    const BrickInfo& b = src.brick(i);
-    empty[size_t(i)] = b.has_range && table.transparentOver(b.vmin, b.vmax);
-  }
+  const std::vector<uint8_t> empty =
+      s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
 
   PartitionLimits pl;
   pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
+  Index3 axis_max;
   for (int a = 0; a < 3; ++a)
-    pl.max_block_dims[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
+    axis_max[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
+  pl.max_block_dims = axis_max;
   // Image slots take the per-axis maximum of the blocks' shapes. If that
   // shape passes the budget, cap every axis at the cube that fits and, if
   // still needed, ask for smaller blocks until it fits.
   const int64_t bpv = dtypeBytes(v.dtype);
   for (int attempt = 0;; ++attempt) {
-    if (attempt > 0) {
+    // Attempt 0 limits bytes only; 1 also caps every axis at the cube that
+    // fits; 2 and later ask for blocks a quarter smaller each time.
+    if (attempt >= 2) pl.max_block_bytes = pl.max_block_bytes / 4 * 3;
+    if (attempt >= 1) {
       const int64_t cube = int64_t(std::cbrt(double(pl.max_block_bytes / uint64_t(bpv))) + 1e-9);
-      for (int a = 0; a < 3; ++a) pl.max_block_dims[a] = std::min<int64_t>(int64_t(lim.image3d_max[a]), cube);
+      for (int a = 0; a < 3; ++a) pl.max_block_dims[a] = std::min(axis_max[a], cube);
     }
     plan.tree = buildBsp(src, pl, empty);  // throws once a single brick no longer fits
     SlotShape shape;
+    uint64_t cells = 1;
     for (const BspLeaf& leaf : plan.tree.leaves) {
       if (leaf.empty) continue;
       for (int a = 0; a < 3; ++a) shape.dims[a] = std::max(shape.dims[a], leaf.data.extent(a));
       shape.voxels = std::max(shape.voxels, uint64_t(leaf.data.count()));
+      cells = std::max(cells, macroCellCount(leaf.core));
     }
     for (int a = 0; a < 3; ++a) shape.dims[a] = std::max<int64_t>(shape.dims[a], 1);
     shape.voxels = std::max<uint64_t>(shape.voxels, 1);
     const uint64_t bytes = slotBytes(plan.storage, v.dtype, shape);
-    if (bytes <= block_budget && bytes <= lim.max_alloc) {
+    if (bytes + cells <= block_budget && bytes <= lim.max_alloc) {
       plan.slot = shape;
+      plan.macro_bytes = cells;
       int rendered = 0;
       for (const BspLeaf& leaf : plan.tree.leaves) rendered += leaf.empty ? 0 : 1;
-      plan.slots = int(std::max<uint64_t>(1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), block_budget / bytes)));
+      plan.slots = int(std::max<uint64_t>(
+          1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), (block_budget - cells) / bytes)));
       return plan;
     }
-    if (attempt > 0) pl.max_block_bytes = pl.max_block_bytes / 4 * 3;
   }
 }
 
@@ -162,13 +217,18 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
 
   DeviceMemoryLedger ledger(plan.device_mem);
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+  const size_t leaves = plan.tree.leaves.size();
   LedgerBuffer frame(dev, ledger, CL_MEM_READ_WRITE, pixels * 16, "the frame");
   LedgerBuffer block_image(dev, ledger, CL_MEM_READ_WRITE, pixels * 16, "the block image");
   LedgerBuffer tf(dev, ledger, CL_MEM_READ_ONLY, table.entries.size() * 16, "the transfer-function table");
   LedgerBuffer counters(dev, ledger, CL_MEM_READ_WRITE, kCounters * 4, "the sample counters");
+  LedgerBuffer contributed(dev, ledger, CL_MEM_READ_WRITE, uint64_t(src.brickCount()) * 4, "the contribution flags");
+  LedgerBuffer visible(dev, ledger, CL_MEM_READ_WRITE, 4, "the occlusion flag");
+  LedgerBuffer macro(dev, ledger, CL_MEM_READ_ONLY, plan.macro_bytes, "the macro-cell occupancy");
   cl::CommandQueue& q = dev.queue();
   q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
   q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
+  q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
   q.enqueueWriteBuffer(tf.get(), CL_FALSE, 0, table.entries.size() * 16, table.entries.data());
 
   ResidencyManager residency(dev, ledger, plan.storage, v.dtype, plan.slot, plan.slots);
@@ -178,6 +238,7 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
                                   linear ? " -DFILTER_LINEAR" : "");
   cl::Kernel raycast(dev.program("raycast", defines), "raycast_block");
   cl::Kernel composite(dev.program("composite", ""), "composite_under");
+  cl::Kernel occlusion(dev.program("composite", ""), "footprint_visible");
 
   uint64_t largest_brick = 0;
   for (int64_t i = 0; i < src.brickCount(); ++i) largest_brick = std::max(largest_brick, src.brick(i).bytes);
@@ -186,6 +247,10 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
                           largest_brick, " bytes"));
   BrickCache cache(src, s.host_mem);
   std::vector<std::byte> staging;
+  // Macro-cell ranges do not depend on the transfer function: kept per block
+  // for as long as the block is resident, turned into occupancy per frame.
+  std::map<int, MacroRanges> ranges;
+  std::list<std::vector<uint8_t>> occupancy;  // alive until the queue has read them
 
   const glm::dvec3 eye_voxel = (rc.eye - v.origin) / v.spacing;
   const glm::dvec3 dir_voxel = rc.forward / v.spacing;
@@ -194,7 +259,7 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
   const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
   std::vector<cl::Event> kernel_events, composite_events;
   RenderStats st;
-  st.blocks_total = int(plan.tree.leaves.size());
+  st.blocks_total = int(leaves);
   for (const int id : order) {
     const BspLeaf& leaf = plan.tree.leaves[size_t(id)];
     st.block_sizes.push_back({leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)});
@@ -213,18 +278,42 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     }
     const glm::dvec3 wlo = v.origin + glm::dvec3(own_lo[0], own_lo[1], own_lo[2]) * v.spacing;
     const glm::dvec3 whi = v.origin + glm::dvec3(own_hi[0], own_hi[1], own_hi[2]) * v.spacing;
-    const Footprint fp = blockFootprint(rc, wlo, whi);
+    const Footprint fp = s.cull ? blockFootprint(rc, wlo, whi) : Footprint{0, 0, s.width, s.height};
     if (fp.w == 0) {
       st.blocks_culled["frustum"]++;
       continue;
+    }
+    const cl_int4 footprint{{fp.x0, fp.y0, fp.w, fp.h}};
+    const cl::NDRange global(roundUp(size_t(fp.w), local), roundUp(size_t(fp.h), local));
+    // Occlusion: blocks come front to back, so a footprint the frame already
+    // covers at the termination opacity hides this block; decided before its
+    // read. (1.0 is reached exactly by a saturating transfer function.)
+    if (s.cull && st.blocks_rendered > 0) {
+      q.enqueueFillBuffer(visible.get(), cl_uint(0), 0, 4);
+      occlusion.setArg(0, footprint);
+      occlusion.setArg(1, cl_int(s.width));
+      occlusion.setArg(2, cl_float(s.ert));
+      occlusion.setArg(3, frame.get());
+      occlusion.setArg(4, visible.get());
+      q.enqueueNDRangeKernel(occlusion, cl::NullRange, global, cl::NDRange(local, local));
+      cl_uint any = 0;
+      q.enqueueReadBuffer(visible.get(), CL_TRUE, 0, 4, &any);
+      if (!any) {
+        st.blocks_culled["occluded"]++;
+        continue;
+      }
     }
     const Index3 dims{leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)};
     bool uploaded = false;
     cl::Memory& mem = residency.acquire(id, dims, [&] {
       staging.resize(leaf.bytes);
-      assembleBlock(cache, src, leaf.data, staging.data());
+      assembleBlockFromBricks(cache, src, leaf.bricks, leaf.data, staging.data());
+      ranges[id] = macroRanges(staging.data(), leaf.data, leaf.core, v.dtype);
       return staging.data();
     }, &uploaded);
+    const MacroRanges& mr = ranges.at(id);
+    occupancy.push_back(s.cull ? macroOccupancy(mr, table) : std::vector<uint8_t>(mr.lo.size(), 1));
+    q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, occupancy.back().size(), occupancy.back().data());
 
     blk.own_lo = {own_lo[0], own_lo[1], own_lo[2], 0.0f};
     blk.own_hi = {own_hi[0], own_hi[1], own_hi[2], 0.0f};
@@ -233,6 +322,7 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     blk.data_dims = {int(dims[0]), int(dims[1]), int(dims[2]), 0};
     blk.slot_dims = {int(plan.slot.dims[0]), int(plan.slot.dims[1]), int(plan.slot.dims[2]), 0};
     blk.footprint = {fp.x0, fp.y0, fp.w, fp.h};
+    blk.macro_dims = {int(mr.cells[0]), int(mr.cells[1]), int(mr.cells[2]), kMacroCell};
     blk.step = float(step);
     blk.value_scale = plan.storage == Storage::Image ? imageValueScale(v.dtype) : 1.0f;
     blk.tf_lo = table.lo;
@@ -240,18 +330,20 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     blk.tf_size = int(table.entries.size());
     blk.counter_mask = kCounters - 1;
     blk.ert = s.ert;
+    blk.leaf = id;
 
     raycast.setArg(0, cam);
     raycast.setArg(1, blk);
     raycast.setArg(2, mem);
     raycast.setArg(3, tf.get());
-    raycast.setArg(4, block_image.get());
-    raycast.setArg(5, counters.get());
-    const cl::NDRange global(roundUp(size_t(fp.w), local), roundUp(size_t(fp.h), local));
+    raycast.setArg(4, macro.get());
+    raycast.setArg(5, block_image.get());
+    raycast.setArg(6, counters.get());
+    raycast.setArg(7, contributed.get());
     kernel_events.emplace_back();
     q.enqueueNDRangeKernel(raycast, cl::NullRange, global, cl::NDRange(local, local), nullptr, &kernel_events.back());
 
-    composite.setArg(0, cl_int4{{fp.x0, fp.y0, fp.w, fp.h}});
+    composite.setArg(0, footprint);
     composite.setArg(1, cl_int(s.width));
     composite.setArg(2, block_image.get());
     composite.setArg(3, frame.get());
@@ -265,6 +357,13 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
   q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, pixels * 16, img.rgba.data());
   std::vector<cl_uint> counts(kCounters);
   q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
+  std::vector<cl_uint> contrib(leaves);
+  q.enqueueReadBuffer(contributed.get(), CL_TRUE, 0, leaves * 4, contrib.data());
+  for (size_t i = 0; i < leaves; ++i)
+    if (contrib[i]) {
+      st.blocks_contributing++;
+      st.bytes_contributing += plan.tree.leaves[i].bytes;
+    }
 
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;

@@ -19,7 +19,8 @@ struct RenderPlan {
   Storage storage = Storage::Buffer;
   SlotShape slot;
   int slots = 1;
-  uint64_t fixed_bytes = 0;   ///< frame, block image, table, counters
+  uint64_t fixed_bytes = 0;   ///< frame, block image, table, counters, flags
+  uint64_t macro_bytes = 0;   ///< the macro-cell occupancy buffer (largest block's cells)
   uint64_t device_mem = 0;    ///< the limit all device memory stays under
 };
 
@@ -29,12 +30,23 @@ struct RenderPlan {
 RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& settings,
                       const TfTable& table);
 
+/// Device bytes a render of `src` holds whatever the partition: the frame and
+/// block images, the transfer-function table, counters and flags.
+uint64_t fixedDeviceBytes(const BrickSource& src, const RenderSettings& settings);
+/// Macro-cells (render/macro_cells.h) of a block owning `core`.
+uint64_t macroCellCount(const Box3& core);
+/// The smallest --device-mem that renders `src`: the fixed bytes plus the
+/// largest brick with ghosts and its macro-cells.
+uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& settings);
+
 /// Renders one frame of `src` on `dev`.
 ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderSettings& settings,
                        RenderStats* stats = nullptr);
 
 /// The pixels [x0, x0+w) x [y0, y0+h) whose rays may meet the world-space box
-/// [lo, hi]; w = 0 when none do. Conservative by a pixel.
+/// [lo, hi]: those whose centres project into the box's bounding rectangle
+/// (within 0.01 pixel); everything when a corner is at or behind the eye;
+/// w = 0 when none do.
 struct Footprint {
   int x0 = 0, y0 = 0, w = 0, h = 0;
 };

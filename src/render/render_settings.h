@@ -33,6 +33,10 @@ struct RenderSettings {
   Filter filter = Filter::Hardware;
   glm::dvec3 background{0.0, 0.0, 0.0};
   int tf_table_size = 4096;
+  /// Skip what cannot show: blocks the transfer function makes empty, blocks
+  /// off screen, blocks behind opaque pixels, and empty macro-cells inside
+  /// blocks. All of it is lossless; false renders everything (for tests).
+  bool cull = true;
 
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {

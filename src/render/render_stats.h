@@ -17,7 +17,9 @@ struct RenderStats {
   uint64_t bytes_read = 0;
   int blocks_total = 0;
   int blocks_rendered = 0;
-  std::map<std::string, int> blocks_culled;  ///< by reason: "empty", "frustum"
+  int blocks_contributing = 0;       ///< rendered blocks that gave some pixel opacity
+  uint64_t bytes_contributing = 0;   ///< data bytes (with ghosts) of those blocks
+  std::map<std::string, int> blocks_culled;  ///< by reason: "empty", "frustum", "occluded"
   uint64_t device_mem_peak = 0;
   uint64_t device_mem_limit = 0;
   uint64_t host_mem_peak = 0;

@@ -60,6 +60,8 @@ struct Case {
   Filter filter;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.field << "/" << int(c.storage) << "/" << int(c.filter); }
+
 std::string caseName(const testing::TestParamInfo<Case>& info) {
   std::string f = info.param.field == "marschner-lobb" ? "MarschnerLobb" : "Smooth";
   const char* s = info.param.storage == StorageChoice::Buffer ? "Buffer"
@@ -76,7 +78,7 @@ TEST_P(OutOfCore, MatchesReferenceForEveryView) {
   RenderSettings s = test::baseSettings(160, 120);
   s.storage = k.storage;
   s.filter = k.filter;
-  s.device_mem = test::budgetForBlocks(s, 200000);
+  s.device_mem = test::budgetForBlocks(*src, s, 200000);
 
   // The budget must force a real partition: at least 8 blocks of 2+ sizes.
   const RenderPlan plan = planRender(*src, test::testDevice(), s, buildTfTable(s.tf, s.stepFor(src->info().spacing)));
@@ -115,19 +117,18 @@ TEST(OutOfCoreBudgets, OneBlockEightBlocksAndSmallestBlocksAgree) {
   s.camera = orbit(40, 25);
   const ImageRGBA ref = renderReference(*src, s);
 
-  uint64_t largest_brick = 0;
-  for (int64_t i = 0; i < src->brickCount(); ++i) largest_brick = std::max(largest_brick, src->brick(i).bytes);
+  const uint64_t smallest_budget = minimumDeviceMemory(*src, s) - fixedDeviceBytes(*src, s);
   struct Budget {
     const char* name;
     uint64_t block_bytes;
     int64_t expected_blocks;
   };
   const Budget budgets[] = {{"one block", 4u << 20, 1},
-                            {"eight blocks", 52 * 52 * 52, 8},
-                            {"smallest blocks", largest_brick, src->brickCount()}};
+                            {"eight blocks", 52 * 52 * 52 + 512, 8},
+                            {"smallest blocks", smallest_budget, src->brickCount()}};
   std::vector<ImageRGBA> images;
   for (const Budget& b : budgets) {
-    s.device_mem = test::budgetForBlocks(s, b.block_bytes);
+    s.device_mem = test::budgetForBlocks(*src, s, b.block_bytes);
     RenderStats stats;
     images.push_back(renderOpenCL(*src, test::testDevice(), s, &stats));
     const float diff = maxAbsDifference(images.back(), ref);
@@ -145,7 +146,7 @@ TEST(OutOfCoreBudgets, OneBlockEightBlocksAndSmallestBlocksAgree) {
 TEST(OutOfCoreBudgets, BudgetBelowTheSmallestBlockIsAClearError) {
   auto src = test::fieldVolume("smooth", 64, DType::U8, 32);
   RenderSettings s = test::baseSettings(64, 64);
-  s.device_mem = test::budgetForBlocks(s, 1000);
+  s.device_mem = test::budgetForBlocks(*src, s, 1000);
   try {
     renderOpenCL(*src, test::testDevice(), s);
     FAIL() << "expected a BudgetError";
@@ -161,7 +162,7 @@ TEST(OutOfCoreDtypes, SixteenBitAndFloatDataMatchTheReference) {
     const double lo = t == DType::I16 ? -32768 : 0, hi = t == DType::U16 ? 65535 : t == DType::I16 ? 32767 : 1;
     RenderSettings s = test::baseSettings(96, 80, lo, hi);
     s.camera = orbit(120, -30);
-    s.device_mem = test::budgetForBlocks(s, 24 * 24 * 24 * uint64_t(dtypeBytes(t)) * 3);
+    s.device_mem = test::budgetForBlocks(*src, s, 24 * 24 * 24 * uint64_t(dtypeBytes(t)) * 3);
     for (StorageChoice st : {StorageChoice::Buffer, StorageChoice::Image}) {
       s.storage = st;
       RenderStats stats;

@@ -23,9 +23,8 @@ RenderSettings baseSettings(int w, int h, double vlo, double vhi) {
   return s;
 }
 
-uint64_t budgetForBlocks(const RenderSettings& s, uint64_t block_bytes) {
-  const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
-  return 2 * pixels * 16 + uint64_t(s.tf_table_size) * 16 + 1024 * 4 + block_bytes;
+uint64_t budgetForBlocks(const BrickSource& src, const RenderSettings& s, uint64_t block_bytes) {
+  return fixedDeviceBytes(src, s) + block_bytes;
 }
 
 float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderStats* stats,

@@ -18,9 +18,10 @@ std::unique_ptr<MemorySource> fieldVolume(const std::string& field, int64_t n, D
 /// Settings for a w x h image with a transfer function spanning [vlo, vhi].
 RenderSettings baseSettings(int w, int h, double vlo = 0.0, double vhi = 255.0);
 
-/// The device budget that leaves `block_bytes` for blocks after the frame
-/// buffers of `s` (so the partition must cut blocks of at most that size).
-uint64_t budgetForBlocks(const RenderSettings& s, uint64_t block_bytes);
+/// The device budget that leaves `block_bytes` for blocks (data and
+/// macro-cells) after the fixed buffers of `s` (so the partition must cut
+/// blocks of at most about that size).
+uint64_t budgetForBlocks(const BrickSource& src, const RenderSettings& s, uint64_t block_bytes);
 
 /// Renders on the test device and checks the result against the reference:
 /// returns the largest channel difference and fills `stats`.

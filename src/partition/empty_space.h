@@ -1,0 +1,24 @@
+// Empty-space decisions made before any voxel is read: which bricks the
+// transfer function makes wholly transparent, from the value range each brick
+// carries (over its data box, ghosts included). The range is the exact
+// summary for this: the values trilinear interpolation reaches in a brick
+// form one interval (neighbouring cells share corners), so no finer
+// histogram could cull a brick its range keeps.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/transfer_function.h"
+#include "store/brick_source.h"
+
+namespace clvr {
+
+/// Whether every sample the interpolant can take in brick `b` classifies to
+/// zero opacity through `table`. False when the brick has no range.
+bool brickTransparent(const BrickInfo& b, const TfTable& table);
+
+/// brickTransparent for every brick of `src`, by brick index.
+std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& table);
+
+}  // namespace clvr

@@ -1,0 +1,138 @@
+// Culling is lossless and reads only what the image needs: empty, off-screen
+// and hidden blocks are never read, empty macro-cells are skipped, and the
+// image stays equal to rendering everything.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "io/procedural.h"
+#include "render/reference_renderer.h"
+#include "support/scenes.h"
+#include "support/test_device.h"
+
+namespace clvr {
+namespace {
+
+constexpr float kTolerance = 1.0f / 255.0f;
+
+// A sparse scene: a few small blobs in empty space (about a tenth of the
+// bricks hold anything the transfer function shows).
+std::unique_ptr<MemorySource> sparseVolume(int64_t n, int64_t brick) {
+  VolumeInfo v;
+  v.dims = {n, n, n};
+  const double centres[][3] = {{-0.6, -0.5, -0.4}, {0.5, -0.6, 0.3}, {0.1, 0.55, -0.5},
+                               {-0.4, 0.4, 0.6},   {0.6, 0.5, 0.55}, {0.0, 0.0, 0.0}};
+  const auto field = [&](double x, double y, double z) {
+    double f = 0;
+    for (const auto& c : centres) {
+      const double d2 = (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]);
+      f = std::max(f, std::exp(-d2 / (2 * 0.06 * 0.06)));
+    }
+    return f;
+  };
+  return std::make_unique<MemorySource>(sampleField(v, field), v, brick, 2);
+}
+
+TransferFunction windowTf() {
+  TransferFunction tf;
+  tf.points = {{0, 0, 0, 0, 0}, {40, 0.2, 0.4, 1.0, 0.0}, {120, 1.0, 0.6, 0.2, 0.3}, {255, 1, 1, 1, 0.9}};
+  tf.unit_distance = 2.0;
+  return tf;
+}
+
+struct Pair {
+  ImageRGBA culled, all;
+  RenderStats culled_stats, all_stats;
+};
+
+Pair renderBoth(const BrickSource& src, RenderSettings s) {
+  Pair p;
+  s.cull = true;
+  p.culled = renderOpenCL(src, test::testDevice(), s, &p.culled_stats);
+  s.cull = false;
+  p.all = renderOpenCL(src, test::testDevice(), s, &p.all_stats);
+  return p;
+}
+
+TEST(Culling, SparseSceneIsLosslessAndReadsOnlyContributingBlocks) {
+  auto src = sparseVolume(256, 32);
+  RenderSettings s = test::baseSettings(128, 128);
+  s.tf = windowTf();
+  s.camera.azimuth = 35;
+  s.camera.elevation = 25;
+  s.device_mem = test::budgetForBlocks(*src, s, 72 * 72 * 72 + 512);
+  const Pair p = renderBoth(*src, s);
+  const ImageRGBA ref = renderReference(*src, s);
+  const float d_all = maxAbsDifference(p.culled, p.all), d_ref = maxAbsDifference(p.culled, ref);
+  const auto& c = p.culled_stats;
+  const double ratio = double(c.bytes_read) / double(std::max<uint64_t>(1, c.bytes_contributing));
+  std::printf("  blocks %d: rendered %d, contributing %d, culled empty %d frustum %d occluded %d\n", c.blocks_total,
+              c.blocks_rendered, c.blocks_contributing, c.blocks_culled.count("empty") ? c.blocks_culled.at("empty") : 0,
+              c.blocks_culled.count("frustum") ? c.blocks_culled.at("frustum") : 0,
+              c.blocks_culled.count("occluded") ? c.blocks_culled.at("occluded") : 0);
+  std::printf("  bytes read %llu (everything: %llu), contributing %llu, ratio %.3f; samples %llu vs %llu\n",
+              (unsigned long long)c.bytes_read, (unsigned long long)p.all_stats.bytes_read,
+              (unsigned long long)c.bytes_contributing, ratio, (unsigned long long)c.samples,
+              (unsigned long long)p.all_stats.samples);
+  std::printf("  max |culled - everything| = %.3g, max |culled - reference| = %.3g\n", d_all, d_ref);
+  EXPECT_LE(d_all, kTolerance);
+  EXPECT_LE(d_ref, kTolerance);
+  EXPECT_GT(test::meanAlpha(ref), 0.01);
+  EXPECT_GT(c.blocks_culled.at("empty"), c.blocks_total / 2);
+  EXPECT_LE(ratio, 1.2) << "bytes read per frame must stay within 1.2x of the contributing blocks";
+  EXPECT_LT(c.samples * 4, p.all_stats.samples) << "macro-cells should skip most empty samples";
+  EXPECT_LT(c.bytes_read * 4, p.all_stats.bytes_read);
+}
+
+TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
+  // A slab of opaque data fills x < 20 of a 128^3 volume; rays along +x meet
+  // it first and saturate to alpha 1 exactly, so blocks behind are hidden.
+  VolumeInfo v;
+  v.dims = {128, 128, 128};
+  const auto field = [](double x, double y, double z) {
+    return x < -1.0 + 2.0 * 20 / 127 ? 1.0 : 0.5 + 0.3 * std::sin(5 * y) * std::cos(4 * z);
+  };
+  MemorySource src(sampleField(v, field), v, 32, 2);
+  RenderSettings s = test::baseSettings(64, 64);
+  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+  s.camera.eye = glm::dvec3(-400, 63.5, 63.5);
+  s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
+  s.camera.up = glm::dvec3(0, 0, 1);
+  s.camera.ortho_half_height = 63.5;  // the volume's face fills the image
+  s.device_mem = test::budgetForBlocks(src, s, 36 * 68 * 68 + 200);
+  const Pair p = renderBoth(src, s);
+  const auto& c = p.culled_stats;
+  const int occluded = c.blocks_culled.count("occluded") ? c.blocks_culled.at("occluded") : 0;
+  const double ratio = double(c.bytes_read) / double(std::max<uint64_t>(1, c.bytes_contributing));
+  std::printf("  blocks %d: rendered %d, occluded %d; bytes read %llu of %llu, ratio to contributing %.3f\n",
+              c.blocks_total, c.blocks_rendered, occluded, (unsigned long long)c.bytes_read,
+              (unsigned long long)p.all_stats.bytes_read, ratio);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_GT(occluded, c.blocks_total / 2);
+  EXPECT_LE(ratio, 1.2);
+  EXPECT_GT(test::meanAlpha(p.all), 0.99);
+}
+
+TEST(Culling, BlocksOutsideTheViewAreNeverRead) {
+  auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 16);
+  RenderSettings s = test::baseSettings(96, 96);
+  // Inside the volume near a corner, looking out through it: most of the
+  // volume is behind the eye or beside the view.
+  s.camera.eye = glm::dvec3(20, 20, 75);
+  s.camera.center = glm::dvec3(0, 0, 95);
+  s.camera.up = glm::dvec3(0, 0, 1);
+  s.camera.fov = 40;
+  s.device_mem = test::budgetForBlocks(*src, s, 36 * 36 * 36);
+  const Pair p = renderBoth(*src, s);
+  const auto& c = p.culled_stats;
+  const int frustum = c.blocks_culled.count("frustum") ? c.blocks_culled.at("frustum") : 0;
+  std::printf("  blocks %d: frustum-culled %d; bytes read %llu of %llu\n", c.blocks_total, frustum,
+              (unsigned long long)c.bytes_read, (unsigned long long)p.all_stats.bytes_read);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_GT(frustum, c.blocks_total / 2);
+  EXPECT_GT(test::meanAlpha(p.all), 0.05);
+}
+
+}  // namespace
+}  // namespace clvr
