@@ -11,7 +11,8 @@
  * pitch cam.width), the samples taken added to counters, and
  * contributed[blk.leaf] set when any pixel got opacity.
  * Build options: -DVOXEL_T=uchar|ushort|short|float, -DSTORAGE_IMAGE or
- * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates). */
+ * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates),
+ * -DMACRO_SHIFT=log2 of the macro-cell edge. */
 #pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "shared/sampling.h"
@@ -76,6 +77,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
   const float lo[3] = {blk.own_lo.x, blk.own_lo.y, blk.own_lo.z};
   const float hi[3] = {blk.own_hi.x, blk.own_hi.y, blk.own_hi.z};
   const int closed[3] = {blk.own_closed.x, blk.own_closed.y, blk.own_closed.z};
+  const int4 lo_i = convert_int4(blk.own_lo);
 
   float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint taken = 0;
@@ -85,18 +87,19 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
       float x[3];
       clvr_sample_position(o, d, n, blk.step, x);
       if (!clvr_owns(x, lo, hi, closed)) continue;
-      // The macro-cell of the sample's trilinear base voxel.
-      const int m = blk.macro_dims.w;
-      const int cx = ((int)floor(x[0]) - (int)lo[0]) / m;
-      const int cy = ((int)floor(x[1]) - (int)lo[1]) / m;
-      const int cz = ((int)floor(x[2]) - (int)lo[2]) / m;
+      // The macro-cell of the sample's trilinear base voxel (cells are
+      // 1 << MACRO_SHIFT voxels; base - lo >= 0 for an owned sample).
+      const int cx = ((int)floor(x[0]) - lo_i.x) >> MACRO_SHIFT;
+      const int cy = ((int)floor(x[1]) - lo_i.y) >> MACRO_SHIFT;
+      const int cz = ((int)floor(x[2]) - lo_i.z) >> MACRO_SHIFT;
       if (!macro[(cz * blk.macro_dims.y + cy) * blk.macro_dims.x + cx]) {
         // Jump to the last sample before the ray leaves the cell; every
         // sample skipped lies inside it (one step of margin for rounding).
-        const float cell_lo[3] = {lo[0] + (float)(cx * m), lo[1] + (float)(cy * m), lo[2] + (float)(cz * m)};
+        const float m = (float)(1 << MACRO_SHIFT);
+        const float cell_lo[3] = {lo[0] + (float)cx * m, lo[1] + (float)cy * m, lo[2] + (float)cz * m};
         float t_exit = 3.0e38f;
         for (int a = 0; a < 3; ++a) {
-          if (d[a] > 0.0f) t_exit = fmin(t_exit, (cell_lo[a] + (float)m - o[a]) / d[a]);
+          if (d[a] > 0.0f) t_exit = fmin(t_exit, (cell_lo[a] + m - o[a]) / d[a]);
           else if (d[a] < 0.0f) t_exit = fmin(t_exit, (cell_lo[a] - o[a]) / d[a]);
         }
         const float last = floor(t_exit / blk.step) - 1.0f;

@@ -3,6 +3,8 @@
 // because a PoCL build costs about 0.85 s and a cached binary loads at once).
 #include "cl/device_context.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +149,29 @@ cl::Program& DeviceContext::program(const std::string& name, const std::string& 
     }
   }
   return programs_.emplace(key, std::move(p)).first->second;
+}
+
+double DeviceContext::blockOverheadSeconds() {
+  if (block_overhead_s_ >= 0.0) return block_overhead_s_;
+  cl::Kernel k(program("composite", ""), "composite_under");
+  cl::Buffer a(context_, CL_MEM_READ_WRITE, 64 * 16), b(context_, CL_MEM_READ_WRITE, 64 * 16);
+  std::vector<float> host(64 * 4, 0.0f);
+  k.setArg(0, cl_int4{{0, 0, 8, 8}});
+  k.setArg(1, cl_int(8));
+  k.setArg(2, a);
+  k.setArg(3, b);
+  std::vector<double> runs;
+  for (int i = 0; i < 6; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    queue_.enqueueWriteBuffer(a, CL_TRUE, 0, host.size() * 4, host.data());
+    queue_.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(8, 8));
+    queue_.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(8, 8));
+    queue_.finish();
+    if (i > 0) runs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(runs.begin(), runs.end());
+  block_overhead_s_ = runs[runs.size() / 2];
+  return block_overhead_s_;
 }
 
 }  // namespace clvr

@@ -45,6 +45,10 @@ class DeviceContext {
   /// The program of embedded kernel `name` built with `options` (defines),
   /// from the in-process cache, the on-disk binary cache or a fresh build.
   cl::Program& program(const std::string& name, const std::string& options);
+  /// Seconds one block costs beyond its bytes: a small upload, two kernel
+  /// launches and a wait, measured once on this device (median of 5); the
+  /// partition's cost model weighs blocks by it.
+  double blockOverheadSeconds();
   /// How many programs were compiled from source by this context (tests).
   int sourceBuilds() const { return source_builds_; }
 
@@ -55,6 +59,7 @@ class DeviceContext {
   DeviceLimits limits_;
   std::map<std::string, cl::Program> programs_;
   int source_builds_ = 0;
+  double block_overhead_s_ = -1.0;
 };
 
 }  // namespace clvr

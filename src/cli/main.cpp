@@ -191,6 +191,8 @@ int run(int argc, char** argv) {
   render->add_option("--stats", ro.stats, "write render statistics as JSON to this file");
   render->add_option("--device", ro.device, "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
   render->add_flag("--reference", ro.reference, "render with the C++ in-core reference renderer");
+  bool no_cull = false;
+  render->add_flag("--no-cull", no_cull, "render every block and sample (no empty, frustum, occlusion or macro-cell culling)");
   addRawFlags(render, ro.raw);
 
   ConvertCommand cc;
@@ -210,6 +212,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  ro.settings.cull = !no_cull;
   if (render->parsed())
     return runRender(ro, size, eye, center, up, orbit, device_mem, host_mem, storage, filter, background);
   if (convert->parsed()) {

@@ -163,6 +163,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
 
   PartitionLimits pl;
   pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
+  pl.cost.block_s = dev.blockOverheadSeconds();
   Index3 axis_max;
   for (int a = 0; a < 3; ++a)
     axis_max[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
@@ -235,7 +236,7 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
   const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
   const std::string defines = fmt("-DVOXEL_T=", voxelType(v.dtype),
                                   plan.storage == Storage::Image ? " -DSTORAGE_IMAGE" : " -DSTORAGE_BUFFER",
-                                  linear ? " -DFILTER_LINEAR" : "");
+                                  linear ? " -DFILTER_LINEAR" : "", " -DMACRO_SHIFT=", kMacroShift);
   cl::Kernel raycast(dev.program("raycast", defines), "raycast_block");
   cl::Kernel composite(dev.program("composite", ""), "composite_under");
   cl::Kernel occlusion(dev.program("composite", ""), "footprint_visible");

@@ -14,8 +14,10 @@
 
 namespace clvr {
 
-/// Edge of a macro-cell in voxels (of trilinear base positions).
-constexpr int kMacroCell = 8;
+/// Edge of a macro-cell in voxels (of trilinear base positions): a power of
+/// two, so the kernel finds a sample's cell with shifts.
+constexpr int kMacroShift = 3;
+constexpr int kMacroCell = 1 << kMacroShift;
 
 /// Value ranges of the macro-cells of a block: cell c covers base voxels
 /// core.lo + [c, c+1) * kMacroCell (within the core), and its range spans
