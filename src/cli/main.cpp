@@ -191,6 +191,7 @@ int run(int argc, char** argv) {
   render->add_option("--stats", ro.stats, "write render statistics as JSON to this file");
   render->add_option("--device", ro.device, "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
   render->add_flag("--reference", ro.reference, "render with the C++ in-core reference renderer");
+  render->add_option("--partition", ro.settings.partition, "semi (default), octree or uniform:EDGE, to compare partitions");
   bool no_cull = false;
   render->add_flag("--no-cull", no_cull, "render every block and sample (no empty, frustum, occlusion or macro-cell culling)");
   addRawFlags(render, ro.raw);

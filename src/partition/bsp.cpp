@@ -51,14 +51,39 @@ struct Builder {
     return bytesOf(bricks) <= limits.max_block_bytes;
   }
 
-  // The estimated cost of a box rendered as max(1, bytes / max) blocks (a
+  // The cost of rendering `bricks` as it is: max(1, bytes / max) blocks (a
   // fraction: ceil would favour lopsided cuts of boxes that must be cut
-  // again anyway); zero when it is wholly empty (culled unread).
-  double estimate(const Box3& bricks) const {
-    if (emptyCount(bricks) == bricks.count()) return 0.0;
+  // again anyway) plus its bytes.
+  double asIs(const Box3& bricks) const {
     const double bytes = double(bytesOf(bricks));
     const double blocks = std::max(1.0, bytes / double(limits.max_block_bytes));
     return blocks * limits.cost.block_s + bytes * limits.cost.byte_s;
+  }
+
+  // The smallest box holding every occupied brick of `bricks` (empty if none).
+  Box3 occupiedBox(const Box3& bricks) const {
+    Box3 b = bricks;
+    for (int a = 0; a < 3; ++a) {
+      const auto slabOccupied = [&](int64_t i) {
+        Box3 slab = b;
+        slab.lo[a] = i;
+        slab.hi[a] = i + 1;
+        return emptyCount(slab) < slab.count();
+      };
+      while (b.lo[a] < b.hi[a] && !slabOccupied(b.lo[a])) ++b.lo[a];
+      while (b.hi[a] > b.lo[a] && !slabOccupied(b.hi[a] - 1)) --b.hi[a];
+      if (b.lo[a] >= b.hi[a]) return Box3{};
+    }
+    return b;
+  }
+
+  // What a box may cost once cut down further: zero when wholly empty, else
+  // the box around its occupied bricks rendered as it is. This looks past
+  // the next cut, so a plane that helps only together with later planes (a
+  // blob in each corner) still scores.
+  double potential(const Box3& bricks) const {
+    const Box3 occ = occupiedBox(bricks);
+    return occ.empty() ? 0.0 : asIs(occ);
   }
 
   int build(const Box3& bricks) {
@@ -92,7 +117,7 @@ struct Builder {
         lo.hi[a] = s;
         hi.lo[a] = s;
         const double bl = double(bytesOf(lo)), bh = double(bytesOf(hi));
-        const std::array<double, 3> score{estimate(lo) + estimate(hi), std::max(bl, bh) / double(bytesOf(bricks)),
+        const std::array<double, 3> score{potential(lo) + potential(hi), std::max(bl, bh) / double(bytesOf(bricks)),
                                           1.0 - double(bricks.extent(a)) / double(longest)};
         const double tol = best[0] < inf ? 1e-9 * std::max(1.0, best[0]) : 0.0;
         const bool better = best_axis < 0 || score[0] < best[0] - tol ||
@@ -106,7 +131,7 @@ struct Builder {
       }
     }
     CLVR_CHECK(best_axis >= 0);
-    if (fits_here && best[0] >= estimate(bricks) * (1.0 - 1e-9)) return make_leaf();
+    if (fits_here && best[0] >= asIs(bricks) * (1.0 - 1e-9)) return make_leaf();
     Box3 lo = bricks, hi = bricks;
     lo.hi[best_axis] = best_split;
     hi.lo[best_axis] = best_split;

@@ -10,13 +10,16 @@
 // inside an occupied leaf are paid for as bytes. The tree is built top down
 // over the brick grid (split planes on brick boundaries: adaptive positions,
 // a bounded number of candidates, cheap to build). At each node every plane
-// on every axis is scored by the cost of its two children, each estimated as
-// max(1, bytes / max_block_bytes) blocks plus its bytes (zero when wholly
-// empty); ties go to the more balanced plane, then the longer axis. A node
-// that does not fit the limits (bytes with ghosts, and the device's 3D-image
-// size per axis) is always cut at its best plane; a node that fits is cut
-// only when its best plane costs less than the node as one block - that is,
-// when it separates enough empty space to pay for an extra block. A wholly
+// on every axis is scored by the potential cost of its two children: zero for
+// a wholly empty child, else the cost of the box around its occupied bricks
+// as max(1, bytes / max_block_bytes) blocks plus its bytes. (Scoring the
+// occupied box looks past the next cut, so planes between scattered objects
+// score before the planes that finally isolate them.) Ties go to the more
+// balanced plane, then the longer axis. A node that does not fit the limits
+// (bytes with ghosts, and the device's 3D-image size per axis) is always cut
+// at its best plane; a node that fits is cut only when its best plane's
+// potential is below the node's own cost as one block - when it separates
+// enough empty space to pay for more blocks. A wholly
 // empty node is a culled leaf.
 #pragma once
 

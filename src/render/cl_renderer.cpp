@@ -14,6 +14,7 @@
 #include "cl/cl_error.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
+#include "partition/alternatives.h"
 #include "partition/empty_space.h"
 #include "render/macro_cells.h"
 #include "util/error.h"
@@ -141,6 +142,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   const DeviceLimits& lim = dev.limits();
   const VolumeInfo& v = src.info();
   RenderPlan plan;
+  checkPartitionName(s.partition);
   plan.device_mem = s.device_mem ? s.device_mem : lim.global_mem / 2;
   switch (s.storage) {
     case StorageChoice::Auto: plan.storage = autoStorage(lim); break;
@@ -180,7 +182,12 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       const int64_t cube = int64_t(std::cbrt(double(pl.max_block_bytes / uint64_t(bpv))) + 1e-9);
       for (int a = 0; a < 3; ++a) pl.max_block_dims[a] = std::min(axis_max[a], cube);
     }
-    plan.tree = buildBsp(src, pl, empty);  // throws once a single brick no longer fits
+    if (s.partition == "semi")
+      plan.tree = buildBsp(src, pl, empty);  // throws once a single brick no longer fits
+    else if (s.partition == "octree")
+      plan.tree = buildOctree(src, pl, empty);
+    else
+      plan.tree = buildUniform(src, std::stoll(s.partition.substr(8)), empty);
     SlotShape shape;
     uint64_t cells = 1;
     for (const BspLeaf& leaf : plan.tree.leaves) {
@@ -201,6 +208,9 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
           1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), (block_budget - cells) / bytes)));
       return plan;
     }
+    if (s.partition.rfind("uniform:", 0) == 0)
+      throw BudgetError(fmt("--partition ", s.partition, ": blocks of ", bytes, " bytes do not fit --device-mem ",
+                            plan.device_mem));
   }
 }
 

@@ -37,6 +37,9 @@ struct RenderSettings {
   /// off screen, blocks behind opaque pixels, and empty macro-cells inside
   /// blocks. All of it is lossless; false renders everything (for tests).
   bool cull = true;
+  /// The partition: "semi" (the cost-model BSP), or for comparison
+  /// "uniform:EDGE" or "octree" (partition/alternatives.h).
+  std::string partition = "semi";
 
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {

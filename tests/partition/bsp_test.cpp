@@ -5,6 +5,7 @@
 #include <random>
 #include <set>
 
+#include "partition/alternatives.h"
 #include "partition/bsp.h"
 #include "support/scenes.h"
 #include "util/error.h"
@@ -82,10 +83,50 @@ double entry(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& lo, con
   return t0 < t1 - 1e-9 ? t0 : -1;  // a proper crossing, not a graze
 }
 
+void expectVisibilityOrder(const BspTree& t);
+
 TEST(Bsp, FrontToBackIsAVisibilityOrderFromRandomEyes) {
   auto src = test::fieldVolume("smooth", 90, DType::U8, 10);
   const BspTree t = buildBsp(*src, bytesLimit(30000), {});
   ASSERT_GE(t.leaves.size(), 20u);
+  expectVisibilityOrder(t);
+}
+
+// Every sample has exactly one owner leaf.
+void expectTiles(const BspTree& t, const Index3& dims) {
+  std::vector<int> owner(size_t(dims[0] * dims[1] * dims[2]), 0);
+  for (const BspLeaf& l : t.leaves)
+    for (int64_t z = l.core.lo[2]; z < l.core.hi[2]; ++z)
+      for (int64_t y = l.core.lo[1]; y < l.core.hi[1]; ++y)
+        for (int64_t x = l.core.lo[0]; x < l.core.hi[0]; ++x) owner[size_t((z * dims[1] + y) * dims[0] + x)]++;
+  for (int c : owner) ASSERT_EQ(c, 1);
+}
+
+TEST(PartitionAlternatives, UniformBlocksHaveTheirEdgeAndTileTheVolume) {
+  auto src = test::fieldVolume("smooth", 90, DType::U8, 10);
+  const BspTree t = buildUniform(*src, 30, {});
+  EXPECT_EQ(t.leaves.size(), 27u);
+  for (const BspLeaf& l : t.leaves)
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(l.core.extent(a), 30);
+  expectTiles(t, src->info().dims);
+  expectVisibilityOrder(t);
+  EXPECT_THROW(buildUniform(*src, 25, {}), InputError);
+}
+
+TEST(PartitionAlternatives, OctreeSubdividesMixedSpaceDownToBricks) {
+  auto src = test::fieldVolume("smooth", 80, DType::U8, 10);  // 8^3 bricks
+  std::vector<uint8_t> empty(512, 1);
+  empty[0] = 0;  // one occupied corner brick
+  const BspTree t = buildOctree(*src, bytesLimit(1u << 30), empty);
+  int occupied = 0;
+  for (const BspLeaf& l : t.leaves) occupied += l.empty ? 0 : 1;
+  EXPECT_EQ(occupied, 1);
+  EXPECT_EQ(t.leaves.size(), 1u + 3u * 3u) << "three levels, each cutting off an empty half in x, y and z";
+  expectTiles(t, src->info().dims);
+  expectVisibilityOrder(t);
+}
+
+void expectVisibilityOrder(const BspTree& t) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> pos(-100, 190), dir(-1, 1);
   int checked = 0;
@@ -114,7 +155,7 @@ TEST(Bsp, FrontToBackIsAVisibilityOrderFromRandomEyes) {
       }
     }
   }
-  EXPECT_GT(checked, 1000);
+  EXPECT_GT(checked, 2 * int(t.leaves.size()));
 }
 
 }  // namespace

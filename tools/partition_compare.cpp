@@ -1,0 +1,159 @@
+// Benchmark: the semi-adaptive cost-model BSP against uniform blocks of fixed
+// sizes and a fully adaptive octree-style subdivision, on the same data and
+// views. Prints, per scene and partition: blocks (rendered/total), bytes read,
+// ghost overhead (stored bytes of rendered blocks over their owned bytes),
+// samples, and the median render time of repeated runs, all measured side by
+// side in one run. Also prints bytes read by culling reason on a sparse and
+// an occluded scene, and the ratio of bytes read to contributing blocks.
+//   partition_compare [--size N] [--repeats R]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "cl/device_context.h"
+#include "io/procedural.h"
+#include "render/cl_renderer.h"
+#include "store/memory_source.h"
+
+using namespace clvr;
+
+namespace {
+
+struct Scene {
+  std::string name;
+  std::unique_ptr<MemorySource> src;
+  TransferFunction tf;
+  CameraSpec camera;
+};
+
+double blobs(double x, double y, double z) {
+  const double c[][3] = {{-0.6, -0.5, -0.4}, {0.5, -0.6, 0.3}, {0.1, 0.55, -0.5}, {-0.4, 0.4, 0.6}, {0.6, 0.5, 0.55}, {0, 0, 0}};
+  double f = 0;
+  for (const auto& p : c) f = std::max(f, std::exp(-((x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2])) / (2 * 0.06 * 0.06)));
+  return f;
+}
+
+// A CT-like scene: a dense shell (skin/bone) with sparse interior structure.
+double shell(double x, double y, double z) {
+  const double r = std::sqrt(x * x + y * y + z * z);
+  const double wall = std::exp(-std::pow((r - 0.85) / 0.04, 2.0));
+  return std::max(wall, 0.7 * marschnerLobb(x, y, z) * (r < 0.5 ? 1.0 : 0.0));
+}
+
+TransferFunction windowTf() {
+  TransferFunction tf;
+  tf.points = {{0, 0, 0, 0, 0}, {40, 0.2, 0.4, 1.0, 0.0}, {120, 1.0, 0.6, 0.2, 0.3}, {255, 1, 1, 1, 0.9}};
+  tf.unit_distance = 2.0;
+  return tf;
+}
+
+Scene makeScene(const std::string& name, int64_t n, double (*f)(double, double, double), TransferFunction tf) {
+  VolumeInfo v;
+  v.dims = {n, n, n};
+  Scene s{name, std::make_unique<MemorySource>(sampleField(v, f), v, 32, 2), tf, {}};
+  s.camera.azimuth = 35;
+  s.camera.elevation = 25;
+  return s;
+}
+
+int culled(const RenderStats& st, const char* why) { return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int64_t n = 256;
+  int repeats = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--size")) n = std::atoll(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
+  }
+  DeviceContext dev;
+  std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
+              dev.limits().name.c_str(), (long long)n, repeats);
+  std::printf("block overhead measured on the device: %.1f us\n\n", dev.blockOverheadSeconds() * 1e6);
+
+  std::vector<Scene> scenes;
+  scenes.push_back(makeScene("sparse blobs", n, blobs, windowTf()));
+  scenes.push_back(makeScene("shell + core", n, shell, windowTf()));
+  scenes.push_back(makeScene("marschner-lobb", n, marschnerLobb, loadTransferFunction("fire", 0, 255)));
+
+  std::vector<std::string> partitions{"semi", "octree"};
+  for (int64_t e = 32; e <= n; e *= 2) partitions.push_back("uniform:" + std::to_string(e));
+  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %9s\n", "scene", "partition", "blocks", "of", "bytes read", "ghost",
+              "samples", "time ms");
+  for (const Scene& sc : scenes) {
+    for (const std::string& p : partitions) {
+      RenderSettings s;
+      s.width = s.height = 256;
+      s.tf = sc.tf;
+      s.camera = sc.camera;
+      s.partition = p;
+      s.device_mem = 256ull << 20;
+      std::vector<double> times;
+      RenderStats st;
+      for (int r = 0; r < repeats; ++r) {
+        renderOpenCL(*sc.src, dev, s, &st);
+        times.push_back(st.total_s);
+      }
+      std::sort(times.begin(), times.end());
+      // Ghost overhead: stored bytes of the rendered blocks over their owned bytes.
+      const RenderPlan plan = planRender(*sc.src, dev, s, buildTfTable(s.tf, s.stepFor(sc.src->info().spacing)));
+      double stored = 0, owned = 0;
+      for (const BspLeaf& l : plan.tree.leaves)
+        if (!l.empty) {
+          stored += double(l.bytes);
+          owned += double(l.core.count());
+        }
+      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %9.1f\n", sc.name.c_str(), p.c_str(), st.blocks_rendered,
+                  st.blocks_total, (unsigned long long)st.bytes_read, owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0,
+                  (unsigned long long)st.samples, times[times.size() / 2] * 1e3);
+    }
+    std::printf("\n");
+  }
+
+  // Bytes by culling reason, semi-adaptive partition, with a tight budget.
+  std::printf("%-22s %7s %7s %7s %8s %9s %13s %13s %7s\n", "scene (semi, 4 MiB)", "blocks", "empty", "frustum",
+              "occluded", "rendered", "bytes read", "contributing", "ratio");
+  const auto report = [&](const char* name, const BrickSource& src, RenderSettings s) {
+    RenderStats on, off;
+    renderOpenCL(src, dev, s, &on);
+    s.cull = false;
+    renderOpenCL(src, dev, s, &off);
+    std::printf("%-22s %7d %7d %7d %8d %9d %13llu %13llu %7.3f   (no culling: %llu bytes)\n", name, on.blocks_total,
+                culled(on, "empty"), culled(on, "frustum"), culled(on, "occluded"), on.blocks_rendered,
+                (unsigned long long)on.bytes_read, (unsigned long long)on.bytes_contributing,
+                double(on.bytes_read) / double(std::max<uint64_t>(1, on.bytes_contributing)),
+                (unsigned long long)off.bytes_read);
+  };
+  {
+    RenderSettings s;
+    s.width = s.height = 256;
+    s.tf = windowTf();
+    s.camera = scenes[0].camera;
+    s.device_mem = 4u << 20;
+    report("sparse blobs", *scenes[0].src, s);
+  }
+  {
+    VolumeInfo v;
+    v.dims = {n, n, n};
+    const auto front = [](double x, double y, double z) {
+      return x < -0.85 ? 1.0 : 0.5 + 0.3 * std::sin(5 * y) * std::cos(4 * z);
+    };
+    MemorySource src(sampleField(v, front), v, 32, 2);
+    RenderSettings s;
+    s.width = s.height = 256;
+    s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+    const double c = 0.5 * double(n - 1);
+    s.camera.eye = glm::dvec3(-4.0 * n, c, c);
+    s.camera.center = glm::dvec3(c, c, c);
+    s.camera.up = glm::dvec3(0, 0, 1);
+    s.camera.ortho_half_height = c;
+    s.device_mem = 4u << 20;
+    report("dense front hides back", src, s);
+  }
+  return 0;
+}
