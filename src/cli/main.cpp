@@ -1,6 +1,7 @@
 // The `clvr` command line: render, convert and devices. Every error ends here
 // as one line on stderr and a non-zero exit; outputs are written atomically
 // after the work succeeds, so a failure leaves no file behind.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -19,6 +20,7 @@
 #include "render/reference_renderer.h"
 #include "store/memory_source.h"
 #include "store/raw_source.h"
+#include "store/pyramid.h"
 #include "store/store_source.h"
 #include "util/error.h"
 
@@ -39,7 +41,20 @@ RawDesc rawDescFor(const std::string& path, const RawFlags& flags) {
   return rawDescFromFlags(path, flags);
 }
 
-std::unique_ptr<BrickSource> openInput(const RenderOptions& o) {
+std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o);
+
+/// The input's brick sources: level 0 first, then any pyramid levels.
+std::vector<std::unique_ptr<BrickSource>> openInput(const RenderOptions& o) {
+  std::vector<std::unique_ptr<BrickSource>> levels;
+  if (!o.demo && !o.input.empty() && isStore(o.input)) {
+    for (auto& l : openPyramid(o.input)) levels.push_back(std::move(l));
+    return levels;
+  }
+  levels.push_back(openLevel0(o));
+  return levels;
+}
+
+std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o) {
   if (o.demo) {
     VolumeInfo v;
     v.dims = {kDemoSize, kDemoSize, kDemoSize};
@@ -124,7 +139,8 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
   if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
 
-  std::unique_ptr<BrickSource> src = openInput(o);
+  const std::vector<std::unique_ptr<BrickSource>> levels = openInput(o);
+  const BrickSource* src = levels[0].get();
   const VolumeInfo& v = src->info();
   if (s.step > 0.0 && s.step < 1e-4 * std::min({v.spacing.x, v.spacing.y, v.spacing.z}))
     throw InputError(fmt("--step ", s.step, ": below 1e-4 of the spacing; that many samples is not a render"));
@@ -153,7 +169,9 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
     img = renderReference(*src, s, &stats);
   } else {
     DeviceContext dev(o.device);
-    img = renderOpenCL(*src, dev, s, &stats);
+    std::vector<const BrickSource*> ptrs;
+    for (const auto& l : levels) ptrs.push_back(l.get());
+    img = renderOpenCL(ptrs, dev, s, &stats);
   }
   writeImage(o.output, img, s.background);
   if (!o.stats.empty()) writeTextAtomically(o.stats, stats.toJson().dump(2) + "\n");
@@ -191,6 +209,9 @@ int run(int argc, char** argv) {
   render->add_option("--stats", ro.stats, "write render statistics as JSON to this file");
   render->add_option("--device", ro.device, "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
   render->add_flag("--reference", ro.reference, "render with the C++ in-core reference renderer");
+  std::string lod = "0";
+  render->add_option("--lod", lod, "pyramid level: 0 (full resolution, default), N, or auto (per block, see --lod-pixels)");
+  render->add_option("--lod-pixels", ro.settings.lod_pixels, "auto LOD: largest projected voxel in pixels (default 1)");
   render->add_option("--partition", ro.settings.partition, "semi (default), octree or uniform:EDGE, to compare partitions");
   bool no_cull = false;
   render->add_flag("--no-cull", no_cull, "render every block and sample (no empty, frustum, occlusion or macro-cell culling)");
@@ -204,6 +225,9 @@ int run(int argc, char** argv) {
   convert->add_option("--brick", cc.options.brick_size, "brick edge in samples (default 64)");
   convert->add_option("--ghost", cc.options.ghost, "ghost voxels on every inner face (default 2)");
   convert->add_option("--mem", mem, "memory budget of the pass (default 256M)");
+  std::string levels_arg = "auto";
+  convert->add_option("--levels", levels_arg,
+                      "pyramid levels of half resolution: auto (until one brick holds a level) or N; 0 for none");
   addRawFlags(convert, cc.raw);
 
   app.add_subcommand("devices", "list the OpenCL devices");
@@ -214,6 +238,18 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
   ro.settings.cull = !no_cull;
+  if (lod == "auto") {
+    ro.settings.lod = -1;
+  } else {
+    try {
+      size_t used = 0;
+      ro.settings.lod = std::stoi(lod, &used);
+      if (used != lod.size() || ro.settings.lod < 0) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw InputError(fmt("--lod '", lod, "': expected auto or a level number >= 0"));
+    }
+  }
+  if (!(ro.settings.lod_pixels > 0.0)) throw InputError("--lod-pixels: expected a positive number of pixels");
   if (render->parsed())
     return runRender(ro, size, eye, center, up, orbit, device_mem, host_mem, storage, filter, background);
   if (convert->parsed()) {
@@ -223,9 +259,33 @@ int run(int argc, char** argv) {
     const RawDesc desc = rawDescFor(cc.input, cc.raw);
     validateRawFile(desc);
     const RawRegionReader reader(desc);
-    const ConvertReport r = convertToStore(reader, cc.output, cc.options);
-    std::cerr << "clvr: wrote " << cc.output << ": " << r.bricks << " bricks, " << r.bytes_read << " bytes read, "
-              << r.bytes_written << " written in " << r.seconds << " s\n";
+    int levels = 0;  // auto
+    if (levels_arg != "auto") {
+      try {
+        size_t used = 0;
+        levels = std::stoi(levels_arg, &used);
+        if (used != levels_arg.size() || levels < 0 || levels > 20) throw std::invalid_argument("");
+      } catch (const std::exception&) {
+        throw InputError(fmt("--levels '", levels_arg, "': expected auto or a number of levels in 0..20"));
+      }
+      if (levels == 0) levels = -1;  // none
+    }
+    // Level 0 and the pyramid are built under a partial name and renamed
+    // together, so OUT appears complete or not at all.
+    const std::string partial = cc.output + ".partial-" + std::to_string(::getpid());
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      const ConvertReport r = convertToStore(reader, partial, cc.options);
+      const int built = levels < 0 ? 0 : buildPyramid(partial, levels, cc.options);
+      std::filesystem::rename(partial, cc.output);
+      std::cerr << "clvr: wrote " << cc.output << ": " << r.bricks << " bricks, " << built << " pyramid levels, "
+                << r.bytes_read << " bytes read, " << r.bytes_written << " written (level 0) in "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+    } catch (...) {
+      std::error_code ec;
+      std::filesystem::remove_all(partial, ec);
+      throw;
+    }
     return 0;
   }
   const auto devices = listDevices();

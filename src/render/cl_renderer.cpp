@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <list>
+#include <memory>
 #include <map>
 
 #include "cache/block_assembly.h"
@@ -215,6 +216,29 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
 }
 
 ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderSettings& s, RenderStats* stats) {
+  return renderOpenCL(std::vector<const BrickSource*>{&src}, dev, s, stats);
+}
+
+int chooseLevel(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& spacing,
+                int levels, const RenderSettings& s) {
+  if (s.lod >= 0) return std::min(s.lod, levels - 1);
+  const double voxel = std::max({spacing.x, spacing.y, spacing.z});
+  // World size of one pixel at the block's nearest point (perspective), or
+  // everywhere (parallel projection).
+  double pixel = 2.0 * cam.ortho_half_height / cam.height;
+  if (!cam.ortho()) {
+    const glm::dvec3 gap = glm::max(glm::max(lo - cam.eye, cam.eye - hi), glm::dvec3(0.0));
+    pixel = glm::length(gap) * 2.0 * cam.tan_half_fov / cam.height;
+  }
+  int l = 0;
+  while (l + 1 < levels && voxel * double(int64_t(2) << l) <= s.lod_pixels * pixel) ++l;
+  return l;
+}
+
+ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceContext& dev, const RenderSettings& s,
+                       RenderStats* stats) {
+  CLVR_CHECK(!levels.empty());
+  const BrickSource& src = *levels[0];
   const auto t_start = std::chrono::steady_clock::now();
   const VolumeInfo& v = src.info();
   const ResolvedCamera rc = resolveCamera(s.camera, v, s.width, s.height);
@@ -251,12 +275,19 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
   cl::Kernel composite(dev.program("composite", ""), "composite_under");
   cl::Kernel occlusion(dev.program("composite", ""), "footprint_visible");
 
-  uint64_t largest_brick = 0;
-  for (int64_t i = 0; i < src.brickCount(); ++i) largest_brick = std::max(largest_brick, src.brick(i).bytes);
-  if (s.host_mem < largest_brick)
-    throw BudgetError(fmt("--host-mem ", s.host_mem, " bytes is too small: the largest brick with ghosts needs ",
-                          largest_brick, " bytes"));
-  BrickCache cache(src, s.host_mem);
+  // One brick cache per pyramid level in use, sharing --host-mem.
+  std::vector<std::unique_ptr<BrickCache>> caches;
+  const int nlevels = s.lod == 0 ? 1 : int(levels.size());
+  for (int l = 0; l < nlevels; ++l) {
+    const BrickSource& ls = *levels[size_t(l)];
+    uint64_t largest_brick = 0;
+    for (int64_t i = 0; i < ls.brickCount(); ++i) largest_brick = std::max(largest_brick, ls.brick(i).bytes);
+    const uint64_t share = s.host_mem / uint64_t(nlevels);
+    if (share < largest_brick)
+      throw BudgetError(fmt("--host-mem ", s.host_mem, " bytes is too small: the largest brick with ghosts needs ",
+                            largest_brick, " bytes", nlevels > 1 ? fmt(" in each of ", nlevels, " levels") : ""));
+    caches.push_back(std::make_unique<BrickCache>(ls, share));
+  }
   std::vector<std::byte> staging;
   // Macro-cell ranges do not depend on the transfer function: kept per block
   // for as long as the block is resident, turned into occupancy per frame.
@@ -314,22 +345,57 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
         continue;
       }
     }
-    const Index3 dims{leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)};
+    // Level of detail: the coarsest level whose voxel projects to at most
+    // --lod-pixels pixels; a level whose data would not fit the slot falls
+    // back to a finer one. Level l's voxel coordinates are level 0's / 2^l
+    // exactly (a power of two), so ownership stays exact across levels.
+    int level = chooseLevel(rc, wlo, whi, v.spacing, nlevels, s);
+    Box3 data, bases;
+    for (;; --level) {
+      const BrickSource& ls = *levels[size_t(level)];
+      const float scale = float(int64_t(1) << level);
+      for (int a = 0; a < 3; ++a) {
+        bases.lo[a] = int64_t(std::floor(own_lo[a] / scale));
+        bases.hi[a] = std::min(ls.info().dims[a], int64_t(std::floor(own_hi[a] / scale)) + 1);
+      }
+      data = growClamped(bases, ls.ghost(), ls.info().dims);
+      bool fits = level == 0;
+      if (plan.storage == Storage::Image)
+        fits = fits || (data.extent(0) <= plan.slot.dims[0] && data.extent(1) <= plan.slot.dims[1] &&
+                        data.extent(2) <= plan.slot.dims[2]);
+      else
+        fits = fits || uint64_t(data.count()) <= plan.slot.voxels;
+      if (level == 0) data = leaf.data, bases = leaf.core;
+      if (fits) break;
+    }
+    const BrickSource& lsrc = *levels[size_t(level)];
+    const VolumeInfo& lv = lsrc.info();
+    const float scale = float(int64_t(1) << level);
+    for (int a = 0; a < 3; ++a) {
+      own_lo[a] /= scale;
+      own_hi[a] /= scale;
+    }
+    st.blocks_by_lod[level]++;
+    const Index3 dims{data.extent(0), data.extent(1), data.extent(2)};
+    const int key = id * 32 + level;
     bool uploaded = false;
-    cl::Memory& mem = residency.acquire(id, dims, [&] {
-      staging.resize(leaf.bytes);
-      assembleBlockFromBricks(cache, src, leaf.bricks, leaf.data, staging.data());
-      ranges[id] = macroRanges(staging.data(), leaf.data, leaf.core, v.dtype);
+    cl::Memory& mem = residency.acquire(key, dims, [&] {
+      staging.resize(size_t(data.count()) * size_t(dtypeBytes(v.dtype)));
+      if (level == 0)
+        assembleBlockFromBricks(*caches[0], src, leaf.bricks, data, staging.data());
+      else
+        assembleBlock(*caches[size_t(level)], lsrc, data, staging.data());
+      ranges[key] = macroRanges(staging.data(), data, bases, v.dtype);
       return staging.data();
     }, &uploaded);
-    const MacroRanges& mr = ranges.at(id);
+    const MacroRanges& mr = ranges.at(key);
     occupancy.push_back(s.cull ? macroOccupancy(mr, table) : std::vector<uint8_t>(mr.lo.size(), 1));
     q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, occupancy.back().size(), occupancy.back().data());
 
     blk.own_lo = {own_lo[0], own_lo[1], own_lo[2], 0.0f};
     blk.own_hi = {own_hi[0], own_hi[1], own_hi[2], 0.0f};
     blk.own_closed = {closed[0], closed[1], closed[2], 0};
-    blk.data_lo = {int(leaf.data.lo[0]), int(leaf.data.lo[1]), int(leaf.data.lo[2]), 0};
+    blk.data_lo = {int(data.lo[0]), int(data.lo[1]), int(data.lo[2]), 0};
     blk.data_dims = {int(dims[0]), int(dims[1]), int(dims[2]), 0};
     blk.slot_dims = {int(plan.slot.dims[0]), int(plan.slot.dims[1]), int(plan.slot.dims[2]), 0};
     blk.footprint = {fp.x0, fp.y0, fp.w, fp.h};
@@ -342,8 +408,9 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     blk.counter_mask = kCounters - 1;
     blk.ert = s.ert;
     blk.leaf = id;
+    const ClvrCamera block_cam = level == 0 ? cam : toDevice(rc, lv);
 
-    raycast.setArg(0, cam);
+    raycast.setArg(0, block_cam);
     raycast.setArg(1, blk);
     raycast.setArg(2, mem);
     raycast.setArg(3, tf.get());
@@ -381,10 +448,12 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     for (const auto& e : kernel_events) st.kernel_s += eventSeconds(e);
     for (const auto& e : composite_events) st.composite_s += eventSeconds(e);
     st.partition_s = partition_s;
-    st.io_s = cache.ioSeconds();
+    for (const auto& c : caches) {
+      st.io_s += c->ioSeconds();
+      st.bytes_read += c->bytesRead();
+      st.host_mem_peak += c->peakBytes();
+    }
     st.upload_s = residency.uploadSeconds();
-    st.bytes_read = cache.bytesRead();
-    st.host_mem_peak = cache.peakBytes();
     st.device_mem_peak = ledger.peak();
     st.device_mem_limit = ledger.limit();
     st.device = dev.limits().name;

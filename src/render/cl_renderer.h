@@ -42,6 +42,16 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& setti
 /// Renders one frame of `src` on `dev`.
 ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderSettings& settings,
                        RenderStats* stats = nullptr);
+/// Renders one frame of a pyramid: levels[0] at full resolution, levels[l]
+/// at 1/2^l (store/pyramid.h); settings.lod picks the level per block.
+ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceContext& dev,
+                       const RenderSettings& settings, RenderStats* stats = nullptr);
+
+/// The level a block spanning the world box [lo, hi] is drawn at: settings.lod
+/// when >= 0, else (auto) the coarsest of `levels` whose voxel, seen from the
+/// block's nearest point, spans at most settings.lod_pixels pixels.
+int chooseLevel(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& spacing,
+                int levels, const RenderSettings& settings);
 
 /// The pixels [x0, x0+w) x [y0, y0+h) whose rays may meet the world-space box
 /// [lo, hi]: those whose centres project into the box's bounding rectangle

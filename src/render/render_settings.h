@@ -40,6 +40,10 @@ struct RenderSettings {
   /// The partition: "semi" (the cost-model BSP), or for comparison
   /// "uniform:EDGE" or "octree" (partition/alternatives.h).
   std::string partition = "semi";
+  /// Pyramid level for every block, or -1 (auto): per block the coarsest
+  /// level whose voxel projects to at most lod_pixels pixels.
+  int lod = 0;
+  double lod_pixels = 1.0;
 
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {

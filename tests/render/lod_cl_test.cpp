@@ -1,0 +1,89 @@
+// Level of detail: a block drawn from pyramid level l samples exactly like a
+// render of that level alone (ownership stays exact across levels), and
+// --lod auto reads far fewer bytes than full resolution for a volume much
+// larger than the image, at a measured PSNR.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/memory_region_reader.h"
+#include "io/procedural.h"
+#include "render/reference_renderer.h"
+#include "store/pyramid.h"
+#include "support/scenes.h"
+#include "support/temp_dir.h"
+#include "support/test_device.h"
+
+namespace clvr {
+namespace {
+
+double psnr(const ImageRGBA& a, const ImageRGBA& b) {
+  double se = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) se += double(a.rgba[i] - b.rgba[i]) * double(a.rgba[i] - b.rgba[i]);
+  const double mse = se / double(a.rgba.size());
+  return mse > 0 ? 10.0 * std::log10(1.0 / mse) : INFINITY;
+}
+
+struct Pyramid {
+  test::TempDir dir;
+  std::vector<std::unique_ptr<StoreSource>> levels;
+  std::vector<const BrickSource*> ptrs() const {
+    std::vector<const BrickSource*> p;
+    for (const auto& l : levels) p.push_back(l.get());
+    return p;
+  }
+};
+
+std::unique_ptr<Pyramid> makePyramid(int64_t n, int64_t brick) {
+  auto p = std::make_unique<Pyramid>();
+  VolumeInfo v;
+  v.dims = {n, n, n};
+  convertToStore(MemoryRegionReader(sampleField(v, smoothField), v), p->dir.file("s"), ConvertOptions{brick, 2, 8u << 20});
+  buildPyramid(p->dir.file("s"), 0, ConvertOptions{brick, 2, 8u << 20});
+  p->levels = openPyramid(p->dir.file("s"));
+  return p;
+}
+
+TEST(Lod, ABlockAtLevelOneSamplesLikeLevelOneAlone) {
+  auto p = makePyramid(129, 16);  // (dims - 1) even: level 1 spans the same box
+  ASSERT_GE(p->levels.size(), 2u);
+  RenderSettings s = test::baseSettings(96, 72);
+  s.camera.azimuth = 20;
+  s.camera.elevation = 30;
+  s.step = 0.7;
+  s.lod = 1;
+  s.device_mem = test::budgetForBlocks(*p->levels[0], s, 40 * 40 * 40);
+  RenderStats st;
+  const ImageRGBA img = renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
+  const ImageRGBA ref = renderReference(*p->levels[1], s);  // the same rays and steps over level 1 alone
+  const float diff = maxAbsDifference(img, ref);
+  std::printf("  %d blocks, all at level %d; max |diff| vs the level-1 reference = %.3g\n", st.blocks_rendered,
+              st.blocks_by_lod.begin()->first, diff);
+  EXPECT_EQ(st.blocks_by_lod.size(), 1u);
+  EXPECT_EQ(st.blocks_by_lod.begin()->first, 1);
+  EXPECT_GE(st.blocks_rendered, 8);
+  EXPECT_LE(diff, 1.0f / 255.0f);
+  EXPECT_GT(test::meanAlpha(ref), 0.05);
+}
+
+TEST(Lod, AutoReadsFarFewerBytesForASmallImage) {
+  auto p = makePyramid(256, 32);
+  RenderSettings s = test::baseSettings(48, 48);
+  s.camera.azimuth = 30;
+  s.camera.elevation = 20;
+  s.device_mem = 64u << 20;
+  RenderStats full, lod;
+  const ImageRGBA a = renderOpenCL(p->ptrs(), test::testDevice(), s, &full);
+  s.lod = -1;
+  const ImageRGBA b = renderOpenCL(p->ptrs(), test::testDevice(), s, &lod);
+  const double ratio = double(full.bytes_read) / double(lod.bytes_read);
+  std::printf("  --lod 0: %llu bytes, %.3f s; --lod auto: %llu bytes (levels", (unsigned long long)full.bytes_read,
+              full.total_s, (unsigned long long)lod.bytes_read);
+  for (const auto& [l, n] : lod.blocks_by_lod) std::printf(" %d:%d", l, n);
+  std::printf("), %.3f s; %.1fx fewer bytes, PSNR %.1f dB\n", lod.total_s, ratio, psnr(a, b));
+  EXPECT_GE(ratio, 8.0);
+  EXPECT_GT(psnr(a, b), 25.0);
+}
+
+}  // namespace
+}  // namespace clvr
