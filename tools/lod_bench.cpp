@@ -1,0 +1,115 @@
+// Benchmark: level of detail on a volume much larger than the image. Builds
+// a store with its pyramid straight from a procedural reader (no raw file),
+// then renders it at full resolution (--lod 0) and with --lod auto, side by
+// side, and prints bytes read, render time, blocks per level and the PSNR of
+// the LOD image against the full-resolution one.
+//   lod_bench [--size N] [--image W] [--dir DIR] [--keep]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cl/device_context.h"
+#include "render/cl_renderer.h"
+#include "store/pyramid.h"
+#include "store/volume_divider.h"
+
+using namespace clvr;
+
+namespace {
+
+// A separable smooth field, cheap enough for billions of samples: the
+// product of three 1D profiles of soft bumps, quantized to uint8.
+class SeparableReader : public RegionReader {
+ public:
+  explicit SeparableReader(int64_t n) {
+    info_.dims = {n, n, n};
+    for (int a = 0; a < 3; ++a) {
+      profile_[a].resize(size_t(n));
+      for (int64_t i = 0; i < n; ++i) {
+        const double x = -1.0 + 2.0 * double(i) / double(n - 1);
+        profile_[a][size_t(i)] = float(0.5 + 0.5 * std::cos(3.0 * M_PI * x * (1.0 + 0.3 * a)) * std::exp(-x * x));
+      }
+    }
+  }
+  const VolumeInfo& info() const override { return info_; }
+  void readBox(const Box3& b, std::byte* out) const override {
+    size_t o = 0;
+    for (int64_t z = b.lo[2]; z < b.hi[2]; ++z)
+      for (int64_t y = b.lo[1]; y < b.hi[1]; ++y) {
+        const float yz = profile_[1][size_t(y)] * profile_[2][size_t(z)];
+        for (int64_t x = b.lo[0]; x < b.hi[0]; ++x)
+          out[o++] = std::byte(uint8_t(std::lround(255.0f * profile_[0][size_t(x)] * yz)));
+      }
+  }
+  std::string describe() const override { return "separable procedural volume"; }
+
+ private:
+  VolumeInfo info_;
+  std::vector<float> profile_[3];
+};
+
+double psnr(const ImageRGBA& a, const ImageRGBA& b) {
+  double se = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) se += double(a.rgba[i] - b.rgba[i]) * double(a.rgba[i] - b.rgba[i]);
+  return se > 0 ? 10.0 * std::log10(double(a.rgba.size()) / se) : INFINITY;
+}
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int64_t n = 1024;
+  int image = 256;
+  std::string dir = "/tmp/clvr-lod-bench";
+  bool keep = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--size") && i + 1 < argc) n = std::atoll(argv[++i]);
+    else if (!std::strcmp(argv[i], "--image") && i + 1 < argc) image = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--dir") && i + 1 < argc) dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--keep")) keep = true;
+  }
+  const std::string store = dir + "/volume.clvr";
+  if (!std::filesystem::exists(store)) {
+    std::filesystem::create_directories(dir);
+    const SeparableReader reader(n);
+    const ConvertOptions opt{64, 2, 512ull << 20};
+    auto t = std::chrono::steady_clock::now();
+    const ConvertReport r = convertToStore(reader, store, opt);
+    const double t0 = since(t);
+    t = std::chrono::steady_clock::now();
+    const int levels = buildPyramid(store, 0, opt);
+    std::printf("built %lld^3 uint8 store: %.1f GiB level 0 in %.1f s, %d pyramid levels in %.1f s\n", (long long)n,
+                double(r.bytes_written) / (1ull << 30), t0, levels, since(t));
+  }
+  const auto levels = openPyramid(store);
+  std::vector<const BrickSource*> ptrs;
+  for (const auto& l : levels) ptrs.push_back(l.get());
+  DeviceContext dev;
+  RenderSettings s;
+  s.width = s.height = image;
+  s.tf = loadTransferFunction("fire", 0, 255);
+  s.tf.unit_distance = double(n) / 64.0;
+  s.device_mem = 1ull << 30;
+  s.host_mem = 2ull << 30;
+  RenderStats full, lod;
+  const ImageRGBA a = renderOpenCL(ptrs, dev, s, &full);
+  s.lod = -1;
+  const ImageRGBA b = renderOpenCL(ptrs, dev, s, &lod);
+  std::printf("%lld^3 into %dx%d on %s\n", (long long)n, image, image, dev.limits().name.c_str());
+  std::printf("  --lod 0:    %14llu bytes read, %8.2f s, %d blocks\n", (unsigned long long)full.bytes_read,
+              full.total_s, full.blocks_rendered);
+  std::printf("  --lod auto: %14llu bytes read, %8.2f s, blocks per level:", (unsigned long long)lod.bytes_read,
+              lod.total_s);
+  for (const auto& [l, c] : lod.blocks_by_lod) std::printf(" L%d=%d", l, c);
+  std::printf("\n  %.1fx fewer bytes, %.1fx faster, PSNR %.1f dB against full resolution\n",
+              double(full.bytes_read) / double(lod.bytes_read), full.total_s / lod.total_s, psnr(a, b));
+  if (!keep) std::filesystem::remove_all(dir);
+  return 0;
+}
