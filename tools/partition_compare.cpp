@@ -115,8 +115,9 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
 
-  // Bytes by culling reason, semi-adaptive partition, with a tight budget.
-  std::printf("%-22s %7s %7s %7s %8s %9s %13s %13s %7s\n", "scene (semi, 4 MiB)", "blocks", "empty", "frustum",
+  // Bytes by culling reason, semi-adaptive partition, default 64^3 bricks, a
+  // tight budget.
+  std::printf("%-22s %7s %7s %7s %8s %9s %13s %13s %7s\n", "scene (64^3 bricks)", "blocks", "empty", "frustum",
               "occluded", "rendered", "bytes read", "contributing", "ratio");
   const auto report = [&](const char* name, const BrickSource& src, RenderSettings s) {
     RenderStats on, off;
@@ -135,7 +136,10 @@ int main(int argc, char** argv) {
     s.tf = windowTf();
     s.camera = scenes[0].camera;
     s.device_mem = 4u << 20;
-    report("sparse blobs", *scenes[0].src, s);
+    VolumeInfo v;
+    v.dims = {n, n, n};
+    MemorySource src(sampleField(v, blobs), v, 64, 2);
+    report("sparse blobs", src, s);
   }
   {
     VolumeInfo v;
@@ -143,7 +147,7 @@ int main(int argc, char** argv) {
     const auto front = [](double x, double y, double z) {
       return x < -0.85 ? 1.0 : 0.5 + 0.3 * std::sin(5 * y) * std::cos(4 * z);
     };
-    MemorySource src(sampleField(v, front), v, 32, 2);
+    MemorySource src(sampleField(v, front), v, 64, 2);
     RenderSettings s;
     s.width = s.height = 256;
     s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
