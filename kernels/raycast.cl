@@ -2,13 +2,17 @@
  * Launch: 2D over the block's screen footprint (blk.footprint.zw), one
  * work-item per pixel. Each ray takes exactly the samples the block owns
  * (shared/sampling.h), classifies them through the transfer-function table
- * and composites them front to back.
+ * and composites them front to back. A ray stops once the frame's opacity in
+ * front of the block plus its own reaches blk.ert (a pixel already at ert is
+ * skipped): early ray termination across blocks, lossless at ert = 1.
  * Inputs: the camera, the block, its voxels (a 3D image or a buffer, chosen
- * by STORAGE_IMAGE / STORAGE_BUFFER), the table.
+ * by STORAGE_IMAGE / STORAGE_BUFFER), the table (1D, or 2D over front and
+ * back values with CLASSIFY_PREINTEGRATED), the frame so far.
  * Output: premultiplied RGBA for each footprint pixel in block_image (row
  * pitch cam.width), and the samples taken added to counters.
  * Build options: -DVOXEL_T=uchar|ushort|short|float, -DSTORAGE_IMAGE or
- * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates). */
+ * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates),
+ * -DCLASSIFY_PREINTEGRATED (pre-integrated segments instead of samples). */
 #pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "shared/sampling.h"
@@ -61,11 +65,12 @@ inline float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
 }
 
 __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PARAM,
-                            __global const float4* tf, __global float4* block_image,
-                            __global uint* counters) {
+                            __global const float4* tf, __global const float4* frame,
+                            __global float4* block_image, __global uint* counters) {
   const int gx = get_global_id(0), gy = get_global_id(1);
   if (gx >= blk.footprint.z || gy >= blk.footprint.w) return;
   const int px = blk.footprint.x + gx, py = blk.footprint.y + gy;
+  const size_t pixel = (size_t)py * (size_t)cam.width + (size_t)px;
 
   float o[3], d[3];
   clvr_pixel_ray(&cam, px, py, o, d);
@@ -73,22 +78,39 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
   const float hi[3] = {blk.own_hi.x, blk.own_hi.y, blk.own_hi.z};
   const int closed[3] = {blk.own_closed.x, blk.own_closed.y, blk.own_closed.z};
 
+  /* Early ray termination across blocks: the frame already holds the blocks
+   * in front of this one (composited on the same in-order queue). */
+  const float front = frame[pixel].w;
   float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint taken = 0;
   int n0, n1;
-  if (clvr_sample_range(o, d, lo, hi, blk.step, 0x7fffff00, &n0, &n1)) {
+  if (front < blk.ert && clvr_sample_range(o, d, lo, hi, blk.step, 0x7fffff00, &n0, &n1)) {
+#if defined(CLASSIFY_PREINTEGRATED)
+    int carried = -1;
+    float carried_value = 0.0f;
+#endif
     for (int n = n0; n <= n1; ++n) {
       float x[3];
       clvr_sample_position(o, d, n, blk.step, x);
       if (!clvr_owns(x, lo, hi, closed)) continue;
       float rgba[4];
+#if defined(CLASSIFY_PREINTEGRATED)
+      const float sf = n == carried ? carried_value : sample_value(vol, &blk, x);
+      float xb[3];
+      const int exact_next = clvr_segment_end(o, d, n, blk.step, x, xb);
+      const float sb = sample_value(vol, &blk, xb);
+      carried = exact_next ? n + 1 : -1;
+      carried_value = sb;
+      clvr_classify_preint(tf, blk.tf_size, blk.tf_lo, blk.tf_scale, sf, sb, rgba);
+#else
       clvr_classify(tf, blk.tf_size, blk.tf_lo, blk.tf_scale, sample_value(vol, &blk, x), rgba);
+#endif
       clvr_under(acc, rgba);
       ++taken;
-      if (acc[3] >= blk.ert) break;
+      if (front + (1.0f - front) * acc[3] >= blk.ert) break;
     }
   }
-  block_image[(size_t)py * (size_t)cam.width + (size_t)px] = (float4)(acc[0], acc[1], acc[2], acc[3]);
+  block_image[pixel] = (float4)(acc[0], acc[1], acc[2], acc[3]);
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
   atomic_add(&counters[group & blk.counter_mask], taken);
 }

@@ -115,8 +115,8 @@ CLVR_INLINE void clvr_trilinear_base(const float* x, int* i0, float* f) {
   }
 }
 
-/* Interpolates the 8 corner values c[(dz*2 + dy)*2 + dx]. */
-CLVR_INLINE float clvr_trilinear(const float* c, const float* f) {
+/* The plain trilinear interpolation of the 8 corners c[(dz*2 + dy)*2 + dx]. */
+CLVR_INLINE float clvr_lerp8(const float* c, const float* f) {
   const float x00 = c[0] + (c[1] - c[0]) * f[0];
   const float x10 = c[2] + (c[3] - c[2]) * f[0];
   const float x01 = c[4] + (c[5] - c[4]) * f[0];
@@ -124,6 +124,38 @@ CLVR_INLINE float clvr_trilinear(const float* c, const float* f) {
   const float y0 = x00 + (x10 - x00) * f[1];
   const float y1 = x01 + (x11 - x01) * f[1];
   return y0 + (y1 - y0) * f[2];
+}
+
+/* Trilinear interpolation with the non-finite rule (float data):
+ * - a NaN corner makes the sample NaN, which classifies as empty;
+ * - an infinite corner with positive weight makes the sample that infinity
+ *   (+Inf and -Inf together: NaN, empty), which classifies as the transfer
+ *   function's end;
+ * - an infinite corner with zero weight does not contribute.
+ * Finite corners take the plain path: any non-finite corner makes the plain
+ * result non-finite (x - Inf and Inf * 0 are), so one test on the result
+ * sends exactly those samples to the rule. */
+CLVR_INLINE float clvr_trilinear(const float* c, const float* f) {
+  const float r = clvr_lerp8(c, f);
+  if (r - r == 0.0f) return r;  /* finite (NaN - NaN and Inf - Inf are NaN) */
+  float g[8];
+  float pos = 0.0f, neg = 0.0f;
+  int npos = 0, nneg = 0;
+  for (int k = 0; k < 8; ++k) {
+    g[k] = c[k];
+    if (!(c[k] == c[k])) return c[k];
+    if (c[k] - c[k] != 0.0f) {
+      const int weighted = ((k & 1) ? f[0] > 0.0f : f[0] < 1.0f) && ((k & 2) ? f[1] > 0.0f : f[1] < 1.0f) &&
+                           ((k & 4) ? f[2] > 0.0f : f[2] < 1.0f);
+      if (weighted && c[k] > 0.0f) { pos = c[k]; ++npos; }
+      if (weighted && c[k] < 0.0f) { neg = c[k]; ++nneg; }
+      g[k] = 0.0f;
+    }
+  }
+  if (npos > 0 && nneg > 0) return pos + neg; /* Inf + -Inf: NaN */
+  if (npos > 0) return pos;
+  if (nneg > 0) return neg;
+  return clvr_lerp8(g, f); /* may still overflow for huge finite corners: then Inf or NaN, as above */
 }
 
 /* Classifies a data value through the transfer-function table: premultiplied
@@ -137,6 +169,7 @@ CLVR_INLINE void clvr_classify(CLVR_GLOBAL const clvr_float4* table, int size, f
     return;
   }
   float u = (value - lo) * scale;
+  if (!(u == u)) u = 0.0f; /* +-Inf times a zero scale (single-point table) */
   if (u < 0.0f) u = 0.0f;
   if (u > (float)(size - 1)) u = (float)(size - 1);
   int i = (int)u;
@@ -148,6 +181,66 @@ CLVR_INLINE void clvr_classify(CLVR_GLOBAL const clvr_float4* table, int size, f
   rgba[1] = a.y + (b.y - a.y) * f;
   rgba[2] = a.z + (b.z - a.z) * f;
   rgba[3] = a.w + (b.w - a.w) * f;
+}
+
+/* Pre-integrated classification (Engel et al. 2001): sample n stands for the
+ * segment from sample n to sample n+1, along which the data is taken to vary
+ * linearly from the front value sf to the back value sb. The table holds,
+ * for size x size (front, back) pairs at entry (i, j) = table[j*size + i],
+ * the segment's premultiplied RGB and opacity integrated for the step; it is
+ * bilinearly interpolated and clamped at the ends like the 1D table. A
+ * segment with a NaN end is empty. */
+CLVR_INLINE void clvr_classify_preint(CLVR_GLOBAL const clvr_float4* table, int size, float lo, float scale,
+                                      float sf, float sb, float* rgba) {
+  if (!(sf == sf) || !(sb == sb)) {
+    rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0.0f;
+    return;
+  }
+  float u = (sf - lo) * scale, w = (sb - lo) * scale;
+  if (!(u == u)) u = 0.0f;
+  if (!(w == w)) w = 0.0f;
+  const float top = (float)(size - 1);
+  u = u < 0.0f ? 0.0f : (u > top ? top : u);
+  w = w < 0.0f ? 0.0f : (w > top ? top : w);
+  int i = (int)u, j = (int)w;
+  if (i > size - 2) i = size - 2;
+  if (j > size - 2) j = size - 2;
+  const float fu = u - (float)i, fw = w - (float)j;
+  const clvr_float4 a = table[j * size + i];
+  const clvr_float4 b = table[j * size + i + 1];
+  const clvr_float4 c = table[(j + 1) * size + i];
+  const clvr_float4 e = table[(j + 1) * size + i + 1];
+  const float a0 = a.x + (b.x - a.x) * fu, a1 = a.y + (b.y - a.y) * fu;
+  const float a2 = a.z + (b.z - a.z) * fu, a3 = a.w + (b.w - a.w) * fu;
+  const float c0 = c.x + (e.x - c.x) * fu, c1 = c.y + (e.y - c.y) * fu;
+  const float c2 = c.z + (e.z - c.z) * fu, c3 = c.w + (e.w - c.w) * fu;
+  rgba[0] = a0 + (c0 - a0) * fw;
+  rgba[1] = a1 + (c1 - a1) * fw;
+  rgba[2] = a2 + (c2 - a2) * fw;
+  rgba[3] = a3 + (c3 - a3) * fw;
+}
+
+/* The back end xb of sample n's segment. While a step moves less than 0.99
+ * voxel on every axis this is sample n+1's own position (returns 1: its
+ * value is the next segment's front value), which the 2 ghost voxels of the
+ * block owning sample n cover. For longer steps the back end is pulled in to
+ * 0.99 voxel along the ray from x = sample n (returns 0): the segment keeps
+ * the full step length but takes its back value there, so every path
+ * evaluates it inside the owning block's ghosts. */
+CLVR_INLINE int clvr_segment_end(const float* o, const float* d, int n, float step, const float* x, float* xb) {
+  float dmax = d[0] < 0.0f ? -d[0] : d[0];
+  const float d1 = d[1] < 0.0f ? -d[1] : d[1], d2 = d[2] < 0.0f ? -d[2] : d[2];
+  if (d1 > dmax) dmax = d1;
+  if (d2 > dmax) dmax = d2;
+  if (dmax * step <= 0.99f) {
+    clvr_sample_position(o, d, n + 1, step, xb);
+    return 1;
+  }
+  const float s = 0.99f / dmax;
+  xb[0] = x[0] + d[0] * s;
+  xb[1] = x[1] + d[1] * s;
+  xb[2] = x[2] + d[2] * s;
+  return 0;
 }
 
 /* Front-to-back "under" compositing of premultiplied src behind dst. */

@@ -80,7 +80,7 @@ void addRawFlags(CLI::App* cmd, RawFlags& raw) {
 int runRender(RenderOptions& o, const std::string& size, const std::string& eye, const std::string& center,
               const std::string& up, const std::string& orbit, const std::string& device_mem,
               const std::string& host_mem, const std::string& storage, const std::string& filter,
-              const std::string& background) {
+              const std::string& classify, const std::string& background) {
   RenderSettings& s = o.settings;
   checkImagePath(o.output);
   {
@@ -120,6 +120,8 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   else if (storage != "auto") throw InputError(fmt("--storage '", storage, "': expected image, buffer or auto"));
   if (filter == "manual") s.filter = Filter::Manual;
   else if (filter != "hardware") throw InputError(fmt("--filter '", filter, "': expected hardware or manual"));
+  if (classify == "preintegrated") s.classify = Classify::Preintegrated;
+  else if (classify != "post") throw InputError(fmt("--classify '", classify, "': expected post or preintegrated"));
   if (!background.empty()) s.background = parseVec3(background, "--background");
   if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
   if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
@@ -168,7 +170,7 @@ int run(int argc, char** argv) {
 
   RenderOptions ro;
   std::string size = "512x512", eye, center, up, orbit, device_mem, host_mem, storage = "auto", filter = "hardware",
-              background;
+              classify = "post", background;
   CLI::App* render = app.add_subcommand("render", "render a volume to an image");
   render->add_option("input", ro.input, "store directory, .json sidecar, or raw file (with --dims/--dtype)");
   render->add_flag("--demo", ro.demo, "render the built-in procedural volume (no input file)");
@@ -187,6 +189,9 @@ int run(int argc, char** argv) {
   render->add_option("--host-mem", host_mem, "host brick cache budget (default 1G)");
   render->add_option("--storage", storage, "block storage on the device: image|buffer|auto (default auto)");
   render->add_option("--filter", filter, "image interpolation: hardware|manual (default hardware)");
+  render->add_option("--classify", classify,
+                     "post (the transfer function at each sample, default) or preintegrated (each segment "
+                     "between samples integrated, Engel et al. 2001)");
   render->add_option("--background", background, "background colour R,G,B in [0,1] (default 0,0,0)");
   render->add_option("--stats", ro.stats, "write render statistics as JSON to this file");
   render->add_option("--device", ro.device, "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
@@ -211,7 +216,7 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
   if (render->parsed())
-    return runRender(ro, size, eye, center, up, orbit, device_mem, host_mem, storage, filter, background);
+    return runRender(ro, size, eye, center, up, orbit, device_mem, host_mem, storage, filter, classify, background);
   if (convert->parsed()) {
     if (!mem.empty()) cc.options.mem_bytes = parseBytes(mem, "--mem");
     if (std::filesystem::exists(cc.output))

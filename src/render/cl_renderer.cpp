@@ -12,6 +12,7 @@
 #include "cl/cl_error.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
+#include "render/preintegration.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -154,7 +155,7 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
   const ResolvedCamera rc = resolveCamera(s.camera, v, s.width, s.height);
   const ClvrCamera cam = toDevice(rc, v);
   const double step = s.stepFor(v.spacing);
-  const TfTable table = buildTfTable(s.tf, step, s.tf_table_size);
+  const TfTable table = classificationTable(s, step);
 
   const auto t_plan = std::chrono::steady_clock::now();
   const RenderPlan plan = planRender(src, dev, s, table);
@@ -175,7 +176,8 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
   const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
   const std::string defines = fmt("-DVOXEL_T=", voxelType(v.dtype),
                                   plan.storage == Storage::Image ? " -DSTORAGE_IMAGE" : " -DSTORAGE_BUFFER",
-                                  linear ? " -DFILTER_LINEAR" : "");
+                                  linear ? " -DFILTER_LINEAR" : "",
+                                  table.preintegrated ? " -DCLASSIFY_PREINTEGRATED" : "");
   cl::Kernel raycast(dev.program("raycast", defines), "raycast_block");
   cl::Kernel composite(dev.program("composite", ""), "composite_under");
 
@@ -237,7 +239,7 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     blk.value_scale = plan.storage == Storage::Image ? imageValueScale(v.dtype) : 1.0f;
     blk.tf_lo = table.lo;
     blk.tf_scale = table.scale;
-    blk.tf_size = int(table.entries.size());
+    blk.tf_size = table.size;
     blk.counter_mask = kCounters - 1;
     blk.ert = s.ert;
 
@@ -245,8 +247,9 @@ ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderS
     raycast.setArg(1, blk);
     raycast.setArg(2, mem);
     raycast.setArg(3, tf.get());
-    raycast.setArg(4, block_image.get());
-    raycast.setArg(5, counters.get());
+    raycast.setArg(4, frame.get());
+    raycast.setArg(5, block_image.get());
+    raycast.setArg(6, counters.get());
     const cl::NDRange global(roundUp(size_t(fp.w), local), roundUp(size_t(fp.h), local));
     kernel_events.emplace_back();
     q.enqueueNDRangeKernel(raycast, cl::NullRange, global, cl::NDRange(local, local), nullptr, &kernel_events.back());

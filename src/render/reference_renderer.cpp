@@ -9,6 +9,7 @@
 
 #include "cache/block_assembly.h"
 #include "cache/brick_cache.h"
+#include "render/preintegration.h"
 #include "shared/sampling.h"
 #include "util/error.h"
 
@@ -56,7 +57,7 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
   const ResolvedCamera rc = resolveCamera(s.camera, info, s.width, s.height);
   const ClvrCamera cam = toDevice(rc, info);
   const float step = float(s.stepFor(info.spacing));
-  const TfTable table = buildTfTable(s.tf, step, s.tf_table_size);
+  const TfTable table = classificationTable(s, step);
   const float lo[3] = {0.0f, 0.0f, 0.0f};
   const float hi[3] = {float(info.dims[0] - 1), float(info.dims[1] - 1), float(info.dims[2] - 1)};
   const int closed[3] = {1, 1, 1};
@@ -66,6 +67,13 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
     y = std::clamp<int64_t>(y, 0, ny - 1);
     z = std::clamp<int64_t>(z, 0, nz - 1);
     return volume[size_t((z * ny + y) * nx + x)];
+  };
+  const auto value = [&](const float* x) {
+    int i0[3];
+    float f[3], c[8];
+    clvr_trilinear_base(x, i0, f);
+    for (int k = 0; k < 8; ++k) c[k] = voxel(i0[0] + (k & 1), i0[1] + ((k >> 1) & 1), i0[2] + (k >> 2));
+    return clvr_trilinear(c, f);
   };
 
   ImageRGBA img(s.width, s.height);
@@ -83,13 +91,17 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
             float x[3];
             clvr_sample_position(o, d, n, step, x);
             if (!clvr_owns(x, lo, hi, closed)) continue;
-            int i0[3];
-            float f[3], c[8];
-            clvr_trilinear_base(x, i0, f);
-            for (int k = 0; k < 8; ++k) c[k] = voxel(i0[0] + (k & 1), i0[1] + ((k >> 1) & 1), i0[2] + (k >> 2));
             float rgba[4];
-            clvr_classify(table.entries.data(), int(table.entries.size()), table.lo, table.scale,
-                          clvr_trilinear(c, f), rgba);
+            if (table.preintegrated) {
+              // Segment n runs to sample n+1 (or 0.99 voxel along the ray
+              // for long steps), exactly as the kernel takes it.
+              float xb[3];
+              clvr_segment_end(o, d, n, step, x, xb);
+              clvr_classify_preint(table.entries.data(), table.size, table.lo, table.scale, value(x), value(xb),
+                                   rgba);
+            } else {
+              clvr_classify(table.entries.data(), table.size, table.lo, table.scale, value(x), rgba);
+            }
             clvr_under(acc, rgba);
             ++taken;
             if (acc[3] >= s.ert) break;

@@ -20,6 +20,10 @@ enum class StorageChoice { Auto, Image, Buffer };
 /// trilinear (the design on GPUs), or nearest fetches and float trilinear in
 /// the kernel (exact everywhere). Buffers always use the latter.
 enum class Filter { Hardware, Manual };
+/// How a sample is classified: the transfer function at the sample's value
+/// (post-classification), or pre-integrated over the segment to the next
+/// sample (src/render/preintegration.h).
+enum class Classify { Post, Preintegrated };
 
 struct RenderSettings {
   int width = 512, height = 512;
@@ -33,6 +37,8 @@ struct RenderSettings {
   Filter filter = Filter::Hardware;
   glm::dvec3 background{0.0, 0.0, 0.0};
   int tf_table_size = 4096;
+  Classify classify = Classify::Post;
+  int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
 
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {

@@ -103,16 +103,30 @@ TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
   }
   t.lo = float(lo);
   t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
+  t.size = size;
   return t;
 }
 
 bool TfTable::transparentOver(double vlo, double vhi) const {
-  const int n = int(entries.size());
-  const auto index = [&](double v) { return std::clamp((v - double(lo)) * double(scale), 0.0, double(n - 1)); };
+  const int n = size;
+  const auto index = [&](double v) {
+    const double u = (v - double(lo)) * double(scale);
+    return u == u ? std::clamp(u, 0.0, double(n - 1)) : 0.0;
+  };
   const int i0 = int(std::floor(index(vlo)));
   const int i1 = int(std::ceil(index(vhi)));
+  if (!preintegrated) {
+    for (int i = i0; i <= i1; ++i)
+      if (entries[size_t(i)].w != 0.0f) return false;
+    return true;
+  }
+  // Every pair (front, back) in [i0, i1]^2 integrates only extinctions at
+  // table values and midpoints inside that range: all zero, all entries zero.
   for (int i = i0; i <= i1; ++i)
-    if (entries[size_t(i)].w != 0.0f) return false;
+    if (opaque_at[size_t(i)]) return false;
+  const size_t sub = opaque_between.size() / size_t(n - 1);
+  for (size_t q = size_t(i0) * sub; q < size_t(i1) * sub; ++q)
+    if (opaque_between[q]) return false;
   return true;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,10 +34,18 @@ TransferFunction loadTransferFunction(const std::string& arg, double vlo, double
 /// The sampled table: premultiplied colour and opacity corrected for `step`
 /// (alpha = 1 - (1 - a)^(step / unit_distance)) at `size` evenly spaced values
 /// from lo() to hi(). Linear interpolation between entries is the classifier.
+/// A pre-integrated table (src/render/preintegration.h) uses the same struct
+/// with size x size entries over (front, back) value pairs.
 struct TfTable {
   std::vector<clvr_float4> entries;
   float lo = 0.0f;     ///< value of entry 0
   float scale = 0.0f;  ///< entries per data unit: (size - 1) / (hi - lo), 0 for a single point
+  int size = 0;        ///< entries per axis
+  bool preintegrated = false;
+  /// Pre-integrated only: whether the extinction is non-zero at each table
+  /// value (size flags) and at each midpoint the integration uses between
+  /// them (kSub per interval), so transparentOver is exact in O(size).
+  std::vector<uint8_t> opaque_at, opaque_between;
 
   /// Whether every value in [vlo, vhi] classifies to zero opacity through this
   /// table (what empty-space culling asks).

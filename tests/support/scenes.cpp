@@ -25,7 +25,10 @@ RenderSettings baseSettings(int w, int h, double vlo, double vhi) {
 
 uint64_t budgetForBlocks(const RenderSettings& s, uint64_t block_bytes) {
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
-  return 2 * pixels * 16 + uint64_t(s.tf_table_size) * 16 + 1024 * 4 + block_bytes;
+  const uint64_t table = s.classify == Classify::Preintegrated
+                             ? uint64_t(s.preint_table_size) * uint64_t(s.preint_table_size)
+                             : uint64_t(s.tf_table_size);
+  return 2 * pixels * 16 + table * 16 + 1024 * 4 + block_bytes;
 }
 
 float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderStats* stats,
