@@ -1,6 +1,10 @@
 // Shared test scenes.
 #include "support/scenes.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
 #include "io/procedural.h"
 #include "render/reference_renderer.h"
 #include "support/test_device.h"
@@ -12,6 +16,33 @@ std::unique_ptr<MemorySource> fieldVolume(const std::string& field, int64_t n, D
   v.dims = {n, n, n};
   v.dtype = dtype;
   return std::make_unique<MemorySource>(sampleField(v, namedField(field)), v, brick, 2);
+}
+
+std::unique_ptr<MemorySource> indexVolume(const Index3& dims, DType dtype, int64_t brick,
+                                          const std::function<double(int64_t, int64_t, int64_t)>& value,
+                                          const glm::dvec3& spacing) {
+  VolumeInfo v;
+  v.dims = dims;
+  v.dtype = dtype;
+  v.spacing = spacing;
+  std::vector<std::byte> data(v.bytes());
+  size_t at = 0;
+  const auto put = [&](auto q) {
+    std::memcpy(&data[at], &q, sizeof q);
+    at += sizeof q;
+  };
+  for (int64_t k = 0; k < dims[2]; ++k)
+    for (int64_t j = 0; j < dims[1]; ++j)
+      for (int64_t i = 0; i < dims[0]; ++i) {
+        const double x = value(i, j, k);
+        switch (dtype) {
+          case DType::U8: put(uint8_t(std::lround(std::clamp(x, 0.0, 255.0)))); break;
+          case DType::U16: put(uint16_t(std::lround(std::clamp(x, 0.0, 65535.0)))); break;
+          case DType::I16: put(int16_t(std::lround(std::clamp(x, -32768.0, 32767.0)))); break;
+          case DType::F32: put(float(x)); break;
+        }
+      }
+  return std::make_unique<MemorySource>(std::move(data), v, brick, 2);
 }
 
 RenderSettings baseSettings(int w, int h, double vlo, double vhi) {
@@ -40,6 +71,16 @@ float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderSt
   }
   const ImageRGBA img = renderOpenCL(src, testDevice(), s, stats);
   return maxAbsDifference(img, *reference);
+}
+
+double fittedOrder(const std::vector<double>& steps, const std::vector<double>& errors) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = double(steps.size());
+  for (size_t i = 0; i < steps.size(); ++i) {
+    const double x = std::log(steps[i]), y = std::log(errors[i]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 double meanAlpha(const ImageRGBA& img) {

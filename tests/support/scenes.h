@@ -2,8 +2,10 @@
 // in-memory brick sources, and a budget helper that forces a partition.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cl/device_context.h"
 #include "render/cl_renderer.h"
@@ -14,6 +16,13 @@ namespace clvr::test {
 /// An n^3 volume of the named field ("smooth", "marschner-lobb", "demo") as
 /// an in-memory source with bricks of `brick` samples and ghost 2.
 std::unique_ptr<MemorySource> fieldVolume(const std::string& field, int64_t n, DType dtype, int64_t brick);
+
+/// A volume of `dims` whose sample (i, j, k) is value(i, j, k) in data units
+/// (stored as `dtype`: rounded and clamped to its range for integers), as an
+/// in-memory source with bricks of `brick` samples and ghost 2.
+std::unique_ptr<MemorySource> indexVolume(const Index3& dims, DType dtype, int64_t brick,
+                                          const std::function<double(int64_t, int64_t, int64_t)>& value,
+                                          const glm::dvec3& spacing = {1, 1, 1});
 
 /// Settings for a w x h image with a transfer function spanning [vlo, vhi].
 RenderSettings baseSettings(int w, int h, double vlo = 0.0, double vhi = 255.0);
@@ -26,6 +35,10 @@ uint64_t budgetForBlocks(const RenderSettings& s, uint64_t block_bytes);
 /// returns the largest channel difference and fills `stats`.
 float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderStats* stats,
                        const ImageRGBA* reference = nullptr);
+
+/// The least-squares slope of log(err) against log(step): the measured order
+/// of convergence.
+double fittedOrder(const std::vector<double>& steps, const std::vector<double>& errors);
 
 /// Mean alpha of an image (a test on a black image proves nothing).
 double meanAlpha(const ImageRGBA& img);
