@@ -23,7 +23,9 @@ TfTable buildPreintTable(const TransferFunction& tf, double step, int size = 256
 constexpr int kPreintSub = 2;
 
 /// The table a render classifies through: buildTfTable for Classify::Post,
-/// buildPreintTable for Classify::Preintegrated, for step `step`.
+/// buildPreintTable for Classify::Preintegrated, for step `step`. The last
+/// pre-integrated table is kept and returned again while the transfer
+/// function, step and size stay the same.
 TfTable classificationTable(const RenderSettings& s, double step);
 
 }  // namespace clvr
