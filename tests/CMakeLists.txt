@@ -24,3 +24,12 @@ target_link_libraries(clvr_opencl_tests PRIVATE clvr_core GTest::gtest_main)
 target_compile_definitions(clvr_opencl_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_opencl_tests clvr)
 gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl DISCOVERY_TIMEOUT 60)
+
+# The accuracy benchmark is not a CI test, but its quick mode (one small
+# scene, two steps) must keep running and writing its CSV.
+if(CLVR_BUILD_TOOLS)
+  add_test(NAME AccuracySweep.QuickRunWritesItsCsv
+    COMMAND sh -c "$<TARGET_FILE:accuracy_sweep> quick.csv --quick && grep -q '^scene,classify,step_voxels' quick.csv && test $(grep -c preintegrated quick.csv) -ge 6"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
+endif()

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Draws the charts of tools/accuracy_sweep's CSV: render time against PSNR
 (one Pareto curve per classification method, per scene) and PSNR against step,
 and prints per method the figures at the default settings and the step each
@@ -6,7 +6,7 @@ needs for a target PSNR.
 
     tools/plot_accuracy.py sweep.csv docs/ [--target-db 40] [--machine TEXT]
 
-Needs python3-matplotlib (Debian package)."""
+Needs python3-matplotlib (Debian package), hence /usr/bin/python3."""
 import argparse
 import csv
 import math

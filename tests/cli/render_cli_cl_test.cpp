@@ -1,7 +1,7 @@
 // `clvr render` end to end: the demo renders a non-empty image and stats with
 // the documented keys; a raw file and its converted store give the same
 // image; a device budget below the smallest block is a one-line error that
-// leaves no file behind.
+// leaves no file behind; --classify preintegrated renders on both paths.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -98,6 +98,44 @@ TEST(RenderCli, DeviceBudgetTooSmallIsOneLineAndNoFile) {
   EXPECT_NE(r.err.find("too small"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(test::listDir(dir.path()), "");
+}
+
+}  // namespace
+}  // namespace clvr
+
+namespace clvr {
+namespace {
+
+TEST(RenderCli, ClassifyPreintegratedRendersAndMatchesTheReferenceClosely) {
+  test::TempDir dir;
+  for (const char* mode : {"--reference", ""}) {
+    std::vector<std::string> args = {"render", "--demo", "--size", "48x40", "--classify", "preintegrated",
+                                     "-o", dir.file(std::string("pre") + mode + ".png")};
+    if (*mode) args.push_back(mode);
+    const test::CommandResult r = test::runClvr(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  int w = 0, h = 0, w2 = 0, h2 = 0;
+  const auto a = readPng(dir.file("pre--reference.png"), &w, &h);
+  const auto b = readPng(dir.file("pre.png"), &w2, &h2);
+  ASSERT_EQ(a.size(), b.size());
+  int worst = 0, lit = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, std::abs(int(a[i]) - int(b[i])));
+    lit += a[i] > 20;
+  }
+  EXPECT_LE(worst, 1) << "8-bit outputs of the OpenCL and reference paths";
+  EXPECT_GT(lit, int(a.size() / 20));
+}
+
+TEST(RenderCli, UnknownClassifyIsOneLineAndNoFile) {
+  test::TempDir dir;
+  const test::CommandResult r =
+      test::runClvr({"render", "--demo", "--size", "16x16", "--classify", "cubic", "-o", dir.file("x.png")});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--classify 'cubic': expected post or preintegrated"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::ifstream(dir.file("x.png")).good());
 }
 
 }  // namespace
