@@ -43,8 +43,12 @@ inline float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z) {
 /* The data value at voxel position x (global voxel coordinates). */
 inline float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
 #if defined(STORAGE_IMAGE) && defined(FILTER_LINEAR)
-  const float4 p = (float4)(x[0] - (float)blk->data_lo.x + 0.5f, x[1] - (float)blk->data_lo.y + 0.5f,
-                            x[2] - (float)blk->data_lo.z + 0.5f, 0.0f);
+  /* Clamped to the block's data, as the manual path clamps its indices: a
+   * slot may be larger than the block, and a pre-integrated segment's back
+   * end may lie just past the volume's faces. */
+  const float4 p = (float4)(clamp(x[0] - (float)blk->data_lo.x, 0.0f, (float)(blk->data_dims.x - 1)) + 0.5f,
+                            clamp(x[1] - (float)blk->data_lo.y, 0.0f, (float)(blk->data_dims.y - 1)) + 0.5f,
+                            clamp(x[2] - (float)blk->data_lo.z, 0.0f, (float)(blk->data_dims.z - 1)) + 0.5f, 0.0f);
   return read_imagef(vol, kLinear, p).x * blk->value_scale;
 #else
   int i0[3];

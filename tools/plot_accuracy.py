@@ -50,16 +50,17 @@ def pareto(points):
 
 
 def step_for(rows, target):
-    """The largest step (voxels) reaching `target` dB, interpolated in log step."""
+    """The largest step (voxels) reaching `target` dB, interpolated in log step;
+    minus the coarsest step when that already reaches it, None if none does."""
     rows = sorted(rows, key=lambda r: -r["step_voxels"])  # coarse to fine
+    if rows and rows[0]["psnr_db"] >= target:
+        return -rows[0]["step_voxels"]  # negative: already reached at the coarsest step swept
     for a, b in zip(rows, rows[1:]):
-        if a["psnr_db"] >= target:
-            return a["step_voxels"]
         if b["psnr_db"] >= target:
             la, lb = math.log(a["step_voxels"]), math.log(b["step_voxels"])
             w = (target - a["psnr_db"]) / (b["psnr_db"] - a["psnr_db"])
             return math.exp(la + w * (lb - la))
-    return rows[0]["step_voxels"] if rows and rows[0]["psnr_db"] >= target else None
+    return None
 
 
 def main():
@@ -120,18 +121,23 @@ def main():
     fig.savefig(os.path.join(a.outdir, "accuracy_step_vs_psnr.png"), dpi=110)
 
     # The figures for the README and the closing note.
-    print(f"| scene | method | time at step 0.5 (ms) | PSNR (dB) | max abs | >1/255 | step for {a.target_db:g} dB |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+    # Defaults: step 0.5 voxel, ert 1, and the default budget (half the
+    # device's memory), which holds these volumes in one block.
+    print(f"| scene | method | time at defaults, median (min) ms | PSNR (dB) | RMSE | max abs | >1/255 |"
+          f" step for {a.target_db:g} dB |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
     need = defaultdict(dict)
     for scene in scenes:
         for method, label, _ in METHODS:
             sr = step_rows(rows, scene, method)
-            d = [r for r in sr if abs(r["step_voxels"] - 0.5) < 1e-9][0]
+            d = [r for r in rows if r["scene"] == scene and r["classify"] == method and r["ert"] == 1.0
+                 and r["budget"] == "one" and abs(r["step_voxels"] - 0.5) < 1e-9][0]
             s = step_for(sr, a.target_db)
             need[scene][method] = s
-            print(f"| {scene} | {label} | {d['time_median_s'] * 1e3:.1f} | {d['psnr_db']:.1f} | {d['max_abs']:.3g} |"
-                  f" {100 * d['frac_over_1_255']:.1f}% | {'not reached' if s is None else f'{s:.3g} voxel'} |")
-    hardest = min(scenes, key=lambda sc: need[sc]["post"] or 0.0)
+            print(f"| {scene} | {label} | {d['time_median_s'] * 1e3:.1f} ({float(d['time_min_s']) * 1e3:.1f}) |"
+                  f" {d['psnr_db']:.1f} | {d['rmse']:.2g} | {d['max_abs']:.3g} | {100 * d['frac_over_1_255']:.1f}% |"
+                  f" {'not reached' if s is None else (f'>= {-s:.3g} voxel (coarsest swept)' if s < 0 else f'{s:.3g} voxel')} |")
+    hardest = min(scenes, key=lambda sc: abs(need[sc]["post"] or 0.0))
     print(f"\nhardest scene (smallest post-classified step for {a.target_db:g} dB): {hardest}")
     for scene in scenes:
         conv = [r for r in rows if r["scene"] == scene][0]

@@ -1,6 +1,7 @@
 // Where bricked volume renderers are known to break: a table of named scenes,
 // each rendered out of core over many blocks (buffers, and images with manual
-// filtering) and compared with the C++ reference, every measured error printed.
+// filtering; pre-integrated scenes also with the image sampler's filter) and
+// compared with the C++ reference, every measured error printed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -297,6 +298,7 @@ std::vector<Scene> scenes() {
 struct Param {
   size_t scene;
   StorageChoice storage;
+  Filter filter = Filter::Manual;
 };
 
 class Stability : public testing::TestWithParam<Param> {};
@@ -305,7 +307,7 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   const Scene scene = scenes()[GetParam().scene];
   SceneSetup k = scene.build();
   k.s.storage = GetParam().storage;
-  k.s.filter = Filter::Manual;
+  k.s.filter = GetParam().filter;
   k.s.device_mem = test::budgetForBlocks(k.s, k.block_bytes ? k.block_bytes : brickBytes(*k.src));
 
   const std::vector<float> volume = readWholeVolume(*k.src, 1ull << 30);
@@ -313,10 +315,18 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   RenderStats stats;
   const ImageRGBA img = renderOpenCL(*k.src, test::testDevice(), k.s, &stats);
   const ErrorMetrics m = computeErrorMetrics(img, ref);
-  std::printf("  %-40s %-6s %3d blocks (%3d rendered)  %s  mean alpha %.3f\n", scene.name,
-              GetParam().storage == StorageChoice::Buffer ? "buffer" : "image", stats.blocks_total,
+  std::printf("  %-40s %-7s %3d blocks (%3d rendered)  %s  mean alpha %.3f\n", scene.name,
+              GetParam().storage == StorageChoice::Buffer ? "buffer"
+              : GetParam().filter == Filter::Manual       ? "image"
+                                                          : "imageHW", stats.blocks_total,
               stats.blocks_rendered, m.summary().c_str(), test::meanAlpha(ref));
   EXPECT_LE(m.maxAbs(), kBound);
+  // Buffers and manual filtering do the reference's float operations, so
+  // anything above rounding (measured <= 5.2e-6) is a regression long before
+  // it reaches 1/255. The image sampler's filter is only held to 1/255.
+  if (k.s.storage == StorageChoice::Buffer || k.s.filter == Filter::Manual) {
+    EXPECT_LE(m.maxAbs(), 1e-4);
+  }
   EXPECT_GE(stats.blocks_total, k.min_blocks);
   EXPECT_LE(stats.device_mem_peak, k.s.device_mem);
   if (k.empty_image) {
@@ -356,12 +366,20 @@ std::vector<Param> params() {
   std::vector<Param> p;
   for (size_t i = 0; i < scenes().size(); ++i)
     for (StorageChoice st : {StorageChoice::Buffer, StorageChoice::Image}) p.push_back({i, st});
+  // The image sampler's filter where a pre-integrated segment ends past the
+  // volume's faces (the slot is larger than most blocks).
+  for (size_t i = 0; i < scenes().size(); ++i)
+    if (std::string(scenes()[i].name).rfind("preintegrated", 0) == 0 ||
+        std::string(scenes()[i].name).find("_preintegrated") != std::string::npos)
+      p.push_back({i, StorageChoice::Image, Filter::Hardware});
   return p;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Stability, testing::ValuesIn(params()), [](const testing::TestParamInfo<Param>& p) {
   return std::string(scenes()[p.param.scene].name) +
-         (p.param.storage == StorageChoice::Buffer ? "_buffer" : "_image_manual");
+         (p.param.storage == StorageChoice::Buffer ? "_buffer"
+          : p.param.filter == Filter::Manual       ? "_image_manual"
+                                                   : "_image_hardware");
 });
 
 TEST(StabilitySuite, HasAtLeastTwentyNamedScenes) { EXPECT_GE(scenes().size(), 20u); }
