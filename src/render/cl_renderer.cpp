@@ -18,6 +18,7 @@
 #include "partition/alternatives.h"
 #include "partition/empty_space.h"
 #include "render/macro_cells.h"
+#include "render/preintegration.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -64,7 +65,10 @@ uint64_t fixedDeviceBytes(const BrickSource& src, const RenderSettings& s) {
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
   // frame + block image, table, sample counters, one contribution flag per
   // possible leaf (at most one per brick), the occlusion flag.
-  return 2 * pixels * 16 + uint64_t(s.tf_table_size) * 16 + kCounters * 4 + uint64_t(src.brickCount()) * 4 + 4;
+  const uint64_t table = s.classify == Classify::Preintegrated
+                             ? uint64_t(s.preint_table_size) * uint64_t(s.preint_table_size)
+                             : uint64_t(s.tf_table_size);
+  return 2 * pixels * 16 + table * 16 + kCounters * 4 + uint64_t(src.brickCount()) * 4 + 4;
 }
 
 uint64_t macroCellCount(const Box3& core) {
@@ -244,7 +248,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
   const ResolvedCamera rc = resolveCamera(s.camera, v, s.width, s.height);
   const ClvrCamera cam = toDevice(rc, v);
   const double step = s.stepFor(v.spacing);
-  const TfTable table = buildTfTable(s.tf, step, s.tf_table_size);
+  const TfTable table = classificationTable(s, step);
 
   const auto t_plan = std::chrono::steady_clock::now();
   const RenderPlan plan = planRender(src, dev, s, table);
@@ -270,7 +274,8 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
   const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
   const std::string defines = fmt("-DVOXEL_T=", voxelType(v.dtype),
                                   plan.storage == Storage::Image ? " -DSTORAGE_IMAGE" : " -DSTORAGE_BUFFER",
-                                  linear ? " -DFILTER_LINEAR" : "", " -DMACRO_SHIFT=", kMacroShift);
+                                  linear ? " -DFILTER_LINEAR" : "",
+                                  table.preintegrated ? " -DCLASSIFY_PREINTEGRATED" : "", " -DMACRO_SHIFT=", kMacroShift);
   cl::Kernel raycast(dev.program("raycast", defines), "raycast_block");
   cl::Kernel composite(dev.program("composite", ""), "composite_under");
   cl::Kernel occlusion(dev.program("composite", ""), "footprint_visible");
@@ -404,7 +409,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     blk.value_scale = plan.storage == Storage::Image ? imageValueScale(v.dtype) : 1.0f;
     blk.tf_lo = table.lo;
     blk.tf_scale = table.scale;
-    blk.tf_size = int(table.entries.size());
+    blk.tf_size = table.size;
     blk.counter_mask = kCounters - 1;
     blk.ert = s.ert;
     blk.leaf = id;
@@ -414,10 +419,11 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     raycast.setArg(1, blk);
     raycast.setArg(2, mem);
     raycast.setArg(3, tf.get());
-    raycast.setArg(4, macro.get());
-    raycast.setArg(5, block_image.get());
-    raycast.setArg(6, counters.get());
-    raycast.setArg(7, contributed.get());
+    raycast.setArg(4, frame.get());
+    raycast.setArg(5, macro.get());
+    raycast.setArg(6, block_image.get());
+    raycast.setArg(7, counters.get());
+    raycast.setArg(8, contributed.get());
     kernel_events.emplace_back();
     q.enqueueNDRangeKernel(raycast, cl::NullRange, global, cl::NDRange(local, local), nullptr, &kernel_events.back());
 

@@ -20,6 +20,10 @@ enum class StorageChoice { Auto, Image, Buffer };
 /// trilinear (the design on GPUs), or nearest fetches and float trilinear in
 /// the kernel (exact everywhere). Buffers always use the latter.
 enum class Filter { Hardware, Manual };
+/// How a sample is classified: the transfer function at the sample's value
+/// (post-classification), or pre-integrated over the segment to the next
+/// sample (src/render/preintegration.h).
+enum class Classify { Post, Preintegrated };
 
 struct RenderSettings {
   int width = 512, height = 512;
@@ -44,6 +48,8 @@ struct RenderSettings {
   /// level whose voxel projects to at most lod_pixels pixels.
   int lod = 0;
   double lod_pixels = 1.0;
+  Classify classify = Classify::Post;
+  int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
 
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {
