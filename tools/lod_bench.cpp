@@ -2,8 +2,9 @@
 // a store with its pyramid straight from a procedural reader (no raw file),
 // then renders it at full resolution (--lod 0) and with --lod auto, side by
 // side, and prints bytes read, render time, blocks per level and the PSNR of
-// the LOD image against the full-resolution one.
-//   lod_bench [--size N] [--image W] [--dir DIR] [--keep]
+// the LOD image against the full-resolution one; then sweeps --lod-pixels
+// and writes one CSV row per setting (for tools/plot_lod.py).
+//   lod_bench [--size N] [--image W] [--device-mem MiB] [--dir DIR] [--csv FILE] [--keep]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,7 +32,9 @@ class SeparableReader : public RegionReader {
       profile_[a].resize(size_t(n));
       for (int64_t i = 0; i < n; ++i) {
         const double x = -1.0 + 2.0 * double(i) / double(n - 1);
-        profile_[a][size_t(i)] = float(0.5 + 0.5 * std::cos(3.0 * M_PI * x * (1.0 + 0.3 * a)) * std::exp(-x * x));
+        // Low and high frequencies, so coarse levels lose something.
+        profile_[a][size_t(i)] = float(0.5 + 0.35 * std::cos(3.0 * M_PI * x * (1.0 + 0.3 * a)) * std::exp(-x * x) +
+                                       0.15 * std::cos(40.0 * M_PI * x));
       }
     }
   }
@@ -69,10 +72,14 @@ int main(int argc, char** argv) {
   int image = 256;
   std::string dir = "/tmp/clvr-lod-bench";
   bool keep = false;
+  std::string csv;
+  uint64_t device_mib = 128;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--size") && i + 1 < argc) n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--image") && i + 1 < argc) image = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--dir") && i + 1 < argc) dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
+    else if (!std::strcmp(argv[i], "--device-mem") && i + 1 < argc) device_mib = std::strtoull(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--keep")) keep = true;
   }
   const std::string store = dir + "/volume.clvr";
@@ -96,13 +103,14 @@ int main(int argc, char** argv) {
   s.width = s.height = image;
   s.tf = loadTransferFunction("fire", 0, 255);
   s.tf.unit_distance = double(n) / 64.0;
-  s.device_mem = 1ull << 30;
+  s.device_mem = device_mib << 20;
   s.host_mem = 2ull << 30;
   RenderStats full, lod;
   const ImageRGBA a = renderOpenCL(ptrs, dev, s, &full);
   s.lod = -1;
   const ImageRGBA b = renderOpenCL(ptrs, dev, s, &lod);
-  std::printf("%lld^3 into %dx%d on %s\n", (long long)n, image, image, dev.limits().name.c_str());
+  std::printf("%lld^3 into %dx%d on %s, --device-mem %llu MiB\n", (long long)n, image, image,
+              dev.limits().name.c_str(), (unsigned long long)device_mib);
   std::printf("  --lod 0:    %14llu bytes read, %8.2f s, %d blocks\n", (unsigned long long)full.bytes_read,
               full.total_s, full.blocks_rendered);
   std::printf("  --lod auto: %14llu bytes read, %8.2f s, blocks per level:", (unsigned long long)lod.bytes_read,
@@ -110,6 +118,22 @@ int main(int argc, char** argv) {
   for (const auto& [l, c] : lod.blocks_by_lod) std::printf(" L%d=%d", l, c);
   std::printf("\n  %.1fx fewer bytes, %.1fx faster, PSNR %.1f dB against full resolution\n",
               double(full.bytes_read) / double(lod.bytes_read), full.total_s / lod.total_s, psnr(a, b));
+  if (!csv.empty()) {
+    FILE* f = std::fopen(csv.c_str(), "w");
+    std::fprintf(f, "size,image,lod_pixels,bytes_read,time_s,psnr_db,blocks\n");
+    std::fprintf(f, "%lld,%d,0,%llu,%.4f,inf,%d\n", (long long)n, image, (unsigned long long)full.bytes_read, full.total_s,
+                 full.blocks_rendered);
+    for (const double px : {0.5, 1.0, 2.0, 4.0, 8.0, 16.0}) {
+      s.lod_pixels = px;
+      RenderStats st;
+      const ImageRGBA c = renderOpenCL(ptrs, dev, s, &st);
+      std::printf("  --lod-pixels %5.1f: %14llu bytes, %7.2f s, PSNR %6.1f dB\n", px, (unsigned long long)st.bytes_read,
+                  st.total_s, psnr(a, c));
+      std::fprintf(f, "%lld,%d,%g,%llu,%.4f,%.3f,%d\n", (long long)n, image, px, (unsigned long long)st.bytes_read,
+                   st.total_s, psnr(a, c), st.blocks_rendered);
+    }
+    std::fclose(f);
+  }
   if (!keep) std::filesystem::remove_all(dir);
   return 0;
 }
