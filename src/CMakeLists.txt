@@ -11,7 +11,7 @@ target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJEC
 target_compile_definitions(clvr_core PUBLIC CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120
   CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL PkgConfig::OIIO glm::glm
-  nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+  nlohmann_json::nlohmann_json PkgConfig::XXHASH ZLIB::ZLIB)
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(clvr ${cli_sources})

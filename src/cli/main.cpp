@@ -14,11 +14,12 @@
 #include "cli/options.h"
 #include "image/image_writer.h"
 #include "io/procedural.h"
-#include "io/raw_region_reader.h"
+#include "io/converting_reader.h"
+#include "io/open_volume.h"
 #include "render/cl_renderer.h"
 #include "render/reference_renderer.h"
 #include "store/memory_source.h"
-#include "store/raw_source.h"
+#include "store/region_source.h"
 #include "store/store_source.h"
 #include "util/error.h"
 
@@ -26,18 +27,10 @@ namespace clvr {
 namespace {
 
 constexpr int64_t kDemoSize = 128;
-// A raw file read in place gets 32^3 virtual bricks, small enough for tight
-// device budgets; a converted store keeps the bricks it was written with.
-constexpr int64_t kRawBrick = 32;
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-RawDesc rawDescFor(const std::string& path, const RawFlags& flags) {
-  if (endsWith(path, ".json")) return readRawSidecar(path);
-  return rawDescFromFlags(path, flags);
-}
+// An input read in place (any format but a store) gets 32^3 virtual bricks,
+// small enough for tight device budgets; a store keeps the bricks it was
+// written with.
+constexpr int64_t kInPlaceBrick = 32;
 
 std::unique_ptr<BrickSource> openInput(const RenderOptions& o) {
   if (o.demo) {
@@ -46,10 +39,9 @@ std::unique_ptr<BrickSource> openInput(const RenderOptions& o) {
     v.dtype = DType::U8;
     return std::make_unique<MemorySource>(sampleField(v, demoField), v, 32, 2);
   }
-  if (o.input.empty()) throw InputError("render: give an input (store, .json sidecar or raw file) or --demo");
-  if (!std::filesystem::exists(o.input)) throw InputError(fmt("'", o.input, "': no such file or directory"));
+  if (o.input.empty()) throw InputError("render: give an input (store, volume file, image slices) or --demo");
   if (isStore(o.input)) return std::make_unique<StoreSource>(o.input);
-  return std::make_unique<RawSource>(rawDescFor(o.input, o.raw), kRawBrick);
+  return std::make_unique<RegionSource>(openVolume(o.input, o.raw), kInPlaceBrick, 2);
 }
 
 /// Writes `text` to `path` through a temporary file and a rename.
@@ -70,9 +62,9 @@ void writeTextAtomically(const std::string& path, const std::string& text) {
 
 void addRawFlags(CLI::App* cmd, RawFlags& raw) {
   cmd->add_option("--dims", raw.dims, "raw input: samples per axis X,Y,Z");
-  cmd->add_option("--dtype", raw.dtype, "raw input: uint8, uint16, int16 or float32");
-  cmd->add_option("--spacing", raw.spacing, "raw input: sample spacing SX,SY,SZ (default 1,1,1)");
-  cmd->add_option("--origin", raw.origin, "raw input: world position of sample 0 (default 0,0,0)");
+  cmd->add_option("--dtype", raw.dtype, "raw input: uint8, int8, uint16, int16, uint32, int32, float32 or float64");
+  cmd->add_option("--spacing", raw.spacing, "sample spacing SX,SY,SZ (raw default 1,1,1; overrides a header's)");
+  cmd->add_option("--origin", raw.origin, "world position of sample 0 (raw default 0,0,0; overrides a header's)");
   cmd->add_option("--header", raw.header_bytes, "raw input: bytes to skip before the samples");
   cmd->add_flag("--big-endian", raw.big_endian, "raw input: samples are big-endian");
 }
@@ -170,7 +162,7 @@ int run(int argc, char** argv) {
   std::string size = "512x512", eye, center, up, orbit, device_mem, host_mem, storage = "auto", filter = "hardware",
               background;
   CLI::App* render = app.add_subcommand("render", "render a volume to an image");
-  render->add_option("input", ro.input, "store directory, .json sidecar, or raw file (with --dims/--dtype)");
+  render->add_option("input", ro.input, "store, .json sidecar, raw file (with --dims/--dtype), .nrrd/.nhdr, .nii[.gz], .mha/.mhd, .tif, or a folder/glob of slices");
   render->add_flag("--demo", ro.demo, "render the built-in procedural volume (no input file)");
   render->add_option("-o,--output", ro.output, "output image (.png, .exr, .tif)")->required();
   render->add_option("--size", size, "image size WxH (default 512x512)");
@@ -196,7 +188,7 @@ int run(int argc, char** argv) {
   ConvertCommand cc;
   std::string mem;
   CLI::App* convert = app.add_subcommand("convert", "divide a volume into a bricked store");
-  convert->add_option("input", cc.input, "raw file (with --dims/--dtype) or .json sidecar")->required();
+  convert->add_option("input", cc.input, "volume: .json sidecar, raw file (with --dims/--dtype), .nrrd/.nhdr, .nii[.gz], .mha/.mhd, .tif, or a folder/glob of slices")->required();
   convert->add_option("output", cc.output, "store directory to create")->required();
   convert->add_option("--brick", cc.options.brick_size, "brick edge in samples (default 64)");
   convert->add_option("--ghost", cc.options.ghost, "ghost voxels on every inner face (default 2)");
@@ -216,12 +208,17 @@ int run(int argc, char** argv) {
     if (!mem.empty()) cc.options.mem_bytes = parseBytes(mem, "--mem");
     if (std::filesystem::exists(cc.output))
       throw InputError(fmt("'", cc.output, "' already exists; remove it or choose another name"));
-    const RawDesc desc = rawDescFor(cc.input, cc.raw);
-    validateRawFile(desc);
-    const RawRegionReader reader(desc);
-    const ConvertReport r = convertToStore(reader, cc.output, cc.options);
+    const std::unique_ptr<RegionReader> reader = openVolume(cc.input, cc.raw);
+    const ConvertReport r = convertToStore(*reader, cc.output, cc.options);
     std::cerr << "clvr: wrote " << cc.output << ": " << r.bricks << " bricks, " << r.bytes_read << " bytes read, "
               << r.bytes_written << " written in " << r.seconds << " s\n";
+    if (const auto* conv = dynamic_cast<const ConvertingReader*>(reader.get())) {
+      const NonFiniteReport nf = conv->nonFinite();
+      if (nf.scanned)
+        std::cerr << "clvr: replaced " << nf.nan << " NaN and " << nf.neg_inf << " -Inf samples by " << nf.min_finite
+                  << " and " << nf.pos_inf << " +Inf samples by " << nf.max_finite
+                  << " (the volume's finite range)\n";
+    }
     return 0;
   }
   const auto devices = listDevices();

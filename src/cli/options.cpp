@@ -33,42 +33,4 @@ uint64_t parseBytes(const std::string& text, const std::string& flag) {
   return uint64_t(v * mul);
 }
 
-glm::dvec3 parseVec3(const std::string& text, const std::string& flag) {
-  std::vector<double> vals;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    size_t used = 0;
-    try {
-      vals.push_back(std::stod(item, &used));
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(vals.back()))
-      throw InputError(fmt(flag, " '", text, "': expected three numbers X,Y,Z"));
-  }
-  if (vals.size() != 3) throw InputError(fmt(flag, " '", text, "': expected three numbers X,Y,Z"));
-  return {vals[0], vals[1], vals[2]};
-}
-
-RawDesc rawDescFromFlags(const std::string& path, const RawFlags& f) {
-  if (f.dims.empty() || f.dtype.empty())
-    throw InputError(fmt("'", path, "': a raw file needs --dims X,Y,Z and --dtype (or a .json sidecar)"));
-  RawDesc d;
-  d.path = path;
-  const glm::dvec3 dims = parseVec3(f.dims, "--dims");
-  for (int a = 0; a < 3; ++a) {
-    if (dims[a] != std::floor(dims[a]) || dims[a] < -9e18 || dims[a] > 9e18)
-      throw InputError(fmt("--dims '", f.dims, "': expected whole numbers"));
-    d.info.dims[a] = int64_t(dims[a]);
-  }
-  d.info.dtype = parseDType(f.dtype, "--dtype");
-  if (!f.spacing.empty()) d.info.spacing = parseVec3(f.spacing, "--spacing");
-  if (!f.origin.empty()) d.info.origin = parseVec3(f.origin, "--origin");
-  d.header_bytes = f.header_bytes;
-  d.big_endian = f.big_endian;
-  validateVolumeInfo(d.info, path);
-  return d;
-}
-
 }  // namespace clvr

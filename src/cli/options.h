@@ -6,18 +6,12 @@
 #include <optional>
 #include <string>
 
-#include "io/raw_volume.h"
+#include "io/header_text.h"
+#include "io/open_volume.h"
 #include "render/render_settings.h"
 #include "store/volume_divider.h"
 
 namespace clvr {
-
-/// How to read an input that is a raw file without a sidecar.
-struct RawFlags {
-  std::string dims, dtype, spacing, origin;
-  uint64_t header_bytes = 0;
-  bool big_endian = false;
-};
 
 struct RenderOptions {
   std::string input;        ///< store directory, sidecar .json or raw file
@@ -39,10 +33,6 @@ struct ConvertCommand {
 
 /// Parses "512M", "2G", "64K" or a plain byte count; throws InputError naming `flag`.
 uint64_t parseBytes(const std::string& text, const std::string& flag);
-/// Parses "X,Y,Z" into three numbers; throws InputError naming `flag`.
-glm::dvec3 parseVec3(const std::string& text, const std::string& flag);
 
-/// The raw description from flags (dims and dtype required); throws InputError.
-RawDesc rawDescFromFlags(const std::string& path, const RawFlags& flags);
 
 }  // namespace clvr

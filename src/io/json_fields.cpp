@@ -99,6 +99,13 @@ static glm::dvec3 optionalVec3(const json& obj, const char* key, const std::stri
 }
 
 VolumeInfo readGridFields(const json& obj, const std::string& what) {
+  const VolumeInfo g = readGeometryFields(obj, what);
+  VolumeInfo v = g;
+  v.dtype = parseDType(requireString(obj, "dtype", what), what);
+  return v;
+}
+
+VolumeInfo readGeometryFields(const json& obj, const std::string& what) {
   VolumeInfo v;
   const auto dims = obj.find("dims");
   if (dims == obj.end()) throw InputError(fmt(what, ": missing field 'dims' (expected [x, y, z] sample counts)"));
@@ -106,7 +113,6 @@ VolumeInfo readGridFields(const json& obj, const std::string& what) {
   for (int a = 0; ok && a < 3; ++a) ok = asInt64((*dims)[size_t(a)], v.dims[size_t(a)]);
   if (!ok)
     throw InputError(fmt(what, ": field 'dims' is ", jsonSnippet(*dims), " (expected [x, y, z] positive integers)"));
-  v.dtype = parseDType(requireString(obj, "dtype", what), what);
   v.spacing = optionalVec3(obj, "spacing", what, {1.0, 1.0, 1.0});
   v.origin = optionalVec3(obj, "origin", what, {0.0, 0.0, 0.0});
   return v;

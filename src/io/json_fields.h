@@ -40,6 +40,10 @@ int64_t optionalInt(const nlohmann::json& obj, const char* key, const std::strin
 /// and "origin" (3 numbers, default 0). Does not call validateVolumeInfo.
 VolumeInfo readGridFields(const nlohmann::json& obj, const std::string& what);
 
+/// readGridFields without "dtype": "dims", "spacing" and "origin" only (the
+/// returned dtype is uint8), for headers whose type is a file type.
+VolumeInfo readGeometryFields(const nlohmann::json& obj, const std::string& what);
+
 /// A JSON value shortened to one line of at most ~40 characters, for messages.
 std::string jsonSnippet(const nlohmann::json& value);
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "io/sample_reader.h"
 #include "io/volume_info.h"
 
 namespace clvr {
@@ -28,6 +29,11 @@ struct RawDesc {
 /// Throws InputError naming the sidecar and the field on any bad value.
 /// Does not touch the raw file: see validateRawFile.
 RawDesc readRawSidecar(const std::string& json_path);
+
+/// Reads a sidecar like readRawSidecar, but "dtype" may be any file type
+/// (uint8, int8, uint16, int16, uint32, int32, float32, float64; see
+/// file_dtype.h for how each is stored). Does not touch the raw file.
+DataDesc readRawSidecarData(const std::string& json_path);
 
 /// Checks `d.info` with validateVolumeInfo, that `d.path` is a readable
 /// regular file, and that it holds at least header_bytes + info.bytes()
