@@ -39,12 +39,13 @@ std::vector<std::string> splitWords(const std::string& s) {
   return words;
 }
 
-// A word shortened for a one-line message, without control characters.
-static std::string shown(const std::string& w) {
+std::string shownText(const std::string& w) {
   std::string s;
-  for (char c : w.substr(0, 40)) s += (static_cast<unsigned char>(c) < 32 || c == 127) ? '?' : c;
+  for (char c : w.substr(0, 40)) s += (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) >= 127) ? '?' : c;
   return w.size() > 40 ? s + "..." : s;
 }
+
+static std::string shown(const std::string& w) { return shownText(w); }
 
 int64_t parseIntField(const std::string& word, int64_t lo, int64_t hi, const std::string& what,
                       const std::string& field) {

@@ -18,6 +18,10 @@ std::string lowered(std::string s);
 /// The whitespace-separated words of `s`.
 std::vector<std::string> splitWords(const std::string& s);
 
+/// `text` cut to 40 characters with control and non-ASCII bytes shown as
+/// '?', so a header's garbage cannot break a one-line message.
+std::string shownText(const std::string& text);
+
 /// `word` as an integer in [lo, hi]; throws InputError "`what`: field '`field`'
 /// is '`word`' (expected an integer in [lo, hi])".
 int64_t parseIntField(const std::string& word, int64_t lo, int64_t hi, const std::string& what,

@@ -15,7 +15,7 @@ static bool parseBool(const std::string& v, const std::string& path, const std::
   const std::string l = lowered(v);
   if (l == "true" || l == "1") return true;
   if (l == "false" || l == "0") return false;
-  throw InputError(fmt(path, ": field '", key, "' is '", v.substr(0, 40), "' (expected True or False)"));
+  throw InputError(fmt(path, ": field '", key, "' is '", shownText(v), "' (expected True or False)"));
 }
 
 MetaImageHeader parseMetaImageHeader(const std::string& text, const std::string& path) {
@@ -35,7 +35,7 @@ MetaImageHeader parseMetaImageHeader(const std::string& text, const std::string&
     if (line.empty()) continue;
     const size_t eq = line.find('=');
     if (eq == std::string::npos)
-      throw InputError(fmt(path, ": header line '", line.substr(0, 40),
+      throw InputError(fmt(path, ": header line '", shownText(line),
                            "' is not 'Key = Value' (expected a MetaImage header)"));
     const std::string key = lowered(trimmed(line.substr(0, eq)));
     const std::string value = trimmed(line.substr(eq + 1));
@@ -45,7 +45,7 @@ MetaImageHeader parseMetaImageHeader(const std::string& text, const std::string&
       d.offset = last ? text.size() : pos;  // LOCAL data starts after this line
       break;
     }
-    if (keys.count(key)) throw InputError(fmt(path, ": key '", line.substr(0, eq), "' appears twice"));
+    if (keys.count(key)) throw InputError(fmt(path, ": key '", shownText(line.substr(0, eq)), "' appears twice"));
     keys[key] = value;
   }
   if (keys.empty() && !found_data_file)
@@ -60,7 +60,7 @@ MetaImageHeader parseMetaImageHeader(const std::string& text, const std::string&
     return *v;
   };
   if (const std::string* t = get("objecttype"); t && lowered(*t) != "image")
-    throw InputError(fmt(path, ": field 'ObjectType' is '", t->substr(0, 40), "' (expected Image)"));
+    throw InputError(fmt(path, ": field 'ObjectType' is '", shownText(*t), "' (expected Image)"));
   const int64_t ndims = parseIntField(require("ndims", "NDims", "2 or 3"), 2, 3, path, "NDims");
   const auto sizes = splitWords(require("dimsize", "DimSize", "one size per dimension"));
   if (int64_t(sizes.size()) != ndims)
@@ -76,7 +76,7 @@ MetaImageHeader parseMetaImageHeader(const std::string& text, const std::string&
   const std::string& et = require("elementtype", "ElementType", "e.g. MET_SHORT");
   const auto t = types.find(et);
   if (t == types.end())
-    throw InputError(fmt(path, ": field 'ElementType' is '", et.substr(0, 40),
+    throw InputError(fmt(path, ": field 'ElementType' is '", shownText(et),
                          "' (expected MET_UCHAR, MET_CHAR, MET_USHORT, MET_SHORT, MET_UINT, MET_INT, MET_FLOAT or "
                          "MET_DOUBLE)"));
   d.type = t->second;
@@ -127,7 +127,7 @@ MetaImageHeader parseMetaImageHeader(const std::string& text, const std::string&
   if (words.empty())
     throw InputError(fmt(path, ": field 'ElementDataFile' is empty (expected LOCAL or a file name)"));
   if (words[0] == "LIST" || words.size() > 1 || data_file.find('%') != std::string::npos)
-    throw InputError(fmt(path, ": field 'ElementDataFile' is '", data_file.substr(0, 40),
+    throw InputError(fmt(path, ": field 'ElementDataFile' is '", shownText(data_file),
                          "' (expected LOCAL or one file name; file lists and patterns are not supported)"));
   h.local = lowered(words[0]) == "local";
   if (!h.local) {

@@ -24,7 +24,7 @@ static FileType nrrdType(const std::string& name, const std::string& path) {
       {"uint32_t", FileType::U32}, {"float", FileType::F32}, {"double", FileType::F64}};
   const auto it = types.find(lowered(name));
   if (it == types.end())
-    throw InputError(fmt(path, ": field 'type' is '", name.substr(0, 40),
+    throw InputError(fmt(path, ": field 'type' is '", shownText(name),
                          "' (expected an 8-, 16- or 32-bit integer type, float or double)"));
   return it->second;
 }
@@ -34,7 +34,7 @@ NrrdHeader parseNrrdHeader(const std::string& text, const std::string& path) {
     throw InputError(fmt(path, ": not a NRRD file (expected the magic 'NRRD000N' on the first line)"));
   const std::string magic = text.substr(0, 8);
   if (magic < "NRRD0001" || magic > "NRRD0005")
-    throw InputError(fmt(path, ": NRRD magic is '", trimmed(magic), "' (expected NRRD0001 to NRRD0005)"));
+    throw InputError(fmt(path, ": NRRD magic is '", shownText(trimmed(magic)), "' (expected NRRD0001 to NRRD0005)"));
 
   NrrdHeader h;
   DataDesc& d = h.desc;
@@ -61,10 +61,10 @@ NrrdHeader parseNrrdHeader(const std::string& text, const std::string& path) {
     if (line.find(":=") != std::string::npos) continue;  // key/value pairs: free-form metadata
     const size_t colon = line.find(": ");
     if (colon == std::string::npos)
-      throw InputError(fmt(path, ": header line '", line.substr(0, 40),
+      throw InputError(fmt(path, ": header line '", shownText(line),
                            "' is not 'field: value' (expected a NRRD header field)"));
     const std::string key = lowered(line.substr(0, colon));
-    if (fields.count(key)) throw InputError(fmt(path, ": field '", key, "' appears twice"));
+    if (fields.count(key)) throw InputError(fmt(path, ": field '", shownText(key), "' appears twice"));
     fields[key] = trimmed(line.substr(colon + 2));
   }
   (void)ended;
@@ -93,13 +93,13 @@ NrrdHeader parseNrrdHeader(const std::string& text, const std::string& path) {
   if (enc == "raw") d.encoding = Encoding::Raw;
   else if (enc == "gzip" || enc == "gz") d.encoding = Encoding::Gzip;
   else
-    throw InputError(fmt(path, ": field 'encoding' is '", enc.substr(0, 40),
+    throw InputError(fmt(path, ": field 'encoding' is '", shownText(enc),
                          "' (expected raw or gzip; convert ascii, hex or bzip2 data with unu first)"));
 
   if (fileTypeBytes(d.type) > 1) {
     const std::string endian = lowered(require("endian", "little or big for multi-byte types"));
     if (endian != "little" && endian != "big")
-      throw InputError(fmt(path, ": field 'endian' is '", endian.substr(0, 40), "' (expected little or big)"));
+      throw InputError(fmt(path, ": field 'endian' is '", shownText(endian), "' (expected little or big)"));
     d.big_endian = endian == "big";
   }
 
@@ -162,7 +162,7 @@ NrrdHeader parseNrrdHeader(const std::string& text, const std::string& path) {
   if (file) {
     const auto words = splitWords(*file);
     if (words.size() != 1 || words[0] == "LIST" || file->find('%') != std::string::npos)
-      throw InputError(fmt(path, ": field 'data file' is '", file->substr(0, 40),
+      throw InputError(fmt(path, ": field 'data file' is '", shownText(*file),
                            "' (expected one file name; LIST and file patterns are not supported)"));
     h.detached = true;
     d.path = siblingPath(path, words[0]);
