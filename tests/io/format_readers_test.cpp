@@ -37,6 +37,8 @@ const char* fmtName(Fmt f) {
   return "?";
 }
 
+[[maybe_unused]] void PrintTo(Fmt f, std::ostream* os) { *os << fmtName(f); }
+
 // Writes `v` in format `f` under `dir` and returns the path to open.
 std::string writeVolume(const test::TempDir& dir, Fmt f, const FileVolume& v, bool big) {
   const std::string data = test::encodeSamples(v, big);
@@ -97,41 +99,42 @@ void expectBoxMatches(const RegionReader& r, const FileVolume& v, const Box3& bo
       }
 }
 
-class FormatRoundTrip : public testing::TestWithParam<std::tuple<Fmt, FileType, bool>> {};
+// One test per format, looping over types and byte orders inside: each ctest
+// entry is a process start (~0.5 s with OpenImageIO's libraries), so 160
+// separate cases would cost more than the reads they check.
+class FormatRoundTrip : public testing::TestWithParam<Fmt> {};
 
-TEST_P(FormatRoundTrip, BoxesEqualTheWrittenSamples) {
-  const auto [f, t, big] = GetParam();
-  test::TempDir dir;
-  FileVolume v = test::randomFileVolume({23, 17, 11}, t, 7 + uint64_t(t));
-  v.spacing = {0.5, 0.75, 2.0};
-  // NIfTI-1 stores no origin here (qform is not applied), so it stays 0.
-  if (f != Fmt::Nii && f != Fmt::NiiGz) v.origin = {-3.5, 1.25, 8};
-  const std::string path = writeVolume(dir, f, v, big);
-  const std::string before = test::readBinaryFile(path);
-  const auto r = openVolume(path, RawFlags{});
-  EXPECT_EQ(r->info().dims, v.dims);
-  EXPECT_EQ(r->info().dtype, deviceTypeFor(t, false));
-  EXPECT_EQ(r->info().spacing, v.spacing);
-  EXPECT_EQ(r->info().origin, v.origin);
-  // Out of order on purpose: a later box, then an earlier one (gzip restarts).
-  expectBoxMatches(*r, v, Box3{{3, 5, 6}, {20, 16, 11}});
-  expectBoxMatches(*r, v, Box3{{0, 0, 0}, {23, 17, 11}});
-  expectBoxMatches(*r, v, Box3{{22, 0, 2}, {23, 17, 3}});
-  expectBoxMatches(*r, v, Box3{{0, 4, 1}, {23, 9, 9}});
-  EXPECT_EQ(test::readBinaryFile(path), before);
+TEST_P(FormatRoundTrip, BoxesEqualTheWrittenSamplesForEveryTypeAndByteOrder) {
+  const Fmt f = GetParam();
+  for (FileType t : {FileType::U8, FileType::I8, FileType::U16, FileType::I16, FileType::U32, FileType::I32,
+                     FileType::F32, FileType::F64})
+    for (bool big : {false, true}) {
+      SCOPED_TRACE(fmt(fmtName(f), " ", fileTypeName(t), big ? " big-endian" : " little-endian"));
+      test::TempDir dir;
+      FileVolume v = test::randomFileVolume({23, 17, 11}, t, 7 + uint64_t(t));
+      v.spacing = {0.5, 0.75, 2.0};
+      // NIfTI-1 stores no origin here (qform is not applied), so it stays 0.
+      if (f != Fmt::Nii && f != Fmt::NiiGz) v.origin = {-3.5, 1.25, 8};
+      const std::string path = writeVolume(dir, f, v, big);
+      const std::string before = test::readBinaryFile(path);
+      const auto r = openVolume(path, RawFlags{});
+      EXPECT_EQ(r->info().dims, v.dims);
+      EXPECT_EQ(r->info().dtype, deviceTypeFor(t, false));
+      EXPECT_EQ(r->info().spacing, v.spacing);
+      EXPECT_EQ(r->info().origin, v.origin);
+      // Out of order on purpose: a later box, then an earlier one (gzip restarts).
+      expectBoxMatches(*r, v, Box3{{3, 5, 6}, {20, 16, 11}});
+      expectBoxMatches(*r, v, Box3{{0, 0, 0}, {23, 17, 11}});
+      expectBoxMatches(*r, v, Box3{{22, 0, 2}, {23, 17, 3}});
+      expectBoxMatches(*r, v, Box3{{0, 4, 1}, {23, 9, 9}});
+      EXPECT_EQ(test::readBinaryFile(path), before);
+    }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Formats, FormatRoundTrip,
-    testing::Combine(testing::Values(Fmt::Nrrd, Fmt::NrrdGzip, Fmt::Nhdr, Fmt::NhdrGzip, Fmt::Nii, Fmt::NiiGz,
-                                     Fmt::Mha, Fmt::MhaZlib, Fmt::Mhd, Fmt::Sidecar),
-                     testing::Values(FileType::U8, FileType::I8, FileType::U16, FileType::I16, FileType::U32,
-                                     FileType::I32, FileType::F32, FileType::F64),
-                     testing::Bool()),
-    [](const auto& p) {
-      return std::string(fmtName(std::get<0>(p.param))) + "_" + fileTypeName(std::get<1>(p.param)) +
-             (std::get<2>(p.param) ? "_big" : "_little");
-    });
+INSTANTIATE_TEST_SUITE_P(Formats, FormatRoundTrip,
+                         testing::Values(Fmt::Nrrd, Fmt::NrrdGzip, Fmt::Nhdr, Fmt::NhdrGzip, Fmt::Nii, Fmt::NiiGz,
+                                         Fmt::Mha, Fmt::MhaZlib, Fmt::Mhd, Fmt::Sidecar),
+                         [](const auto& p) { return std::string(fmtName(p.param)); });
 
 TEST(FormatDetection, ByExtensionAndByMagic) {
   test::TempDir dir;
