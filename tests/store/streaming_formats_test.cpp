@@ -13,12 +13,14 @@
 #include "store/store_source.h"
 #include "store/volume_divider.h"
 #include "support/format_files.h"
+#include "support/sanitizers.h"
 #include "support/temp_dir.h"
 
 namespace clvr {
 namespace {
 
 TEST(StreamingFormats, GzipNrrdPeakMemoryStaysWithinTheBudgetPlusASmallConstant) {
+  if (test::underAddressSanitizer()) GTEST_SKIP() << "ASan's shadow memory makes peak RSS meaningless";
   test::TempDir dir;
   const int64_t nx = 512, ny = 512, nz = 384;  // 192 MiB of uint16
   const uint64_t mem = 16ull << 20, bound = mem + (48ull << 20);

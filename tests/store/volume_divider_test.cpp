@@ -18,6 +18,7 @@
 #include "store/manifest.h"
 #include "store/store_source.h"
 #include "support/expect_throw.h"
+#include "support/sanitizers.h"
 #include "support/temp_dir.h"
 #include "support/test_volumes.h"
 #include "util/error.h"
@@ -261,6 +262,7 @@ TEST(VolumeDivider, LeavesNothingBehindWhenTheInputFails) {
 uint64_t maxRssOfChildBytes(const rusage& ru) { return uint64_t(ru.ru_maxrss) * 1024; }  // Linux: KiB
 
 TEST(VolumeDivider, PeakMemoryStaysWithinTheBudgetPlusASmallConstant) {
+  if (test::underAddressSanitizer()) GTEST_SKIP() << "ASan's shadow memory makes peak RSS meaningless";
   TempDir dir;
   const VolumeInfo v = test::makeInfo(512, 512, 384, DType::U16);  // 192 MiB
   const uint64_t mem = 16ull << 20;
