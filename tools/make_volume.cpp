@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -30,14 +31,14 @@ int main(int argc, char** argv) {
   }
   // Squared distances from the centre, scaled so the ball's surface is 2^20.
   const auto table = [](int64_t n) {
-    std::vector<uint64_t> t(size_t(n));
+    std::vector<uint64_t> t(static_cast<size_t>(n));
     const double c = 0.5 * double(n - 1), r = 0.45 * double(n);
     for (int64_t i = 0; i < n; ++i) t[size_t(i)] = uint64_t((double(i) - c) * (double(i) - c) / (r * r) * 1048576.0);
     return t;
   };
   const auto tx = table(nx), ty = table(ny), tz = table(nz);
   const int64_t slab = std::max<int64_t>(1, (64ll << 20) / (nx * ny));
-  std::vector<uint8_t> buf(size_t(nx * ny * std::min(slab, nz)));
+  std::vector<uint8_t> buf(static_cast<size_t>(nx * ny * std::min(slab, nz)));
   const auto t0 = std::chrono::steady_clock::now();
   for (int64_t z0 = 0; z0 < nz; z0 += slab) {
     const int64_t z1 = std::min(nz, z0 + slab);

@@ -23,8 +23,10 @@ json readJsonObject(const std::string& path, const json::parser_callback_t& call
   json j;
   try {
     j = json::parse(in, callback);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message carries "line L, column C" and what it expected.
+  } catch (const json::exception& e) {
+    // parse_error carries "line L, column C" and what was expected; a number
+    // too large for a double ("1e999") is an out_of_range error (found by
+    // tests/fuzz/manifest_fuzz), which must name the file just the same.
     std::string msg = e.what();
     for (char& c : msg)
       if (c == '\n' || c == '\r') c = ' ';

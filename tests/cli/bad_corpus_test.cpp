@@ -212,6 +212,12 @@ std::vector<BadFile> corpus() {
          test::writeBinaryFile(t.file("v.raw"), std::string(959, 'a'));
        },
        "v.json", "needs 960", "v.raw"},
+      {"json_number_overflow",
+       [](const test::TempDir& t) {
+         test::writeTextFile(t.file("v.json"), R"({"file": "v.raw", "dims": [6, 5, 4], "dtype": "uint8", "spacing": [1e999, 1, 1]})");
+         test::writeBinaryFile(t.file("v.raw"), std::string(120, 'a'));
+       },
+       "v.json", "malformed JSON: [json.exception.out_of_range.406] number overflow"},
       // Image slices
       {"slices_unequal_sizes",
        [](const test::TempDir& t) {
