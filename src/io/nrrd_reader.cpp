@@ -67,7 +67,6 @@ NrrdHeader parseNrrdHeader(const std::string& text, const std::string& path) {
     if (fields.count(key)) throw InputError(fmt(path, ": field '", shownText(key), "' appears twice"));
     fields[key] = trimmed(line.substr(colon + 2));
   }
-  (void)ended;
 
   const auto get = [&](const char* key) -> const std::string* {
     const auto it = fields.find(key);
@@ -118,8 +117,16 @@ NrrdHeader parseNrrdHeader(const std::string& text, const std::string& path) {
   if (directions) {
     const int64_t sdim = get("space dimension") ? parseIntField(*get("space dimension"), 1, 3, path, "space dimension")
                                                 : dim;
-    std::string v = *directions;
-    const auto vecs = splitWords(v);
+    // Vectors are "(x,y,z)" groups, spaces allowed inside, or "none".
+    std::vector<std::string> vecs;
+    for (size_t i = 0; i < directions->size();) {
+      const char c = (*directions)[i];
+      if (c == ' ' || c == '\t') { ++i; continue; }
+      const size_t close = c == '(' ? directions->find(')', i) : directions->find_first_of(" \t", i);
+      const size_t end = close == std::string::npos ? directions->size() : close + (c == '(' ? 1 : 0);
+      vecs.push_back(directions->substr(i, end - i));
+      i = end;
+    }
     if (int64_t(vecs.size()) != dim)
       throw InputError(fmt(path, ": field 'space directions' has ", vecs.size(), " vectors (expected ", dim, ")"));
     for (int64_t a = 0; a < dim; ++a) {

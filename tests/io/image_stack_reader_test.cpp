@@ -142,7 +142,7 @@ TEST(NrrdFile, RotatedSpaceDirectionsAreRefusedAndFlipsKeepTheirLength) {
   EXPECT_NE(msg.find("rotated"), std::string::npos) << msg;
   test::writeBinaryFile(dir.file("f.nrrd"),
                         "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nspace: LPS\n"
-                        "space directions: (-0.5,0,0) (0,-0.5,0) (0,0,3)\nspace origin: (10,20,30)\n\n" + data);
+                        "space directions: (-0.5, 0, 0) (0,-0.5,0)   (0,0,3)\nspace origin: (10,20,30)\n\n" + data);
   const auto r = openVolume(dir.file("f.nrrd"), RawFlags{});
   EXPECT_EQ(r->info().spacing, glm::dvec3(0.5, 0.5, 3));
   EXPECT_EQ(r->info().origin, glm::dvec3(10, 20, 30));
