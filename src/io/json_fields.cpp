@@ -23,8 +23,10 @@ json readJsonObject(const std::string& path, const json::parser_callback_t& call
   json j;
   try {
     j = json::parse(in, callback);
-  } catch (const json::parse_error& e) {
-    // nlohmann's message carries "line L, column C" and what it expected.
+  } catch (const json::exception& e) {
+    // parse_error carries "line L, column C" and what was expected; a number
+    // too large for a double ("1e999") is an out_of_range error (found by
+    // tests/fuzz/manifest_fuzz), which must name the file just the same.
     std::string msg = e.what();
     for (char& c : msg)
       if (c == '\n' || c == '\r') c = ' ';
@@ -99,6 +101,13 @@ static glm::dvec3 optionalVec3(const json& obj, const char* key, const std::stri
 }
 
 VolumeInfo readGridFields(const json& obj, const std::string& what) {
+  const VolumeInfo g = readGeometryFields(obj, what);
+  VolumeInfo v = g;
+  v.dtype = parseDType(requireString(obj, "dtype", what), what);
+  return v;
+}
+
+VolumeInfo readGeometryFields(const json& obj, const std::string& what) {
   VolumeInfo v;
   const auto dims = obj.find("dims");
   if (dims == obj.end()) throw InputError(fmt(what, ": missing field 'dims' (expected [x, y, z] sample counts)"));
@@ -106,7 +115,6 @@ VolumeInfo readGridFields(const json& obj, const std::string& what) {
   for (int a = 0; ok && a < 3; ++a) ok = asInt64((*dims)[size_t(a)], v.dims[size_t(a)]);
   if (!ok)
     throw InputError(fmt(what, ": field 'dims' is ", jsonSnippet(*dims), " (expected [x, y, z] positive integers)"));
-  v.dtype = parseDType(requireString(obj, "dtype", what), what);
   v.spacing = optionalVec3(obj, "spacing", what, {1.0, 1.0, 1.0});
   v.origin = optionalVec3(obj, "origin", what, {0.0, 0.0, 0.0});
   return v;
