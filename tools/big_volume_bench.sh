@@ -62,11 +62,12 @@ field() { grep "$1" "$2" | head -n 1 | sed 's/.*: //'; }
 timed "$dir/gen.log" "$make_volume" "$raw" "$nx" "$ny" "$nz"
 grep make_volume: "$dir/gen.log"
 
+# --levels 0: no pyramid, so input + store still fit the disk.
 timed "$dir/convert.log" "$clvr" convert "$raw" "$store" --dims "$dims" --dtype uint8 --mem 1G --brick "$brick" \
-      --ghost "$ghost"
+      --ghost "$ghost" --levels 0
 line=$(grep "clvr: wrote" "$dir/convert.log")
 conv_s=$(sed 's/.* in \([0-9.e+-]*\) s.*/\1/' <<<"$line")
-conv_read=$(sed 's/.* bricks, \([0-9]*\) bytes read.*/\1/' <<<"$line")
+conv_read=$(sed 's/.* levels, \([0-9]*\) bytes read.*/\1/' <<<"$line")
 conv_written=$(sed 's/.* read, \([0-9]*\) written.*/\1/' <<<"$line")
 conv_rss=$(field "Maximum resident set size" "$dir/convert.log")
 conv_wall=$(field "Elapsed (wall clock)" "$dir/convert.log")
