@@ -134,8 +134,10 @@ cl::Memory& ResidencyManager::acquire(int block_id, const Index3& dims, const st
     if (uploaded) *uploaded = false;
     return slots_[size_t(it->second)].mem();
   }
-  const int slot = takeSlot();
+  // Load before taking a slot: a load that fails (a corrupt brick) then
+  // leaves the pool as it was.
   const std::byte* data = load();
+  const int slot = takeSlot();
   const auto t0 = std::chrono::steady_clock::now();
   const size_t bpv = size_t(dtypeBytes(dtype_));
   cl::CommandQueue& q = dev_.queue();

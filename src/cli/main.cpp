@@ -167,6 +167,7 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
     for (const auto& l : levels) ptrs.push_back(l.get());
     img = renderOpenCL(ptrs, dev, s, &stats);
   }
+  for (const std::string& w : stats.warnings) std::cerr << "clvr: warning: " << w << "\n";
   writeImage(o.output, img, s.background);
   if (!o.stats.empty()) writeTextAtomically(o.stats, stats.toJson().dump(2) + "\n");
   std::cerr << "clvr: wrote " << o.output << " (" << s.width << "x" << s.height << ", " << stats.blocks_rendered
@@ -210,6 +211,8 @@ int run(int argc, char** argv) {
   render->add_option("--lod", lod, "pyramid level: 0 (full resolution, default), N, or auto (per block, see --lod-pixels)");
   render->add_option("--lod-pixels", ro.settings.lod_pixels, "auto LOD: largest projected voxel in pixels (default 1)");
   render->add_option("--partition", ro.settings.partition, "semi (default), octree or uniform:EDGE, to compare partitions");
+  render->add_flag("--skip-corrupt", ro.settings.skip_corrupt,
+                   "leave out blocks whose bricks fail their checksum (saying so) instead of stopping");
   bool no_cull = false;
   render->add_flag("--no-cull", no_cull, "render every block and sample (no empty, frustum, occlusion or macro-cell culling)");
   addRawFlags(render, ro.raw);

@@ -384,15 +384,24 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     const Index3 dims{data.extent(0), data.extent(1), data.extent(2)};
     const int key = id * 32 + level;
     bool uploaded = false;
-    cl::Memory& mem = residency.acquire(key, dims, [&] {
-      staging.resize(size_t(data.count()) * size_t(dtypeBytes(v.dtype)));
-      if (level == 0)
-        assembleBlockFromBricks(*caches[0], src, leaf.bricks, data, staging.data());
-      else
-        assembleBlock(*caches[size_t(level)], lsrc, data, staging.data());
-      ranges[key] = macroRanges(staging.data(), data, bases, v.dtype);
-      return staging.data();
-    }, &uploaded);
+    cl::Memory* acquired = nullptr;
+    try {
+      acquired = &residency.acquire(key, dims, [&] {
+        staging.resize(size_t(data.count()) * size_t(dtypeBytes(v.dtype)));
+        if (level == 0)
+          assembleBlockFromBricks(*caches[0], src, leaf.bricks, data, staging.data());
+        else
+          assembleBlock(*caches[size_t(level)], lsrc, data, staging.data());
+        ranges[key] = macroRanges(staging.data(), data, bases, v.dtype);
+        return staging.data();
+      }, &uploaded);
+    } catch (const CorruptDataError& e) {
+      if (!s.skip_corrupt) throw;
+      st.blocks_culled["corrupt"]++;
+      st.warnings.push_back(fmt("skipped block ", id, ": ", e.what()));
+      continue;
+    }
+    cl::Memory& mem = *acquired;
     const MacroRanges& mr = ranges.at(key);
     occupancy.push_back(s.cull ? macroOccupancy(mr, table) : std::vector<uint8_t>(mr.lo.size(), 1));
     q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, occupancy.back().size(), occupancy.back().data());

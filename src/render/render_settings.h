@@ -47,6 +47,9 @@ struct RenderSettings {
   /// Pyramid level for every block, or -1 (auto): per block the coarsest
   /// level whose voxel projects to at most lod_pixels pixels.
   int lod = 0;
+  /// Leave out a block whose bricks fail their checksum (counted as culled
+  /// "corrupt", and named in RenderStats::warnings) instead of stopping.
+  bool skip_corrupt = false;
   double lod_pixels = 1.0;
   Classify classify = Classify::Post;
   int preint_table_size = 256;  ///< entries per axis of the pre-integrated table

@@ -24,6 +24,7 @@ nlohmann::json RenderStats::toJson() const {
   j["device"] = device;
   j["storage"] = storage;
   j["slots"] = slots;
+  j["warnings"] = warnings;
   return j;
 }
 

@@ -20,7 +20,8 @@ struct RenderStats {
   int blocks_contributing = 0;       ///< rendered blocks that gave some pixel opacity
   uint64_t bytes_contributing = 0;   ///< data bytes (with ghosts) of those blocks
   std::map<std::string, int> blocks_culled;  ///< by reason: "empty", "frustum", "occluded"
-  std::map<int, int> blocks_by_lod;  ///< rendered blocks per pyramid level
+  std::map<int, int> blocks_by_lod;
+  std::vector<std::string> warnings;  ///< what a render left out and why (e.g. corrupt bricks)  ///< rendered blocks per pyramid level
   uint64_t device_mem_peak = 0;
   uint64_t device_mem_limit = 0;
   uint64_t host_mem_peak = 0;

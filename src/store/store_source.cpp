@@ -45,7 +45,7 @@ void StoreSource::readBrick(int64_t index, std::vector<std::byte>& out) const {
                          " (truncated after the store was opened?)"));
   const uint64_t hash = XXH3_64bits(out.data(), size_t(b.bytes));
   if (hash != b.hash)
-    throw InputError(fmt(data_.path(), ": brick ", index, " is corrupt (XXH3-64 ", hashHex(hash),
+    throw CorruptDataError(fmt(data_.path(), ": brick ", index, " is corrupt (XXH3-64 ", hashHex(hash),
                          ", manifest says ", hashHex(b.hash), "); reconvert the volume"));
 }
 

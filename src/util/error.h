@@ -15,6 +15,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Stored data that fails its checksum: the render stops, or with
+/// --skip-corrupt leaves out the block that holds it.
+class CorruptDataError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A budget (memory, device limits) that cannot be met.
 class BudgetError : public std::runtime_error {
  public:

@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -136,6 +137,59 @@ TEST(RenderCli, UnknownClassifyIsOneLineAndNoFile) {
   EXPECT_NE(r.err.find("--classify 'cubic': expected post or preintegrated"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::ifstream(dir.file("x.png")).good());
+}
+
+}  // namespace
+}  // namespace clvr
+
+namespace clvr {
+namespace {
+
+TEST(RenderCli, ACorruptBrickStopsTheRenderUnlessSkipped) {
+  test::TempDir dir;
+  VolumeInfo v;
+  v.dims = {64, 48, 40};
+  const auto bytes = sampleField(v, smoothField);
+  {
+    std::ofstream out(dir.file("vol.raw"), std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  }
+  ASSERT_EQ(test::runClvr({"convert", dir.file("vol.raw"), dir.file("vol.clvr"), "--dims", "64,48,40", "--dtype",
+                           "uint8", "--brick", "16", "--levels", "0"})
+                .exit_code,
+            0);
+  {
+    // Flip one byte in the middle of bricks.bin: one brick fails its hash.
+    std::fstream f(dir.file("vol.clvr") + "/bricks.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const auto size = f.tellg();
+    f.seekp(size / 2);
+    char c = 0;
+    f.seekg(size / 2);
+    f.read(&c, 1);
+    c = char(c ^ 0x5a);
+    f.seekp(size / 2);
+    f.write(&c, 1);
+  }
+  const std::vector<std::string> args{"render", dir.file("vol.clvr"), "--size", "64x64", "--tf", "fire",
+                                      "--device-mem", "260K"};
+  std::vector<std::string> stop = args;
+  stop.insert(stop.end(), {"-o", dir.file("stop.png")});
+  const auto r = test::runClvr(stop);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("corrupt"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bricks.bin"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("stop.png")));
+
+  std::vector<std::string> skip = args;
+  skip.insert(skip.end(), {"--skip-corrupt", "-o", dir.file("skip.png"), "--stats", dir.file("s.json")});
+  const auto k = test::runClvr(skip);
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  EXPECT_NE(k.err.find("clvr: warning: skipped block"), std::string::npos) << k.err;
+  std::ifstream in(dir.file("s.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["blocks"]["culled"]["corrupt"].get<int>(), 1);
+  EXPECT_GE(j["blocks"]["rendered"].get<int>(), 1);
 }
 
 }  // namespace
