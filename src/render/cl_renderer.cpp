@@ -170,7 +170,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
 
   PartitionLimits pl;
   pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
-  pl.cost.block_s = dev.blockOverheadSeconds();
+  pl.cost.block_s = s.block_cost_s > 0.0 ? s.block_cost_s : dev.blockOverheadSeconds();
   Index3 axis_max;
   for (int a = 0; a < 3; ++a)
     axis_max[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;

@@ -44,6 +44,9 @@ struct RenderSettings {
   /// The partition: "semi" (the cost-model BSP), or for comparison
   /// "uniform:EDGE" or "octree" (partition/alternatives.h).
   std::string partition = "semi";
+  /// The cost model's per-block cost in seconds; 0 measures it on the device
+  /// (tests fix it, so that their partitions do not depend on machine load).
+  double block_cost_s = 0.0;
   /// Pyramid level for every block, or -1 (auto): per block the coarsest
   /// level whose voxel projects to at most lod_pixels pixels.
   int lod = 0;

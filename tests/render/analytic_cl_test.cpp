@@ -17,6 +17,7 @@ TEST(AnalyticOpenCL, ConstantBoxOverManyBlocksMatchesBeerLambert) {
   // seen along +x by 16x16 orthographic rays that all cross L = 8.
   auto src = test::indexVolume({9, 17, 17}, DType::U8, 4, [](int64_t, int64_t, int64_t) { return 100.0; });
   RenderSettings s;
+  s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
   s.width = s.height = 16;
   s.camera.eye = glm::dvec3(-100, 8, 8);
   s.camera.center = glm::dvec3(4, 8, 8);

@@ -307,6 +307,7 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   const Scene scene = scenes()[GetParam().scene];
   SceneSetup k = scene.build();
   k.s.storage = GetParam().storage;
+  k.s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
   k.s.filter = GetParam().filter;
   k.s.device_mem = test::budgetForBlocks(*k.src, k.s, k.block_bytes ? k.block_bytes : brickBytes(*k.src));
 

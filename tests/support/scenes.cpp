@@ -51,6 +51,7 @@ RenderSettings baseSettings(int w, int h, double vlo, double vhi) {
   s.height = h;
   s.tf = loadTransferFunction("fire", vlo, vhi);
   s.tf.unit_distance = 4.0;
+  s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
   return s;
 }
 
