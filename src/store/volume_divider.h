@@ -10,7 +10,8 @@
 // <= mem_bytes. Besides those two buffers the pass keeps one BrickInfo per
 // brick for the manifest (~100 bytes each, 100 KiB for a 1000-brick volume)
 // and a 1 MiB manifest write buffer, so peak resident memory is about
-// mem_bytes + a small constant (code and libraries, a few MiB). Input is read
+// mem_bytes + a small constant (a few MiB beyond the process's code and
+// libraries; the clvr executable's baseline is ~130 MiB). Input is read
 // with pread and output written with write, through the page cache, which is
 // not the process's memory.
 #pragma once
