@@ -30,15 +30,7 @@ CameraSpec orbit(double az, double el, double ortho = 0.0) {
   return c;
 }
 
-CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center, glm::dvec3 up, double fov = 30.0, double ortho = 0.0) {
-  CameraSpec c;
-  c.eye = eye;
-  c.center = center;
-  c.up = up;
-  c.fov = fov;
-  c.ortho_half_height = ortho;
-  return c;
-}
+using test::lookAt;
 
 std::vector<View> views() {
   const double c = 0.5 * (kN - 1), r = c * std::sqrt(3.0);

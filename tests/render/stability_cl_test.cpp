@@ -35,15 +35,7 @@ struct Scene {
   std::function<SceneSetup()> build;
 };
 
-CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center, glm::dvec3 up, double fov = 30.0, double ortho = 0.0) {
-  CameraSpec c;
-  c.eye = eye;
-  c.center = center;
-  c.up = up;
-  c.fov = fov;
-  c.ortho_half_height = ortho;
-  return c;
-}
+using test::lookAt;
 
 CameraSpec orbit(double az, double el, double dist = 3.0) {
   CameraSpec c;

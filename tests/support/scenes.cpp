@@ -45,6 +45,16 @@ std::unique_ptr<MemorySource> indexVolume(const Index3& dims, DType dtype, int64
   return std::make_unique<MemorySource>(std::move(data), v, brick, 2);
 }
 
+CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center, glm::dvec3 up, double fov, double ortho) {
+  CameraSpec c;
+  c.eye = eye;
+  c.center = center;
+  c.up = up;
+  c.fov = fov;
+  c.ortho_half_height = ortho;
+  return c;
+}
+
 RenderSettings baseSettings(int w, int h, double vlo, double vhi) {
   RenderSettings s;
   s.width = w;

@@ -24,6 +24,9 @@ std::unique_ptr<MemorySource> indexVolume(const Index3& dims, DType dtype, int64
                                           const std::function<double(int64_t, int64_t, int64_t)>& value,
                                           const glm::dvec3& spacing = {1, 1, 1});
 
+/// A look-at camera; `ortho` > 0 selects a parallel projection of that half height.
+CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center, glm::dvec3 up, double fov = 30.0, double ortho = 0.0);
+
 /// Settings for a w x h image with a transfer function spanning [vlo, vhi].
 RenderSettings baseSettings(int w, int h, double vlo = 0.0, double vhi = 255.0);
 
