@@ -370,7 +370,8 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
                         data.extent(2) <= plan.slot.dims[2]);
       else
         fits = fits || uint64_t(data.count()) <= plan.slot.voxels;
-      if (level == 0) data = leaf.data, bases = leaf.core;
+      fits = fits && macroCellCount(bases) <= plan.macro_bytes;
+      if (level == 0) data = leaf.data, bases = leaf.core, fits = true;
       if (fits) break;
     }
     const BrickSource& lsrc = *levels[size_t(level)];
