@@ -108,16 +108,7 @@ TEST(BrickCache, RejectsABudgetBelowTheLargestBrick) {
 std::vector<Box3> blockBoxes(const Index3& n) {
   std::vector<Box3> boxes = {Box3{{0, 0, 0}, n}, Box3{{5, 6, 7}, {6, 7, 8}}, Box3{{16, 16, 0}, {32, 32, 16}},
                              Box3{{15, 15, 15}, {17, 17, 17}}, Box3{{n[0] - 3, 0, 1}, {n[0], n[1], n[2] - 1}}};
-  std::mt19937_64 rng(17);
-  for (int i = 0; i < 30; ++i) {
-    Box3 b;
-    for (int a = 0; a < 3; ++a) {
-      const int64_t p = int64_t(rng() % uint64_t(n[a])), q = int64_t(rng() % uint64_t(n[a]));
-      b.lo[a] = std::min(p, q);
-      b.hi[a] = std::max(p, q) + 1;
-    }
-    boxes.push_back(b);
-  }
+  for (const Box3& b : test::randomBoxes(n, 17, 30)) boxes.push_back(b);
   return boxes;
 }
 

@@ -171,16 +171,7 @@ std::vector<Box3> boxesFor(const VolumeInfo& v, uint64_t seed) {
                              intersect(all, Box3{{0, 5, 2}, {n[0], 17, 6}}),
                              Box3{{3, 4, 5}, {4, 5, 6}},
                              Box3{{n[0] - 1, n[1] - 1, n[2] - 1}, n}};
-  std::mt19937_64 rng(seed);
-  for (int i = 0; i < 20; ++i) {
-    Box3 b;
-    for (int a = 0; a < 3; ++a) {
-      const int64_t p = int64_t(rng() % uint64_t(n[a])), q = int64_t(rng() % uint64_t(n[a]));
-      b.lo[a] = std::min(p, q);
-      b.hi[a] = std::max(p, q) + 1;
-    }
-    boxes.push_back(b);
-  }
+  for (const Box3& b : test::randomBoxes(n, seed, 20)) boxes.push_back(b);
   return boxes;
 }
 

@@ -2,7 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "store/memory_source.h"
-#include "store/raw_source.h"
+#include "io/raw_region_reader.h"
+#include "store/region_source.h"
 #include "support/expect_throw.h"
 #include "support/temp_dir.h"
 #include "support/test_volumes.h"
@@ -13,12 +14,12 @@ namespace {
 
 using test::messageOf;
 
-TEST(RawSource, BricksAreTheFilesDataBoxesWithoutRanges) {
+TEST(RegionSource, BricksOfARawFileAreItsDataBoxesWithoutRanges) {
   test::TempDir dir;
   const VolumeInfo v = test::makeInfo(33, 20, 17, DType::F32);
   const auto data = test::randomVolume(v, 6);
   test::writeRawFile(dir.file("v.raw"), data, v.dtype, 8, true);
-  const RawSource src(RawDesc{dir.file("v.raw"), v, 8, true}, 16, 2);
+  const RegionSource src(std::make_unique<RawRegionReader>(RawDesc{dir.file("v.raw"), v, 8, true}), 16, 2);
   EXPECT_EQ(src.brickGrid(), (Index3{3, 2, 2}));
   EXPECT_EQ(src.ghost(), 2);
   EXPECT_NE(src.describe().find("v.raw"), std::string::npos);
@@ -30,14 +31,14 @@ TEST(RawSource, BricksAreTheFilesDataBoxesWithoutRanges) {
   }
 }
 
-TEST(RawSource, RejectsAShortFileAndBadBrickParameters) {
+TEST(RegionSource, RejectsAShortFileAndBadBrickParameters) {
   test::TempDir dir;
   const VolumeInfo v = test::makeInfo(10, 10, 10, DType::U8);
   test::writeRawFile(dir.file("v.raw"), std::vector<std::byte>(999), v.dtype);
-  EXPECT_NE(messageOf<InputError>([&] { RawSource(RawDesc{dir.file("v.raw"), v}); }).find("needs 1000"),
+  EXPECT_NE(messageOf<InputError>([&] { RegionSource(std::make_unique<RawRegionReader>(RawDesc{dir.file("v.raw"), v})); }).find("needs 1000"),
             std::string::npos);
   test::writeRawFile(dir.file("v.raw"), std::vector<std::byte>(1000), v.dtype);
-  EXPECT_NE(messageOf<InputError>([&] { RawSource(RawDesc{dir.file("v.raw"), v}, 8, 9); }).find("ghost width 9"),
+  EXPECT_NE(messageOf<InputError>([&] { RegionSource(std::make_unique<RawRegionReader>(RawDesc{dir.file("v.raw"), v}), 8, 9); }).find("ghost width 9"),
             std::string::npos);
 }
 

@@ -107,4 +107,19 @@ void referenceRange(const std::vector<std::byte>& data, const VolumeInfo& info, 
   hi = float(b);
 }
 
+std::vector<Box3> randomBoxes(const Index3& n, uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
+  std::vector<Box3> boxes;
+  for (int i = 0; i < count; ++i) {
+    Box3 b;
+    for (int a = 0; a < 3; ++a) {
+      const int64_t p = int64_t(rng() % uint64_t(n[a])), q = int64_t(rng() % uint64_t(n[a]));
+      b.lo[a] = std::min(p, q);
+      b.hi[a] = std::max(p, q) + 1;
+    }
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
 }  // namespace clvr::test

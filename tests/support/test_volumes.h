@@ -16,6 +16,9 @@ namespace clvr::test {
 /// float32 samples are finite values in [-1000, 1000].
 std::vector<std::byte> randomVolume(const VolumeInfo& info, uint64_t seed);
 
+/// `count` random non-empty boxes inside [0, n) from `seed`.
+std::vector<Box3> randomBoxes(const Index3& n, uint64_t seed, int count);
+
 /// The samples of `box` from the dense volume `data` over `info`, one sample
 /// at a time (a reference, deliberately unlike copyBox).
 std::vector<std::byte> extractBox(const std::vector<std::byte>& data, const VolumeInfo& info, const Box3& box);
