@@ -72,6 +72,7 @@ TfTable buildPreintTable(const TransferFunction& tf, double step, int size) {
                                                          float(down[3])};
     }
   }
+  t.indexOpacity();
   return t;
 }
 

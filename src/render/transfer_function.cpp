@@ -104,30 +104,47 @@ TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
   t.lo = float(lo);
   t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
   t.size = size;
+  t.indexOpacity();
   return t;
+}
+
+// Prefix counts: out[k] = number of non-zero flags among the first k.
+template <typename Flag>
+static std::vector<uint32_t> prefixCounts(size_t n, Flag nonzero) {
+  std::vector<uint32_t> out(n + 1, 0);
+  for (size_t k = 0; k < n; ++k) out[k + 1] = out[k] + (nonzero(k) ? 1u : 0u);
+  return out;
+}
+
+void TfTable::indexOpacity() {
+  if (!preintegrated) {
+    CLVR_CHECK(entries.size() == size_t(size), entries.size(), " entries for size ", size);
+    opaque_prefix = prefixCounts(entries.size(), [&](size_t k) { return entries[k].w != 0.0f; });
+    between_prefix.clear();
+    return;
+  }
+  CLVR_CHECK(opaque_at.size() == size_t(size) && size >= 2 && opaque_between.size() % size_t(size - 1) == 0);
+  opaque_prefix = prefixCounts(opaque_at.size(), [&](size_t k) { return opaque_at[k] != 0; });
+  between_prefix = prefixCounts(opaque_between.size(), [&](size_t k) { return opaque_between[k] != 0; });
 }
 
 bool TfTable::transparentOver(double vlo, double vhi) const {
   const int n = size;
+  CLVR_CHECK(opaque_prefix.size() == size_t(n) + 1, "transparentOver on a table without indexOpacity");
   const auto index = [&](double v) {
     const double u = (v - double(lo)) * double(scale);
     return u == u ? std::clamp(u, 0.0, double(n - 1)) : 0.0;
   };
+  // Entries [i0, i1]: the interpolation neighbours of every value in range.
   const int i0 = int(std::floor(index(vlo)));
   const int i1 = int(std::ceil(index(vhi)));
-  if (!preintegrated) {
-    for (int i = i0; i <= i1; ++i)
-      if (entries[size_t(i)].w != 0.0f) return false;
-    return true;
-  }
+  if (i1 < i0) return true;  // an empty interval touches nothing
+  if (opaque_prefix[size_t(i1) + 1] != opaque_prefix[size_t(i0)]) return false;
+  if (!preintegrated) return true;
   // Every pair (front, back) in [i0, i1]^2 integrates only extinctions at
   // table values and midpoints inside that range: all zero, all entries zero.
-  for (int i = i0; i <= i1; ++i)
-    if (opaque_at[size_t(i)]) return false;
   const size_t sub = opaque_between.size() / size_t(n - 1);
-  for (size_t q = size_t(i0) * sub; q < size_t(i1) * sub; ++q)
-    if (opaque_between[q]) return false;
-  return true;
+  return between_prefix[size_t(i1) * sub] == between_prefix[size_t(i0) * sub];
 }
 
 }  // namespace clvr

@@ -44,12 +44,20 @@ struct TfTable {
   bool preintegrated = false;
   /// Pre-integrated only: whether the extinction is non-zero at each table
   /// value (size flags) and at each midpoint the integration uses between
-  /// them (kSub per interval), so transparentOver is exact in O(size).
+  /// them (kSub per interval).
   std::vector<uint8_t> opaque_at, opaque_between;
+  /// Prefix counts of the non-zero opacities (entries' w, or opaque_at when
+  /// pre-integrated; between: opaque_between), one longer than what they
+  /// count, so transparentOver is two subtractions per call. Built by
+  /// indexOpacity, which every table builder calls last.
+  std::vector<uint32_t> opaque_prefix, between_prefix;
 
   /// Whether every value in [vlo, vhi] classifies to zero opacity through this
-  /// table (what empty-space culling asks).
+  /// table (what empty-space culling asks). O(1): culling asks it once per
+  /// macro-cell per frame.
   bool transparentOver(double vlo, double vhi) const;
+  /// (Re)builds the prefix counts from entries / opaque_at / opaque_between.
+  void indexOpacity();
 };
 TfTable buildTfTable(const TransferFunction& tf, double step, int size = 4096);
 
