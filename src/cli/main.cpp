@@ -40,7 +40,13 @@ std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o);
 std::vector<std::unique_ptr<BrickSource>> openInput(const RenderOptions& o) {
   std::vector<std::unique_ptr<BrickSource>> levels;
   if (!o.demo && !o.input.empty() && isStore(o.input)) {
-    for (auto& l : openPyramid(o.input)) levels.push_back(std::move(l));
+    for (auto& l : openPyramid(o.input)) {
+      if (levels.empty() && !l->storesCellRanges())
+        std::cerr << "clvr: note: " << l->describe() << " is an older format (version " << l->manifest().version
+                  << ", no stored macro-cell ranges): computing them as its bricks are first read; convert it again "
+                     "to store them\n";
+      levels.push_back(std::move(l));
+    }
     return levels;
   }
   levels.push_back(openLevel0(o));

@@ -393,7 +393,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
           assembleBlockFromBricks(*caches[0], src, leaf.bricks, data, staging.data());
         else
           assembleBlock(*caches[size_t(level)], lsrc, data, staging.data());
-        ranges[key] = macroRanges(staging.data(), data, bases, v.dtype);
+        ranges[key] = blockMacroRanges(lsrc, staging.data(), data, bases);
         return staging.data();
       }, &uploaded);
     } catch (const CorruptDataError& e) {

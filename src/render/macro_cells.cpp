@@ -1,59 +1,71 @@
-// Macro-cell ranges and occupancy.
+// A block's macro-cell ranges from its bricks' ranges, and occupancy.
 #include "render/macro_cells.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
+#include <map>
 
 namespace clvr {
 namespace {
 
-template <typename T>
-void rangesOf(const std::byte* data, const Box3& d, const Box3& core, MacroRanges& r) {
-  const int64_t nx = d.extent(0), ny = d.extent(1);
-  for (int64_t cz = 0; cz < r.cells[2]; ++cz)
-    for (int64_t cy = 0; cy < r.cells[1]; ++cy)
-      for (int64_t cx = 0; cx < r.cells[0]; ++cx) {
-        const int64_t c[3] = {cx, cy, cz};
-        int64_t from[3], to[3];  // voxels [from, to] the cell's interpolation reads
-        for (int a = 0; a < 3; ++a) {
-          from[a] = core.lo[a] + c[a] * kMacroCell;
-          to[a] = std::min(core.lo[a] + (c[a] + 1) * kMacroCell, core.hi[a]);  // last base + 1
-          to[a] = std::min(to[a], d.hi[a] - 1);
-        }
-        float lo = INFINITY, hi = -INFINITY;
-        for (int64_t z = from[2]; z <= to[2]; ++z)
-          for (int64_t y = from[1]; y <= to[1]; ++y) {
-            const std::byte* row = data + (((z - d.lo[2]) * ny + (y - d.lo[1])) * nx - d.lo[0]) * int64_t(sizeof(T));
-            for (int64_t x = from[0]; x <= to[0]; ++x) {
-              T v;
-              std::memcpy(&v, row + x * int64_t(sizeof(T)), sizeof(T));
-              const float f = float(v);
-              if (f != f) continue;
-              lo = std::min(lo, f);
-              hi = std::max(hi, f);
-            }
-          }
-        const size_t i = size_t((cz * r.cells[1] + cy) * r.cells[0] + cx);
-        r.lo[i] = lo;
-        r.hi[i] = hi;
-      }
+// Where the block's cells lie along one axis: for cell c, the brick (along
+// the axis) and brick cell holding it, or brick -1 when the brick's cell
+// spans other samples than the block's (misaligned, or cut by a core or
+// data edge at a different place).
+struct AxisCells {
+  std::vector<int64_t> brick, cell;
+  std::vector<int64_t> from, to;  // the block cell's sample span [from, to]
+};
+
+AxisCells axisCells(const BrickSource& src, const Box3& data_box, const Box3& core, int a, int64_t n) {
+  const int64_t B = src.brickSize(), dims = src.info().dims[a];
+  AxisCells ax;
+  for (int64_t c = 0; c < n; ++c) {
+    const int64_t from = core.lo[a] + c * kMacroCell;
+    const int64_t to = std::min({from + kMacroCell, core.hi[a], data_box.hi[a] - 1});
+    const int64_t b = from / B, blo = b * B, bhi = std::min(dims, blo + B);
+    const int64_t bdata_hi = std::min(dims, bhi + src.ghost());
+    const int64_t bto = std::min({from + kMacroCell, bhi, bdata_hi - 1});
+    const bool same = (from - blo) % kMacroCell == 0 && to == bto;
+    ax.brick.push_back(same ? b : -1);
+    ax.cell.push_back((from - blo) / kMacroCell);
+    ax.from.push_back(from);
+    ax.to.push_back(to);
+  }
+  return ax;
 }
 
 }  // namespace
 
-MacroRanges macroRanges(const std::byte* data, const Box3& data_box, const Box3& core, DType t) {
+MacroRanges blockMacroRanges(const BrickSource& src, const std::byte* data, const Box3& data_box, const Box3& core) {
+  const DType t = src.info().dtype;
+  if (src.brickSize() % kMacroCell != 0) return macroRanges(data, data_box, core, t);
   MacroRanges r;
-  for (int a = 0; a < 3; ++a) r.cells[a] = (core.extent(a) + kMacroCell - 1) / kMacroCell;
-  const size_t n = size_t(r.cells[0] * r.cells[1] * r.cells[2]);
-  r.lo.resize(n);
-  r.hi.resize(n);
-  switch (t) {
-    case DType::U8: rangesOf<uint8_t>(data, data_box, core, r); break;
-    case DType::U16: rangesOf<uint16_t>(data, data_box, core, r); break;
-    case DType::I16: rangesOf<int16_t>(data, data_box, core, r); break;
-    case DType::F32: rangesOf<float>(data, data_box, core, r); break;
-  }
+  r.cells = macroCellGrid(core);
+  r.lo.resize(size_t(r.cells[0] * r.cells[1] * r.cells[2]));
+  r.hi.resize(r.lo.size());
+  AxisCells ax[3];
+  for (int a = 0; a < 3; ++a) ax[a] = axisCells(src, data_box, core, a, r.cells[a]);
+  std::map<int64_t, MacroRanges> bricks;  // the bricks' ranges, fetched once each
+  for (int64_t cz = 0; cz < r.cells[2]; ++cz)
+    for (int64_t cy = 0; cy < r.cells[1]; ++cy)
+      for (int64_t cx = 0; cx < r.cells[0]; ++cx) {
+        const size_t i = size_t((cz * r.cells[1] + cy) * r.cells[0] + cx);
+        const int64_t bx = ax[0].brick[size_t(cx)], by = ax[1].brick[size_t(cy)], bz = ax[2].brick[size_t(cz)];
+        if (bx < 0 || by < 0 || bz < 0) {
+          const int64_t from[3] = {ax[0].from[size_t(cx)], ax[1].from[size_t(cy)], ax[2].from[size_t(cz)]};
+          const int64_t to[3] = {ax[0].to[size_t(cx)], ax[1].to[size_t(cy)], ax[2].to[size_t(cz)]};
+          sampleRange(data, data_box, from, to, t, r.lo[i], r.hi[i]);
+          continue;
+        }
+        const int64_t index = src.brickIndex({bx, by, bz});
+        auto it = bricks.find(index);
+        if (it == bricks.end()) it = bricks.emplace(index, src.cellRanges(index)).first;
+        const MacroRanges& br = it->second;
+        const size_t j = size_t((ax[2].cell[size_t(cz)] * br.cells[1] + ax[1].cell[size_t(cy)]) * br.cells[0] +
+                                ax[0].cell[size_t(cx)]);
+        r.lo[i] = br.lo[j];
+        r.hi[i] = br.hi[j];
+      }
   return r;
 }
 

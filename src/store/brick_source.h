@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/volume_info.h"
+#include "store/cell_ranges.h"
 
 namespace clvr {
 
@@ -46,6 +47,11 @@ class BrickSource {
   /// Reads brick `index`'s data box into `out` (x fastest, then y, then z),
   /// resizing it to brick(index).bytes. One sequential read for a store.
   virtual void readBrick(int64_t index, std::vector<std::byte>& out) const = 0;
+  /// The ranges of brick `index`'s macro-cells: macroRanges over its core
+  /// from its data box (store/cell_ranges.h). A store reads them (format 2);
+  /// every other source computes them from the brick once and keeps them.
+  /// Safe to call from several threads.
+  virtual MacroRanges cellRanges(int64_t index) const = 0;
   /// What this source reads from, for messages ("store 'x.clvr'").
   virtual std::string describe() const = 0;
 };

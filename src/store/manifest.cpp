@@ -34,13 +34,14 @@ void writeManifest(const Manifest& m, File& out) {
   using ojson = nlohmann::ordered_json;
   ojson head;
   head["format"] = kStoreFormat;
-  head["version"] = kStoreVersion;
+  head["version"] = m.version;
   head["dims"] = ojson::array({m.info.dims[0], m.info.dims[1], m.info.dims[2]});
   head["dtype"] = dtypeName(m.info.dtype);
   head["spacing"] = vec3(m.info.spacing);
   head["origin"] = vec3(m.info.origin);
   head["brick_size"] = m.brick_size;
   head["ghost"] = m.ghost;
+  if (m.version >= 2) head["macro_cell"] = m.macro_cell;
   head["bricks"] = ojson::array();
   // Print the header without its closing "[]}", then the bricks one per line,
   // flushing as we go.
@@ -174,12 +175,20 @@ Manifest readManifest(const std::string& manifest_path, const std::string& data_
     throw InputError(fmt(what, ": format is \"", format, "\" (expected \"", kStoreFormat, "\")"));
   // The version decides which fields exist, so check it before anything else.
   const int64_t version = requireInt(j, "version", what, 0, std::numeric_limits<int64_t>::max());
-  if (version != kStoreVersion)
-    throw InputError(fmt(what, ": unsupported store version ", version, " (this clvr reads version ", kStoreVersion, ")"));
-  rejectUnknownFields(j, {"format", "version", "dims", "dtype", "spacing", "origin", "brick_size", "ghost", "bricks"},
-                      what);
+  if (version < kOldestStoreVersion || version > kStoreVersion)
+    throw InputError(fmt(what, ": unsupported store version ", version, " (this clvr reads versions ",
+                         kOldestStoreVersion, " to ", kStoreVersion, ")"));
+  if (version >= 2)
+    rejectUnknownFields(
+        j, {"format", "version", "dims", "dtype", "spacing", "origin", "brick_size", "ghost", "macro_cell", "bricks"},
+        what);
+  else
+    rejectUnknownFields(j, {"format", "version", "dims", "dtype", "spacing", "origin", "brick_size", "ghost", "bricks"},
+                        what);
 
   Manifest m;
+  m.version = int(version);
+  if (version >= 2) m.macro_cell = int(requireInt(j, "macro_cell", what, 1, kMaxBrickSize));
   m.info = readGridFields(j, what);
   validateVolumeInfo(m.info, what);
   m.brick_size = requireInt(j, "brick_size", what, 1, kMaxBrickSize);

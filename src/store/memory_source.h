@@ -23,6 +23,8 @@ class MemorySource : public BrickSource {
   int ghost() const override { return ghost_; }
   const BrickInfo& brick(int64_t index) const override;
   void readBrick(int64_t index, std::vector<std::byte>& out) const override;
+  /// Computed from the brick the first time it is asked for, then kept.
+  MacroRanges cellRanges(int64_t index) const override { return cells_.get(*this, index); }
   std::string describe() const override { return reader_.describe(); }
   /// The same samples as a RegionReader, e.g. to convert them to a store.
   const RegionReader& reader() const { return reader_; }
@@ -34,6 +36,7 @@ class MemorySource : public BrickSource {
   int64_t brick_size_;
   int ghost_;
   std::vector<BrickInfo> bricks_;
+  ComputedCellRanges cells_;
 };
 
 }  // namespace clvr

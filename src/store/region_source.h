@@ -23,6 +23,8 @@ class RegionSource : public BrickSource {
   int ghost() const override { return ghost_; }
   const BrickInfo& brick(int64_t index) const override;
   void readBrick(int64_t index, std::vector<std::byte>& out) const override;
+  /// Computed from the brick the first time it is asked for, then kept.
+  MacroRanges cellRanges(int64_t index) const override { return cells_.get(*this, index); }
   std::string describe() const override { return reader_->describe(); }
   /// The reader underneath.
   const RegionReader& reader() const { return *reader_; }
@@ -32,6 +34,7 @@ class RegionSource : public BrickSource {
   int64_t brick_size_;
   int ghost_;
   std::vector<BrickInfo> bricks_;
+  ComputedCellRanges cells_;
 };
 
 }  // namespace clvr

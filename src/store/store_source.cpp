@@ -27,6 +27,38 @@ StoreSource::StoreSource(const std::string& dir) : dir_(dir) {
     throw InputError(fmt(dir_, ": not a clvr store (no ", kManifestFile, " in it)"));
   data_ = File::openRead(data_path);
   manifest_ = readManifest(manifest_path, data_path, data_.size());
+  if (manifest_.version >= 2 && manifest_.macro_cell == kMacroCell) openCells();
+}
+
+void StoreSource::openCells() {
+  const std::string path = (fs::path(dir_) / kMacroFile).string();
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    throw InputError(fmt(dir_, ": incomplete clvr store (no ", kMacroFile, " in it; manifest.json says version ",
+                         manifest_.version, ")"));
+  File f = File::openRead(path);
+  uint64_t offset = 0;
+  cell_offsets_.reserve(manifest_.bricks.size());
+  for (const BrickInfo& b : manifest_.bricks) {
+    cell_offsets_.push_back(offset);
+    offset += cellRecordBytes(b.core);
+  }
+  if (f.size() != offset)
+    throw InputError(fmt(path, ": file is ", f.size(), " bytes (expected ", offset, " for ", manifest_.bricks.size(),
+                         " bricks; truncated store?)"));
+  cells_file_ = std::move(f);
+}
+
+MacroRanges StoreSource::cellRanges(int64_t index) const {
+  if (!cells_file_) return computed_.get(*this, index);
+  const BrickInfo& b = brick(index);
+  const uint64_t n = cellRecordBytes(b.core);
+  std::vector<std::byte> buf(n);
+  const uint64_t got = cells_file_->readAt(cell_offsets_[size_t(index)], buf.data(), n);
+  if (got != n)
+    throw InputError(fmt(cells_file_->path(), ": file ended inside the record of brick ", index,
+                         " (truncated after the store was opened?)"));
+  return decodeCellRecord(buf.data(), b.core, fmt(cells_file_->path(), ": brick ", index, "'s cell ranges"));
 }
 
 std::string StoreSource::describe() const { return fmt("store '", dir_, "'"); }

@@ -2,6 +2,7 @@
 // and reading its bricks with one positioned read each, checked by hash.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,14 +28,28 @@ class StoreSource : public BrickSource {
   /// manifest; a mismatch throws InputError naming the brick and bricks.bin.
   /// Safe to call from several threads.
   void readBrick(int64_t index, std::vector<std::byte>& out) const override;
+  /// One pread of the brick's record in macro.bin, checked by its hash (a
+  /// mismatch throws CorruptDataError); computed from the brick once and kept
+  /// when the store has none (storesCellRanges() false).
+  MacroRanges cellRanges(int64_t index) const override;
   std::string describe() const override;
+  /// Whether the store holds its bricks' cell ranges (format version 2 with
+  /// this clvr's kMacroCell). The CLI notes when it does not.
+  bool storesCellRanges() const { return cells_file_.has_value(); }
+  /// What the manifest says (version, grid, bricks).
+  const Manifest& manifest() const { return manifest_; }
   /// The store directory.
   const std::string& path() const { return dir_; }
 
  private:
+  void openCells();
+
   std::string dir_;
   File data_;
   Manifest manifest_;
+  std::optional<File> cells_file_;      ///< macro.bin, when stored
+  std::vector<uint64_t> cell_offsets_;  ///< each brick's record in it
+  ComputedCellRanges computed_;         ///< otherwise
 };
 
 /// True if `path` is a directory holding a manifest.json, i.e. looks like a

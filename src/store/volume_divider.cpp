@@ -10,12 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <xxhash.h>
 
 #include "io/box_copy.h"
 #include "io/file_io.h"
 #include "store/brick_params.h"
+#include "store/cell_ranges.h"
 #include "store/manifest.h"
 #include "store/value_range.h"
 #include "util/error.h"
@@ -133,8 +135,14 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   m.brick_size = opt.brick_size;
   m.ghost = opt.ghost;
   m.bricks = layoutBricks(v, opt.brick_size, opt.ghost);
+  CLVR_CHECK(opt.store_version >= kOldestStoreVersion && opt.store_version <= kStoreVersion, opt.store_version);
+  m.version = opt.store_version;
+  const bool cells = m.version >= 2;
 
   File data = File::createNew((fs::path(tmp) / kBricksFile).string());
+  std::optional<File> macro;
+  if (cells) macro = File::createNew((fs::path(tmp) / kMacroFile).string());
+  uint64_t macro_bytes = 0;
   // new[] without value-initialisation: pages are touched only when read into.
   std::unique_ptr<std::byte[]> tile(new std::byte[plan.read_bytes]);
   std::unique_ptr<std::byte[]> cut(new std::byte[plan.brick_bytes]);
@@ -174,12 +182,21 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
             b.offset = offset;
             data.write(bytes, b.bytes);
             offset += b.bytes;
+            if (cells) {
+              const std::vector<std::byte> rec = encodeCellRecord(macroRanges(bytes, b.data, b.core, v.dtype));
+              macro->write(rec.data(), rec.size());
+              macro_bytes += rec.size();
+            }
           }
       }
   tile.reset();
   cut.reset();
   data.sync();
   data.close();
+  if (macro) {
+    macro->sync();
+    macro->close();
+  }
 
   File mf = File::createNew((fs::path(tmp) / kManifestFile).string());
   writeManifest(m, mf);
@@ -193,7 +210,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   // Make the rename itself durable.
   syncDirectory(out.has_parent_path() ? out.parent_path().string() : std::string("."));
 
-  report.bytes_written = offset + manifest_bytes;
+  report.bytes_written = offset + macro_bytes + manifest_bytes;
   report.bricks = int64_t(m.bricks.size());
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;

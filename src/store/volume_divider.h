@@ -20,6 +20,7 @@
 #include <string>
 
 #include "io/region_reader.h"
+#include "store/manifest.h"
 
 namespace clvr {
 
@@ -28,6 +29,9 @@ struct ConvertOptions {
   int64_t brick_size = 64;            ///< brick core edge in samples
   int ghost = 2;                      ///< ghost width stored on every inner face
   uint64_t mem_bytes = 256ull << 20;  ///< read buffer + brick buffer budget
+  /// Format version to write: kStoreVersion, or 1 (no macro.bin), which
+  /// tests use to make the stores an older clvr wrote.
+  int store_version = kStoreVersion;
 };
 
 /// How the pass tiles each z-slab of bricks.
@@ -41,7 +45,7 @@ struct TilePlan {
 /// What a conversion did.
 struct ConvertReport {
   uint64_t bytes_read = 0;     ///< bytes delivered by readBox (ghosts between tiles are read twice)
-  uint64_t bytes_written = 0;  ///< bricks.bin plus manifest.json
+  uint64_t bytes_written = 0;  ///< bricks.bin, macro.bin and manifest.json
   int64_t bricks = 0;
   double seconds = 0.0;
   TilePlan plan;
@@ -58,7 +62,9 @@ TilePlan planTiles(const VolumeInfo& v, const ConvertOptions& opt);
 
 /// Converts `in` into a new store directory `out_dir` in one pass (see the
 /// memory bound above). Bricks are written in index order with their value
-/// range (float32 NaNs ignored, see computeRange) and XXH3-64 hash.
+/// range (float32 NaNs ignored, see computeRange) and XXH3-64 hash, and
+/// (version 2) each brick's macro-cell ranges into macro.bin, computed from
+/// the brick while it is in memory.
 /// The store is built in the sibling directory `out_dir.tmp-<pid>`, fsynced
 /// and renamed into place, so `out_dir` either appears complete or not at all;
 /// on any error the temporary directory is removed. Never modifies the input.

@@ -5,8 +5,14 @@
 #include <cstring>
 #include <random>
 
+#include "io/memory_region_reader.h"
 #include "render/macro_cells.h"
 #include "shared/sampling.h"
+#include "store/memory_source.h"
+#include "store/store_source.h"
+#include "store/volume_divider.h"
+#include "support/temp_dir.h"
+#include "support/test_volumes.h"
 
 namespace clvr {
 namespace {
@@ -55,6 +61,103 @@ TEST(MacroCells, OccupancyMarksOnlyCellsTheTableShows) {
   tf.points = {{0, 0, 0, 0, 0}, {100, 0, 0, 0, 0}, {110, 1, 1, 1, 0.5}, {180, 1, 1, 1, 0.5}, {190, 0, 0, 0, 0}};
   const std::vector<uint8_t> occ = macroOccupancy(r, buildTfTable(tf, 0.5));
   EXPECT_EQ(occ, (std::vector<uint8_t>{0, 1, 0}));
+}
+
+// A source that forwards to another and counts the cell ranges asked of it.
+class CountingSource : public BrickSource {
+ public:
+  explicit CountingSource(const BrickSource& s) : s_(s) {}
+  const VolumeInfo& info() const override { return s_.info(); }
+  int64_t brickSize() const override { return s_.brickSize(); }
+  int ghost() const override { return s_.ghost(); }
+  const BrickInfo& brick(int64_t i) const override { return s_.brick(i); }
+  void readBrick(int64_t i, std::vector<std::byte>& out) const override { s_.readBrick(i, out); }
+  MacroRanges cellRanges(int64_t i) const override {
+    ++asked;
+    return s_.cellRanges(i);
+  }
+  std::string describe() const override { return s_.describe(); }
+  mutable int asked = 0;
+
+ private:
+  const BrickSource& s_;
+};
+
+// blockMacroRanges against macroRanges over the block's samples, for random
+// blocks of `src`: unions of bricks (level-0 blocks) and boxes at any
+// offset (coarse levels' blocks). Returns the cell ranges asked of bricks.
+int expectBlockRangesFromSamples(const BrickSource& src, const std::vector<std::byte>& volume, std::mt19937& rng) {
+  const VolumeInfo& v = src.info();
+  const CountingSource counting(src);
+  const Index3 g = src.brickGrid();
+  for (int k = 0; k < 40; ++k) {
+    Box3 core;
+    for (int a = 0; a < 3; ++a) {
+      if (k % 2 == 0) {  // whole bricks
+        const int64_t b0 = int64_t(rng() % uint64_t(g[a])), b1 = b0 + 1 + int64_t(rng() % uint64_t(g[a] - b0));
+        core.lo[a] = b0 * src.brickSize();
+        core.hi[a] = std::min(v.dims[a], b1 * src.brickSize());
+      } else {
+        core.lo[a] = int64_t(rng() % uint64_t(v.dims[a]));
+        core.hi[a] = core.lo[a] + 1 + int64_t(rng() % uint64_t(v.dims[a] - core.lo[a]));
+      }
+    }
+    const Box3 data = growClamped(core, src.ghost(), v.dims);
+    const std::vector<std::byte> bytes = test::extractBox(volume, v, data);
+    const MacroRanges expect = macroRanges(bytes.data(), data, core, v.dtype);
+    const MacroRanges got = blockMacroRanges(counting, bytes.data(), data, core);
+    EXPECT_EQ(got.cells, expect.cells);
+    for (size_t c = 0; c < expect.lo.size(); ++c) {
+      // Bit-exact, NaN-free: the same floats the samples give.
+      EXPECT_EQ(std::memcmp(&got.lo[c], &expect.lo[c], 4), 0) << "cell " << c << " of block " << k;
+      EXPECT_EQ(std::memcmp(&got.hi[c], &expect.hi[c], 4), 0) << "cell " << c << " of block " << k;
+    }
+  }
+  return counting.asked;
+}
+
+std::vector<std::byte> volumeWithNaNs(const VolumeInfo& v, uint64_t seed) {
+  std::vector<std::byte> data = test::randomVolume(v, seed);
+  if (v.dtype != DType::F32) return data;
+  const float specials[3] = {NAN, INFINITY, -INFINITY};
+  for (size_t i = 0; i < data.size() / 4; i += 29) std::memcpy(&data[i * 4], &specials[i % 3], 4);
+  return data;
+}
+
+TEST(BlockMacroRanges, EqualTheSamplesRangesForEveryBrickLayout) {
+  std::mt19937 rng(9);
+  for (const DType t : {DType::U16, DType::F32}) {
+    const VolumeInfo v = test::makeInfo(61, 45, 37, t);
+    const std::vector<std::byte> data = volumeWithNaNs(v, 4);
+    // {brick, ghost}: multiples of the cell with ghosts (bricks' ranges
+    // used), without ghosts and not multiples (samples used).
+    for (const auto& [brick, ghost] : std::vector<std::pair<int64_t, int>>{{16, 2}, {8, 1}, {24, 2}, {16, 0}, {12, 2}}) {
+      const MemorySource src(data, v, brick, ghost);
+      const int asked = expectBlockRangesFromSamples(src, data, rng);
+      if (brick % kMacroCell == 0 && ghost > 0) {
+        EXPECT_GT(asked, 40) << brick << " " << ghost;
+      }
+      if (brick % kMacroCell != 0) {
+        EXPECT_EQ(asked, 0) << brick;
+      }
+    }
+  }
+}
+
+TEST(BlockMacroRanges, EqualTheSamplesRangesFromStoresOfBothVersions) {
+  std::mt19937 rng(10);
+  const VolumeInfo v = test::makeInfo(50, 33, 40, DType::F32);
+  const std::vector<std::byte> data = volumeWithNaNs(v, 6);
+  test::TempDir dir;
+  for (const int version : {1, 2}) {
+    ConvertOptions opt{16, 2, 1u << 20};
+    opt.store_version = version;
+    const std::string path = dir.file("v" + std::to_string(version));
+    convertToStore(MemoryRegionReader(data, v), path, opt);
+    const StoreSource s(path);
+    EXPECT_EQ(s.storesCellRanges(), version == 2);
+    EXPECT_GT(expectBlockRangesFromSamples(s, data, rng), 40);
+  }
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include "io/memory_region_reader.h"
@@ -77,10 +79,98 @@ TEST_F(StoreSourceTest, RejectsACorruptedBrickNamingIt) {
   EXPECT_NE(msg.find("reconvert"), std::string::npos) << msg;
 }
 
-TEST_F(StoreSourceTest, RejectsManifestVersion2) {
-  editManifest("\"version\":1", "\"version\":2");
+// The ranges of every brick, computed from its samples.
+MacroRanges computedCells(const BrickSource& s, int64_t i) {
+  std::vector<std::byte> bytes;
+  s.readBrick(i, bytes);
+  return macroRanges(bytes.data(), s.brick(i).data, s.brick(i).core, s.info().dtype);
+}
+
+void expectSameRanges(const MacroRanges& got, const MacroRanges& expect, int64_t brick) {
+  EXPECT_EQ(got.cells, expect.cells) << brick;
+  EXPECT_EQ(got.lo, expect.lo) << brick;  // bit for bit: floats compared exactly
+  EXPECT_EQ(got.hi, expect.hi) << brick;
+}
+
+TEST_F(StoreSourceTest, StoresEveryBricksCellRangesAsComputedFromItsSamples) {
+  const StoreSource s(store);
+  EXPECT_EQ(s.manifest().version, kStoreVersion);
+  EXPECT_TRUE(s.storesCellRanges());
+  for (int64_t i = 0; i < s.brickCount(); ++i) expectSameRanges(s.cellRanges(i), computedCells(s, i), i);
+}
+
+TEST(StoreSourceCells, FloatCellRangesSkipNaNAndKeepInfinities) {
+  TempDir dir;
+  const VolumeInfo v = test::makeInfo(40, 24, 20, DType::F32);
+  std::vector<std::byte> data = test::randomVolume(v, 5);
+  std::vector<float> f(size_t(v.dims[0] * v.dims[1] * v.dims[2]));
+  std::memcpy(f.data(), data.data(), data.size());
+  for (size_t i = 0; i < f.size(); i += 37) f[i] = i % 3 == 0 ? NAN : (i % 3 == 1 ? INFINITY : -INFINITY);
+  // Cell 0 reads samples [0, 8] per axis: all NaN, it has no value.
+  for (size_t z = 0; z <= 8; ++z)
+    for (size_t y = 0; y <= 8; ++y)
+      for (size_t x = 0; x <= 8; ++x) f[(z * 24 + y) * 40 + x] = NAN;
+  std::memcpy(data.data(), f.data(), data.size());
+  convertToStore(MemoryRegionReader(data, v), dir.file("s"), ConvertOptions{16, 2, 1u << 20});
+  const StoreSource s(dir.file("s"));
+  bool empty_cell = false, inf_cell = false;
+  for (int64_t i = 0; i < s.brickCount(); ++i) {
+    const MacroRanges r = s.cellRanges(i);
+    expectSameRanges(r, computedCells(s, i), i);
+    for (size_t c = 0; c < r.lo.size(); ++c) {
+      empty_cell = empty_cell || r.lo[c] > r.hi[c];
+      inf_cell = inf_cell || std::isinf(r.lo[c]) || std::isinf(r.hi[c]);
+      EXPECT_FALSE(std::isnan(r.lo[c]) || std::isnan(r.hi[c]));
+    }
+  }
+  EXPECT_TRUE(empty_cell);
+  EXPECT_TRUE(inf_cell);
+}
+
+TEST_F(StoreSourceTest, AVersion1StoreOpensAndComputesItsCellRanges) {
+  TempDir old_dir;
+  ConvertOptions opt{16, 2, 1u << 20};
+  opt.store_version = 1;
+  convertToStore(MemoryRegionReader(data, v), old_dir.file("old"), opt);
+  EXPECT_EQ(test::listDir(old_dir.file("old")), "bricks.bin manifest.json");
+  EXPECT_NE(readFile(old_dir.file("old") + "/manifest.json").find("\"version\":1,"), std::string::npos);
+  const StoreSource old(old_dir.file("old"));
+  const StoreSource now(store);
+  EXPECT_EQ(old.manifest().version, 1);
+  EXPECT_FALSE(old.storesCellRanges());
+  for (int64_t i = 0; i < old.brickCount(); ++i) {
+    expectSameRanges(old.cellRanges(i), now.cellRanges(i), i);
+    expectSameRanges(old.cellRanges(i), now.cellRanges(i), i);  // the kept copy too
+  }
+}
+
+TEST_F(StoreSourceTest, RejectsACorruptedCellRecordNamingItsBrick) {
+  const StoreSource s(store);
+  {
+    std::fstream f(store + "/macro.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(std::streamoff(cellRecordBytes(s.brick(0).core) * 3 + 5));  // inside brick 3's record
+    f.put('\x5a');
+  }
+  EXPECT_NO_THROW(s.cellRanges(2));
+  const std::string msg = messageOf<CorruptDataError>([&] { s.cellRanges(3); });
+  EXPECT_NE(msg.find(store + "/macro.bin: brick 3's cell ranges is corrupt"), std::string::npos) << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsATruncatedOrMissingMacroFile) {
+  fs::resize_file(store + "/macro.bin", fs::file_size(store + "/macro.bin") - 1);
+  std::string msg = openError();
+  EXPECT_NE(msg.find(store + "/macro.bin: file is"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  fs::remove(store + "/macro.bin");
+  msg = openError();
+  EXPECT_NE(msg.find("no macro.bin"), std::string::npos) << msg;
+}
+
+TEST_F(StoreSourceTest, RejectsManifestVersion3) {
+  editManifest("\"version\":2", "\"version\":3");
   const std::string msg = openError();
-  EXPECT_NE(msg.find("manifest.json: unsupported store version 2 (this clvr reads version 1)"), std::string::npos)
+  EXPECT_NE(msg.find("manifest.json: unsupported store version 3 (this clvr reads versions 1 to 2)"),
+            std::string::npos)
       << msg;
 }
 
