@@ -1,7 +1,8 @@
 // `clvr render` end to end: the demo renders a non-empty image and stats with
 // the documented keys; a raw file and its converted store give the same
 // image; a device budget below the smallest block is a one-line error that
-// leaves no file behind; --classify preintegrated renders on both paths.
+// leaves no file behind; --classify preintegrated renders on both paths; a
+// store of the older format version renders the same image, with a note.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -11,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/memory_region_reader.h"
 #include "io/procedural.h"
+#include "store/volume_divider.h"
 #include "support/run_clvr.h"
 #include "support/temp_dir.h"
 
@@ -190,6 +193,38 @@ TEST(RenderCli, ACorruptBrickStopsTheRenderUnlessSkipped) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["blocks"]["culled"]["corrupt"].get<int>(), 1);
   EXPECT_GE(j["blocks"]["rendered"].get<int>(), 1);
+}
+
+TEST(RenderCli, AVersion1StoreRendersTheSameImageWithANote) {
+  test::TempDir dir;
+  VolumeInfo v;
+  v.dims = {64, 48, 40};
+  const auto bytes = sampleField(v, smoothField);
+  for (const int version : {1, 2}) {
+    ConvertOptions opt{16, 2, 16u << 20};
+    opt.store_version = version;
+    convertToStore(MemoryRegionReader(bytes, v), dir.file("v" + std::to_string(version)), opt);
+  }
+  std::string err[2];
+  std::vector<uint8_t> px[2];
+  for (const int version : {1, 2}) {
+    const std::string name = "v" + std::to_string(version);
+    const auto r = test::runClvr({"render", dir.file(name), "--size", "64x64", "--tf", "fire", "--orbit", "30,20",
+                                  "--device-mem", "260K", "-o", dir.file(name + ".png")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    err[version - 1] = r.err;
+    int w = 0, h = 0;
+    px[version - 1] = readPng(dir.file(name + ".png"), &w, &h);
+    ASSERT_EQ(w, 64);
+  }
+  EXPECT_NE(err[0].find("clvr: note: store '" + dir.file("v1") + "' is an older format (version 1"), std::string::npos)
+      << err[0];
+  EXPECT_EQ(err[0].find("clvr: note:"), err[0].rfind("clvr: note:")) << "one note: " << err[0];
+  EXPECT_EQ(err[1].find("clvr: note:"), std::string::npos) << err[1];
+  EXPECT_EQ(px[0], px[1]) << "the version 1 and version 2 stores render different images";
+  int lit = 0;
+  for (uint8_t c : px[1]) lit += c > 20;
+  EXPECT_GT(lit, int(px[1].size() / 20)) << "nearly black";
 }
 
 }  // namespace
