@@ -32,4 +32,9 @@ if(CLVR_BUILD_TOOLS)
     COMMAND sh -c "$<TARGET_FILE:accuracy_sweep> quick.csv --quick && grep -q '^scene,classify,step_voxels' quick.csv && test $(grep -c preintegrated quick.csv) -ge 6"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
+  # The macro-cell benchmark checks old and new answers agree as it times them.
+  add_test(NAME MacroBench.QuickRunAgrees
+    COMMAND sh -c "$<TARGET_FILE:macro_bench> --quick --dir macro_bench_quick.clvr | grep -q 'speed-up'"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(MacroBench.QuickRunAgrees PROPERTIES LABELS unit)
 endif()

@@ -147,4 +147,25 @@ bool TfTable::transparentOver(double vlo, double vhi) const {
   return between_prefix[size_t(i1) * sub] == between_prefix[size_t(i0) * sub];
 }
 
+bool transparentOverByScan(const TfTable& t, double vlo, double vhi) {
+  const int n = t.size;
+  const auto index = [&](double v) {
+    const double u = (v - double(t.lo)) * double(t.scale);
+    return u == u ? std::clamp(u, 0.0, double(n - 1)) : 0.0;
+  };
+  const int i0 = int(std::floor(index(vlo)));
+  const int i1 = int(std::ceil(index(vhi)));
+  if (!t.preintegrated) {
+    for (int i = i0; i <= i1; ++i)
+      if (t.entries[size_t(i)].w != 0.0f) return false;
+    return true;
+  }
+  for (int i = i0; i <= i1; ++i)
+    if (t.opaque_at[size_t(i)]) return false;
+  const size_t sub = t.opaque_between.size() / size_t(n - 1);
+  for (size_t q = size_t(i0) * sub; q < size_t(i1) * sub; ++q)
+    if (t.opaque_between[q]) return false;
+  return true;
+}
+
 }  // namespace clvr

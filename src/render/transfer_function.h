@@ -61,4 +61,8 @@ struct TfTable {
 };
 TfTable buildTfTable(const TransferFunction& tf, double step, int size = 4096);
 
+/// transparentOver by scanning every entry the interval touches, O(size):
+/// the reference the prefix counts are tested and benchmarked against.
+bool transparentOverByScan(const TfTable& t, double vlo, double vhi);
+
 }  // namespace clvr

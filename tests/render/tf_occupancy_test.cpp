@@ -1,5 +1,5 @@
 // TfTable::transparentOver answers from prefix counts; these tests hold it to
-// the linear scan it replaced (kept here as the reference) over random
+// the linear scan it replaced (transparentOverByScan, the reference) over random
 // tables and intervals, plain and pre-integrated, and check that a
 // pre-integrated range it calls transparent has only zero-opacity entries.
 #include <gtest/gtest.h>
@@ -14,28 +14,6 @@
 
 namespace clvr {
 namespace {
-
-// The O(size) scan transparentOver used before the prefix counts.
-bool scanTransparentOver(const TfTable& t, double vlo, double vhi) {
-  const int n = t.size;
-  const auto index = [&](double v) {
-    const double u = (v - double(t.lo)) * double(t.scale);
-    return u == u ? std::clamp(u, 0.0, double(n - 1)) : 0.0;
-  };
-  const int i0 = int(std::floor(index(vlo)));
-  const int i1 = int(std::ceil(index(vhi)));
-  if (!t.preintegrated) {
-    for (int i = i0; i <= i1; ++i)
-      if (t.entries[size_t(i)].w != 0.0f) return false;
-    return true;
-  }
-  for (int i = i0; i <= i1; ++i)
-    if (t.opaque_at[size_t(i)]) return false;
-  const size_t sub = t.opaque_between.size() / size_t(n - 1);
-  for (size_t q = size_t(i0) * sub; q < size_t(i1) * sub; ++q)
-    if (t.opaque_between[q]) return false;
-  return true;
-}
 
 // A transfer function over [0, 1000] with runs of zero opacity between
 // opaque islands (points of equal value make steps), so intervals land on
@@ -71,7 +49,7 @@ void expectSameAsScan(const TfTable& t, std::mt19937& rng, int intervals, int* t
     double lo = randomValue(rng), hi = randomValue(rng);
     if (u(rng) < 0.8 && lo > hi) std::swap(lo, hi);
     if (u(rng) < 0.3 && std::isfinite(lo)) hi = lo + u(rng) * 5.0;  // narrow, like a macro-cell
-    const bool expect = scanTransparentOver(t, lo, hi);
+    const bool expect = transparentOverByScan(t, lo, hi);
     ASSERT_EQ(t.transparentOver(lo, hi), expect) << "[" << lo << ", " << hi << "]";
     *transparent += expect;
   }
