@@ -6,27 +6,50 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <thread>
+#include <atomic>
 
 #include "util/error.h"
 
 namespace clvr {
 
-std::vector<std::byte> sampleField(const VolumeInfo& v, const std::function<double(double, double, double)>& f) {
+namespace {
+
+// Samples slice z of `f` into its place in `out`.
+template <typename Coord>
+void sampleSlice(const VolumeInfo& v, const std::function<double(double, double, double)>& f, const Coord& coord,
+                 int64_t z, std::byte* out) {
   const int bpv = dtypeBytes(v.dtype);
+  size_t at = size_t(z * v.dims[1] * v.dims[0]) * size_t(bpv);
+  for (int64_t y = 0; y < v.dims[1]; ++y)
+    for (int64_t x = 0; x < v.dims[0]; ++x, at += size_t(bpv)) {
+      const double s = std::clamp(f(coord(x, 0), coord(y, 1), coord(z, 2)), 0.0, 1.0);
+      switch (v.dtype) {
+        case DType::U8: { const uint8_t q = uint8_t(std::lround(s * 255.0)); std::memcpy(&out[at], &q, 1); break; }
+        case DType::U16: { const uint16_t q = uint16_t(std::lround(s * 65535.0)); std::memcpy(&out[at], &q, 2); break; }
+        case DType::I16: { const int16_t q = int16_t(std::lround(s * 65535.0 - 32768.0)); std::memcpy(&out[at], &q, 2); break; }
+        case DType::F32: { const float q = float(s); std::memcpy(&out[at], &q, 4); break; }
+      }
+    }
+}
+
+}  // namespace
+
+std::vector<std::byte> sampleField(const VolumeInfo& v, const std::function<double(double, double, double)>& f) {
   std::vector<std::byte> out(v.bytes());
   const auto coord = [&](int64_t i, int a) { return v.dims[a] > 1 ? -1.0 + 2.0 * double(i) / double(v.dims[a] - 1) : 0.0; };
-  size_t at = 0;
-  for (int64_t z = 0; z < v.dims[2]; ++z)
-    for (int64_t y = 0; y < v.dims[1]; ++y)
-      for (int64_t x = 0; x < v.dims[0]; ++x, at += size_t(bpv)) {
-        const double s = std::clamp(f(coord(x, 0), coord(y, 1), coord(z, 2)), 0.0, 1.0);
-        switch (v.dtype) {
-          case DType::U8: { const uint8_t q = uint8_t(std::lround(s * 255.0)); std::memcpy(&out[at], &q, 1); break; }
-          case DType::U16: { const uint16_t q = uint16_t(std::lround(s * 65535.0)); std::memcpy(&out[at], &q, 2); break; }
-          case DType::I16: { const int16_t q = int16_t(std::lround(s * 65535.0 - 32768.0)); std::memcpy(&out[at], &q, 2); break; }
-          case DType::F32: { const float q = float(s); std::memcpy(&out[at], &q, 4); break; }
-        }
-      }
+  // Slices in parallel (the demo volume is on every `--demo` run's start-up
+  // path); each sample is computed alone, so the result does not depend on
+  // the thread count. `f` must be safe to call from several threads.
+  std::atomic<int64_t> next{0};
+  const auto slices = [&] {
+    for (int64_t z; (z = next++) < v.dims[2];) sampleSlice(v, f, coord, z, out.data());
+  };
+  const unsigned threads = unsigned(std::clamp<int64_t>(std::thread::hardware_concurrency(), 1, std::min<int64_t>(16, v.dims[2])));
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(slices);
+  slices();
+  for (auto& t : pool) t.join();
   return out;
 }
 
@@ -44,10 +67,19 @@ double smoothField(double x, double y, double z) {
   return std::min(1.0, 0.9 * blob(x - 0.3, y + 0.1, z, 0.25) + 0.7 * blob(x + 0.35, y - 0.2, z + 0.15, 0.2) + shell);
 }
 
-double demoField(double x, double y, double z) {
-  const double pi = 3.14159265358979323846;
+namespace {
+
+// The smallest squared distance from (x, y, z) to `points`, exactly as the
+// plain loop over all of them computes it, but skipping runs of kRun
+// consecutive points whose bounding box is no nearer than the best so far.
+// The skip is exact in floating point: a box's axis gap is at most every
+// point's axis distance, rounding is monotonic, and the sums are formed in
+// the same order, so no skipped point's computed distance is below the box's.
+double knotDistance2(double x, double y, double z) {
+  constexpr size_t kRun = 12;
   // A (2,3) torus knot as 240 points along its curve, computed once.
-  static const std::vector<std::array<double, 3>> knot_points = [pi] {
+  static const std::vector<std::array<double, 3>> points = [] {
+    const double pi = 3.14159265358979323846;
     std::vector<std::array<double, 3>> p;
     for (int i = 0; i < 240; ++i) {
       const double t = 2.0 * pi * i / 240.0, rr = 0.45 + 0.2 * std::cos(3.0 * t);
@@ -55,9 +87,48 @@ double demoField(double x, double y, double z) {
     }
     return p;
   }();
+  struct Box {
+    double lo[3], hi[3];
+  };
+  static const std::vector<Box> boxes = [] {
+    std::vector<Box> b;
+    for (size_t i = 0; i < points.size(); i += kRun) {
+      Box box{{1e9, 1e9, 1e9}, {-1e9, -1e9, -1e9}};
+      for (size_t k = i; k < std::min(points.size(), i + kRun); ++k)
+        for (int a = 0; a < 3; ++a) {
+          box.lo[a] = std::min(box.lo[a], points[k][size_t(a)]);
+          box.hi[a] = std::max(box.hi[a], points[k][size_t(a)]);
+        }
+      b.push_back(box);
+    }
+    return b;
+  }();
+  const double q[3] = {x, y, z};
+  double bound[(240 + kRun - 1) / kRun];
+  size_t first = 0;
+  for (size_t r = 0; r < boxes.size(); ++r) {
+    double g[3];
+    for (int a = 0; a < 3; ++a) g[a] = std::max({0.0, boxes[r].lo[a] - q[a], q[a] - boxes[r].hi[a]});
+    bound[r] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    if (bound[r] < bound[first]) first = r;
+  }
   double dmin = 1e9;
-  for (const auto& c : knot_points)
-    dmin = std::min(dmin, (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]));
+  const auto scan = [&](size_t r) {
+    for (size_t k = r * kRun; k < std::min(points.size(), (r + 1) * kRun); ++k) {
+      const auto& c = points[k];
+      dmin = std::min(dmin, (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]));
+    }
+  };
+  scan(first);
+  for (size_t r = 0; r < boxes.size(); ++r)
+    if (r != first && bound[r] < dmin) scan(r);
+  return dmin;
+}
+
+}  // namespace
+
+double demoField(double x, double y, double z) {
+  const double dmin = knotDistance2(x, y, z);
   const double knot = std::exp(-dmin / (2 * 0.07 * 0.07));
   const double r = std::sqrt(x * x + y * y + z * z);
   const double shell = 0.3 * std::exp(-std::pow((r - 0.9) / 0.05, 2.0)) * (0.6 + 0.4 * std::sin(8 * x) * std::sin(8 * y));

@@ -111,7 +111,9 @@ TEST(TfOccupancy, PreintegratedTransparentRangesHoldOnlyZeroEntries) {
         bool any = false;
         for (int f = a; f <= b; ++f)
           for (int k = a; k <= b; ++k) any = any || t.entries[size_t(k) * size_t(t.size) + size_t(f)].w != 0.0f;
-        if (t.transparentOver(vlo, vhi)) ASSERT_FALSE(any) << i0 << " " << i1;
+        if (t.transparentOver(vlo, vhi)) {
+          ASSERT_FALSE(any) << i0 << " " << i1;
+        }
       }
   }
 }
