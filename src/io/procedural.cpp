@@ -103,25 +103,29 @@ double knotDistance2(double x, double y, double z) {
     }
     return b;
   }();
+  // Start with the run that held the previous sample's nearest point (the
+  // next sample is its neighbour), then visit only runs whose box is nearer
+  // than the best distance so far. Which run comes first changes the work,
+  // never the result: the minimum of the same computed values.
+  thread_local size_t last = 0;
   const double q[3] = {x, y, z};
-  double bound[(240 + kRun - 1) / kRun];
-  size_t first = 0;
-  for (size_t r = 0; r < boxes.size(); ++r) {
-    double g[3];
-    for (int a = 0; a < 3; ++a) g[a] = std::max({0.0, boxes[r].lo[a] - q[a], q[a] - boxes[r].hi[a]});
-    bound[r] = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    if (bound[r] < bound[first]) first = r;
-  }
   double dmin = 1e9;
+  size_t best = last;
   const auto scan = [&](size_t r) {
     for (size_t k = r * kRun; k < std::min(points.size(), (r + 1) * kRun); ++k) {
       const auto& c = points[k];
-      dmin = std::min(dmin, (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]));
+      const double d = (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]);
+      if (d < dmin) dmin = d, best = r;
     }
   };
-  scan(first);
-  for (size_t r = 0; r < boxes.size(); ++r)
-    if (r != first && bound[r] < dmin) scan(r);
+  scan(last);
+  for (size_t r = 0; r < boxes.size(); ++r) {
+    if (r == last) continue;
+    double g[3];
+    for (int a = 0; a < 3; ++a) g[a] = std::max({0.0, boxes[r].lo[a] - q[a], q[a] - boxes[r].hi[a]});
+    if (g[0] * g[0] + g[1] * g[1] + g[2] * g[2] < dmin) scan(r);
+  }
+  last = best;
   return dmin;
 }
 
