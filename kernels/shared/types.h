@@ -51,6 +51,8 @@ typedef struct {
   int counter_mask;       /* sample counters - 1 (a power of two minus one) */
   float ert;              /* stop a ray once its opacity reaches this */
   int leaf;               /* the block's index, for its contribution flag */
+  int macro_full;         /* 1: every macro-cell is occupied (the CPU kernel skips the lookup) */
+  int pad1, pad2, pad3;
 } ClvrBlock;
 
 #endif

@@ -13,7 +13,7 @@ static_assert(sizeof(clvr_float4) == 16 && alignof(clvr_float4) == 16, "clvr_flo
 static_assert(sizeof(clvr_int4) == 16 && alignof(clvr_int4) == 16, "clvr_int4 must match int4");
 static_assert(sizeof(ClvrCamera) == 112, "ClvrCamera layout changed: update the kernels and layout_probe");
 static_assert(offsetof(ClvrCamera, width) == 96, "ClvrCamera.width offset");
-static_assert(sizeof(ClvrBlock) == 160, "ClvrBlock layout changed: update the kernels and layout_probe");
+static_assert(sizeof(ClvrBlock) == 176, "ClvrBlock layout changed: update the kernels and layout_probe");
 static_assert(offsetof(ClvrBlock, step) == 128, "ClvrBlock.step offset");
 
 /// The layout the host compiled, in layout_probe.cl's order.

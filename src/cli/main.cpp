@@ -213,6 +213,9 @@ int run(int argc, char** argv) {
   render->add_option("--partition", ro.settings.partition, "semi (default), octree or uniform:EDGE, to compare partitions");
   render->add_flag("--skip-corrupt", ro.settings.skip_corrupt,
                    "leave out blocks whose bricks fail their checksum (saying so) instead of stopping");
+  std::string kernel = "auto";
+  render->add_option("--kernel", kernel,
+                     "ray caster: auto (cpu on CPU devices, default), cpu (packets of 16 rays; buffers) or gpu");
   bool no_cull = false;
   render->add_flag("--no-cull", no_cull, "render every block and sample (no empty, frustum, occlusion or macro-cell culling)");
   addRawFlags(render, ro.raw);
@@ -238,6 +241,7 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
   ro.settings.cull = !no_cull;
+  ro.settings.kernel = parseKernelChoice(kernel);
   if (lod == "auto") {
     ro.settings.lod = -1;
   } else {

@@ -30,16 +30,6 @@ double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-const char* voxelType(DType t) {
-  switch (t) {
-    case DType::U8: return "uchar";
-    case DType::U16: return "ushort";
-    case DType::I16: return "short";
-    case DType::F32: return "float";
-  }
-  return "float";
-}
-
 /// read_imagef returns normalized values for integer images; this brings them
 /// back to data units (CL_SNORM_INT16 maps -32768 to -1 as -32767 does).
 float imageValueScale(DType t) {
@@ -149,8 +139,9 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   RenderPlan plan;
   checkPartitionName(s.partition);
   plan.device_mem = s.device_mem ? s.device_mem : lim.global_mem / 2;
+  plan.kernel = chooseKernel(s.kernel, lim, s.storage == StorageChoice::Image);
   switch (s.storage) {
-    case StorageChoice::Auto: plan.storage = autoStorage(lim); break;
+    case StorageChoice::Auto: plan.storage = plan.kernel == KernelVariant::Cpu ? Storage::Buffer : autoStorage(lim); break;
     case StorageChoice::Image:
       if (!lim.images) throw InputError(fmt("--storage image: device '", lim.name, "' has no image support"));
       plan.storage = Storage::Image;
@@ -169,7 +160,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
 
   PartitionLimits pl;
-  pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
+  pl.max_block_bytes = std::min({block_budget, lim.max_alloc, maxBlockVoxels(plan.kernel) * uint64_t(dtypeBytes(v.dtype))});
   pl.cost.block_s = s.block_cost_s > 0.0 ? s.block_cost_s : dev.blockOverheadSeconds();
   Index3 axis_max;
   for (int a = 0; a < 3; ++a)
@@ -272,11 +263,9 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
 
   ResidencyManager residency(dev, ledger, plan.storage, v.dtype, plan.slot, plan.slots);
   const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
-  const std::string defines = fmt("-DVOXEL_T=", voxelType(v.dtype),
-                                  plan.storage == Storage::Image ? " -DSTORAGE_IMAGE" : " -DSTORAGE_BUFFER",
-                                  linear ? " -DFILTER_LINEAR" : "",
-                                  table.preintegrated ? " -DCLASSIFY_PREINTEGRATED" : "", " -DMACRO_SHIFT=", kMacroShift);
-  cl::Kernel raycast(dev.program("raycast", defines), "raycast_block");
+  const std::string defines =
+      kernelDefines(plan.kernel, v.dtype, plan.storage, linear, table.preintegrated, kMacroShift);
+  cl::Kernel raycast(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
   cl::Kernel composite(dev.program("composite", ""), "composite_under");
   cl::Kernel occlusion(dev.program("composite", ""), "footprint_visible");
 
@@ -423,6 +412,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     blk.counter_mask = kCounters - 1;
     blk.ert = s.ert;
     blk.leaf = id;
+    blk.macro_full = std::all_of(occupancy.back().begin(), occupancy.back().end(), [](uint8_t c) { return c != 0; });
     const ClvrCamera block_cam = level == 0 ? cam : toDevice(rc, lv);
 
     raycast.setArg(0, block_cam);
@@ -435,7 +425,8 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     raycast.setArg(7, counters.get());
     raycast.setArg(8, contributed.get());
     kernel_events.emplace_back();
-    q.enqueueNDRangeKernel(raycast, cl::NullRange, global, cl::NDRange(local, local), nullptr, &kernel_events.back());
+    const KernelLaunch launch = kernelLaunch(plan.kernel, fp.w, fp.h, local);
+    q.enqueueNDRangeKernel(raycast, cl::NullRange, launch.global, launch.local, nullptr, &kernel_events.back());
 
     composite.setArg(0, footprint);
     composite.setArg(1, cl_int(s.width));
@@ -474,6 +465,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     st.device_mem_limit = ledger.limit();
     st.device = dev.limits().name;
     st.storage = storageName(plan.storage);
+    st.kernel = kernelVariantName(plan.kernel);
     st.slots = residency.slotCount();
     st.total_s = seconds(t_start);
     *stats = st;

@@ -17,6 +17,7 @@ namespace clvr {
 struct RenderPlan {
   BspTree tree;
   Storage storage = Storage::Buffer;
+  KernelVariant kernel = KernelVariant::Gpu;
   SlotShape slot;
   int slots = 1;
   uint64_t fixed_bytes = 0;   ///< frame, block image, table, counters, flags

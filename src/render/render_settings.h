@@ -11,6 +11,7 @@
 
 #include "cl/residency.h"
 #include "render/camera.h"
+#include "render/kernel_variant.h"
 #include "render/transfer_function.h"
 
 namespace clvr {
@@ -35,6 +36,9 @@ struct RenderSettings {
   uint64_t host_mem = 1ull << 30;
   StorageChoice storage = StorageChoice::Auto;
   Filter filter = Filter::Hardware;
+  /// The ray caster (render/kernel_variant.h): auto picks the CPU variant on
+  /// CPU devices.
+  KernelChoice kernel = KernelChoice::Auto;
   glm::dvec3 background{0.0, 0.0, 0.0};
   int tf_table_size = 4096;
   /// Skip what cannot show: blocks the transfer function makes empty, blocks

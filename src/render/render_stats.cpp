@@ -23,6 +23,7 @@ nlohmann::json RenderStats::toJson() const {
   j["samples"] = samples;
   j["device"] = device;
   j["storage"] = storage;
+  if (!kernel.empty()) j["kernel"] = kernel;
   j["slots"] = slots;
   j["warnings"] = warnings;
   return j;

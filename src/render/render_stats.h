@@ -28,6 +28,7 @@ struct RenderStats {
   uint64_t samples = 0;
   std::string device;
   std::string storage;
+  std::string kernel;  ///< the ray caster used: "cpu" or "gpu" (empty for the reference)
   int slots = 0;
   std::vector<std::array<int64_t, 3>> block_sizes;  ///< data-box voxels of every leaf
 

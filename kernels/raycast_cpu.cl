@@ -1,0 +1,354 @@
+/* Ray casts one block into its block image: the CPU variant of raycast.cl.
+ * Same arguments, samples, classification and outputs as raycast.cl over a
+ * buffer; only the shape of the work differs, for a CPU device's SIMD units:
+ * - Launch: 2D over the block's footprint in packets of 4x4 pixels, one
+ *   work-item per packet (global = ceil(footprint.zw / 4)); the 16 rays of a
+ *   packet are the lanes of float16/int16 variables, stepped together.
+ * - Per ray the exact interval [first, last] of owned sample indices is found
+ *   once: positions o + ((float)n*step)*d are monotone in n on every axis
+ *   (each float operation is), so the samples clvr_owns accepts within
+ *   clvr_sample_range's conservative range are one interval; a few samples at
+ *   its ends are tested and the interior needs no ownership test.
+ * - Inside that interval the base voxel floor(x) lies in the block's data, so
+ *   only its +1 neighbour is clamped (at the volume's closed upper faces).
+ * - Empty macro-cells: a lane whose sample lies in one adds nothing (masked,
+ *   not counted, exactly as raycast.cl skips it) and jumps to the last sample
+ *   before its ray leaves the cell, by raycast.cl's formula. A block whose
+ *   cells are all occupied (blk.macro_full) skips the lookup.
+ * - Everything is inlined: PoCL does not inline plain functions by itself.
+ * Build options: -DVOXEL_T=uchar|ushort|short|float, -DCLASSIFY_PREINTEGRATED,
+ * -DMACRO_SHIFT=log2 of the macro-cell edge. Buffers only. */
+#pragma OPENCL FP_CONTRACT OFF
+#include "shared/types.h"
+#include "shared/sampling.h"
+
+#define INL inline __attribute__((always_inline))
+#define LANES 16
+#define V(v, i) ((v).s0##i)
+
+/* 16 loads p[idx.sK] as a float16 (the compiler emits gathers or scalar loads). */
+#define VEC16_(T) T##16
+#define VEC16(T) VEC16_(T)
+#define GATHER16(T, p, idx)                                                                                    \
+  convert_float16((VEC16(T))(p[(idx).s0], p[(idx).s1], p[(idx).s2], p[(idx).s3], p[(idx).s4], p[(idx).s5],       \
+                          p[(idx).s6], p[(idx).s7], p[(idx).s8], p[(idx).s9], p[(idx).sa], p[(idx).sb],       \
+                          p[(idx).sc], p[(idx).sd], p[(idx).se], p[(idx).sf]))
+#define GATHERF16(p, idx)                                                                                      \
+  ((float16)(p[(idx).s0], p[(idx).s1], p[(idx).s2], p[(idx).s3], p[(idx).s4], p[(idx).s5], p[(idx).s6],       \
+             p[(idx).s7], p[(idx).s8], p[(idx).s9], p[(idx).sa], p[(idx).sb], p[(idx).sc], p[(idx).sd],       \
+             p[(idx).se], p[(idx).sf]))
+
+typedef struct {
+  float16 x, y, z;
+} vec3x16;
+
+/* clvr_pixel_ray for 16 pixels, the same float operations lane by lane. */
+INL void pixel_rays(const ClvrCamera* cam, int16 px, int16 py, vec3x16* o, vec3x16* d) {
+  const float16 u = (convert_float16(px) + 0.5f) / (float)cam->width * 2.0f - 1.0f;
+  const float16 v = 1.0f - (convert_float16(py) + 0.5f) / (float)cam->height * 2.0f;
+  vec3x16 wo, wd;
+  if (cam->ortho) {
+    wo.x = cam->eye.x + u * cam->right.x + v * cam->up.x;
+    wo.y = cam->eye.y + u * cam->right.y + v * cam->up.y;
+    wo.z = cam->eye.z + u * cam->right.z + v * cam->up.z;
+    wd.x = (float16)cam->forward.x;
+    wd.y = (float16)cam->forward.y;
+    wd.z = (float16)cam->forward.z;
+  } else {
+    wo.x = (float16)cam->eye.x;
+    wo.y = (float16)cam->eye.y;
+    wo.z = (float16)cam->eye.z;
+    wd.x = cam->forward.x + u * cam->right.x + v * cam->up.x;
+    wd.y = cam->forward.y + u * cam->right.y + v * cam->up.y;
+    wd.z = cam->forward.z + u * cam->right.z + v * cam->up.z;
+    const float16 len = sqrt(wd.x * wd.x + wd.y * wd.y + wd.z * wd.z);
+    wd.x = wd.x / len;
+    wd.y = wd.y / len;
+    wd.z = wd.z / len;
+  }
+  o->x = (wo.x - cam->origin.x) * cam->inv_spacing.x;
+  o->y = (wo.y - cam->origin.y) * cam->inv_spacing.y;
+  o->z = (wo.z - cam->origin.z) * cam->inv_spacing.z;
+  d->x = wd.x * cam->inv_spacing.x;
+  d->y = wd.y * cam->inv_spacing.y;
+  d->z = wd.z * cam->inv_spacing.z;
+}
+
+/* clvr_sample_position for 16 rays. */
+INL vec3x16 position(const vec3x16* o, const vec3x16* d, int16 n, float step) {
+  const float16 t = convert_float16(n) * step;
+  vec3x16 x;
+  x.x = o->x + t * d->x;
+  x.y = o->y + t * d->y;
+  x.z = o->z + t * d->z;
+  return x;
+}
+
+/* clvr_sample_range's slab test on one axis, for 16 rays. */
+INL void slab(float16 o, float16 d, float lo, float hi, float16* tmin, float16* tmax, int16* hit) {
+  const int16 zero = d == 0.0f;
+  const float16 t1 = (lo - o) / d, t2 = (hi - o) / d;
+  *hit = *hit & (~zero | ((o >= lo) & (o <= hi)));
+  *tmin = select(*tmin, fmax(*tmin, fmin(t1, t2)), ~zero);
+  *tmax = select(*tmax, fmin(*tmax, fmax(t1, t2)), ~zero);
+}
+
+/* clvr_owns for 16 positions: -1 where owned. */
+INL int16 owns(const vec3x16* x, const ClvrBlock* b) {
+  const int16 cx = b->own_closed.x ? x->x <= b->own_hi.x : x->x < b->own_hi.x;
+  const int16 cy = b->own_closed.y ? x->y <= b->own_hi.y : x->y < b->own_hi.y;
+  const int16 cz = b->own_closed.z ? x->z <= b->own_hi.z : x->z < b->own_hi.z;
+  return (x->x >= b->own_lo.x) & (x->y >= b->own_lo.y) & (x->z >= b->own_lo.z) & cx & cy & cz;
+}
+
+/* The exact owned interval [*first, *last] of each ray (empty: first > last),
+ * within clvr_sample_range's range, for the lanes in `live`. */
+INL void owned_interval(const vec3x16* o, const vec3x16* d, const ClvrBlock* b, int16 live, int16* first,
+                        int16* last) {
+  float16 tmin = 0.0f, tmax = 3.0e38f;
+  int16 hit = live;
+  slab(o->x, d->x, b->own_lo.x, b->own_hi.x, &tmin, &tmax, &hit);
+  slab(o->y, d->y, b->own_lo.y, b->own_hi.y, &tmin, &tmax, &hit);
+  slab(o->z, d->z, b->own_lo.z, b->own_hi.z, &tmin, &tmax, &hit);
+  hit &= tmin <= tmax;
+  float16 f = fmax(ceil(tmin / b->step) - 2.0f, 0.0f);
+  float16 l = fmin(floor(tmax / b->step) + 2.0f, (float)0x7fffff00);
+  hit &= f <= l;
+  int16 n0 = select((int16)1, convert_int16(select((float16)0.0f, f, hit)), hit);
+  int16 n1 = select((int16)0, convert_int16(select((float16)0.0f, l, hit)), hit);
+  /* Forward to the first owned sample, then back to the last one. */
+  int16 scan = n0 <= n1;
+  while (any(scan)) {
+    const vec3x16 x = position(o, d, n0, b->step);
+    scan &= ~owns(&x, b);
+    n0 = select(n0, n0 + 1, scan);
+    scan &= n0 <= n1;
+  }
+  scan = n0 <= n1;
+  while (any(scan)) {
+    const vec3x16 x = position(o, d, n1, b->step);
+    scan &= ~owns(&x, b);
+    n1 = select(n1, n1 - 1, scan);
+    scan &= n0 <= n1;
+  }
+  *first = n0;
+  *last = n1;
+}
+
+/* Trilinear interpolation of the block's data at 16 positions, indices
+ * relative to the data box. `interior`: every base voxel lies in the data
+ * (owned samples), so only the +1 neighbours are clamped; otherwise (a
+ * pre-integrated segment's back end) both are, as raycast.cl's fetch does. */
+INL float16 sample16(__global const VOXEL_T* vol, const ClvrBlock* b, const vec3x16* x, int16 live, int interior) {
+  const float16 flx = floor(x->x), fly = floor(x->y), flz = floor(x->z);
+  const float16 fx = x->x - flx, fy = x->y - fly, fz = x->z - flz;
+  const int16 hx = (int16)(b->data_dims.x - 1), hy = (int16)(b->data_dims.y - 1), hz = (int16)(b->data_dims.z - 1);
+  int16 lx = select((int16)0, convert_int16(flx) - b->data_lo.x, live);
+  int16 ly = select((int16)0, convert_int16(fly) - b->data_lo.y, live);
+  int16 lz = select((int16)0, convert_int16(flz) - b->data_lo.z, live);
+  int16 ux = min(lx + 1, hx), uy = min(ly + 1, hy), uz = min(lz + 1, hz);
+  if (!interior) {
+    lx = clamp(lx, (int16)0, hx);
+    ly = clamp(ly, (int16)0, hy);
+    lz = clamp(lz, (int16)0, hz);
+    ux = max(ux, 0);
+    uy = max(uy, 0);
+    uz = max(uz, 0);
+  }
+  const int nx = b->data_dims.x, nxy = b->data_dims.x * b->data_dims.y;
+  const int16 y0 = ly * nx, y1 = uy * nx, z0 = lz * nxy, z1 = uz * nxy;
+  const int16 i00 = z0 + y0, i10 = z0 + y1, i01 = z1 + y0, i11 = z1 + y1;
+  const float16 c0 = GATHER16(VOXEL_T, vol, i00 + lx), c1 = GATHER16(VOXEL_T, vol, i00 + ux);
+  const float16 c2 = GATHER16(VOXEL_T, vol, i10 + lx), c3 = GATHER16(VOXEL_T, vol, i10 + ux);
+  const float16 c4 = GATHER16(VOXEL_T, vol, i01 + lx), c5 = GATHER16(VOXEL_T, vol, i01 + ux);
+  const float16 c6 = GATHER16(VOXEL_T, vol, i11 + lx), c7 = GATHER16(VOXEL_T, vol, i11 + ux);
+  /* clvr_lerp8, lane by lane. */
+  const float16 x00 = c0 + (c1 - c0) * fx, x10 = c2 + (c3 - c2) * fx;
+  const float16 x01 = c4 + (c5 - c4) * fx, x11 = c6 + (c7 - c6) * fx;
+  const float16 ya = x00 + (x10 - x00) * fy, yb = x01 + (x11 - x01) * fy;
+  float16 r = ya + (yb - ya) * fz;
+#if defined(VOXEL_IS_FLOAT)
+  /* clvr_trilinear's non-finite rule for the lanes whose plain result is not
+   * finite (only float data has such corners). */
+  const int16 odd = live & ~((r - r) == 0.0f);
+  if (any(odd)) {
+    float cs[8][LANES], fs[3][LANES], rs[LANES];
+    vstore16(c0, 0, cs[0]); vstore16(c1, 0, cs[1]); vstore16(c2, 0, cs[2]); vstore16(c3, 0, cs[3]);
+    vstore16(c4, 0, cs[4]); vstore16(c5, 0, cs[5]); vstore16(c6, 0, cs[6]); vstore16(c7, 0, cs[7]);
+    vstore16(fx, 0, fs[0]); vstore16(fy, 0, fs[1]); vstore16(fz, 0, fs[2]);
+    vstore16(r, 0, rs);
+    for (int k = 0; k < LANES; ++k) {
+      float c[8] = {cs[0][k], cs[1][k], cs[2][k], cs[3][k], cs[4][k], cs[5][k], cs[6][k], cs[7][k]};
+      const float f[3] = {fs[0][k], fs[1][k], fs[2][k]};
+      if (rs[k] - rs[k] != 0.0f) rs[k] = clvr_trilinear(c, f);
+    }
+    r = vload16(0, rs);
+  }
+#endif
+  return r;
+}
+
+typedef struct {
+  float16 r, g, b, a;
+} rgba16;
+
+/* Table entry lookups: component c of entries idx (float4s as floats). */
+#define TF16(tf, idx, c) GATHERF16(tf, ((idx) * 4 + (c)))
+
+/* clvr_classify for 16 values. */
+INL rgba16 classify16(__global const float* tf, const ClvrBlock* b, float16 value) {
+  const int16 nan = isnan(value);
+  float16 u = (value - b->tf_lo) * b->tf_scale;
+  u = select(u, (float16)0.0f, isnan(u));
+  u = clamp(u, 0.0f, (float)(b->tf_size - 1));
+  const int16 i = min(convert_int16(u), b->tf_size - 2);
+  const float16 f = u - convert_float16(i);
+  rgba16 o;
+  const float16 ar = TF16(tf, i, 0), ag = TF16(tf, i, 1), ab = TF16(tf, i, 2), aa = TF16(tf, i, 3);
+  const int16 j = i + 1;
+  const float16 br = TF16(tf, j, 0), bg = TF16(tf, j, 1), bb = TF16(tf, j, 2), ba = TF16(tf, j, 3);
+  o.r = select(ar + (br - ar) * f, (float16)0.0f, nan);
+  o.g = select(ag + (bg - ag) * f, (float16)0.0f, nan);
+  o.b = select(ab + (bb - ab) * f, (float16)0.0f, nan);
+  o.a = select(aa + (ba - aa) * f, (float16)0.0f, nan);
+  return o;
+}
+
+/* clvr_classify_preint for 16 segments. */
+INL rgba16 classify_preint16(__global const float* tf, const ClvrBlock* b, float16 sf, float16 sb) {
+  const int16 nan = isnan(sf) | isnan(sb);
+  float16 u = (sf - b->tf_lo) * b->tf_scale, w = (sb - b->tf_lo) * b->tf_scale;
+  u = select(u, (float16)0.0f, isnan(u));
+  w = select(w, (float16)0.0f, isnan(w));
+  const float top = (float)(b->tf_size - 1);
+  u = clamp(u, 0.0f, top);
+  w = clamp(w, 0.0f, top);
+  const int16 i = min(convert_int16(u), b->tf_size - 2), j = min(convert_int16(w), b->tf_size - 2);
+  const float16 fu = u - convert_float16(i), fw = w - convert_float16(j);
+  const int16 ia = j * b->tf_size + i, ic = ia + b->tf_size;
+  rgba16 o;
+#define PREINT_CHANNEL(out, c)                                                                          \
+  {                                                                                                    \
+    const float16 a = TF16(tf, ia, c), bb = TF16(tf, ia + 1, c);                                       \
+    const float16 cc = TF16(tf, ic, c), e = TF16(tf, ic + 1, c);                                       \
+    const float16 a0 = a + (bb - a) * fu, c0 = cc + (e - cc) * fu;                                     \
+    out = select(a0 + (c0 - a0) * fw, (float16)0.0f, nan);                                             \
+  }
+  PREINT_CHANNEL(o.r, 0)
+  PREINT_CHANNEL(o.g, 1)
+  PREINT_CHANNEL(o.b, 2)
+  PREINT_CHANNEL(o.a, 3)
+#undef PREINT_CHANNEL
+  return o;
+}
+
+/* Occupancy of the macro-cells of 16 owned positions (-1: occupied). */
+INL int16 occupied16(__global const uchar* macro, const ClvrBlock* b, const vec3x16* x, int16 live, int16* cx,
+                     int16* cy, int16* cz) {
+  *cx = select((int16)0, (convert_int16(floor(x->x)) - (int)b->own_lo.x) >> MACRO_SHIFT, live);
+  *cy = select((int16)0, (convert_int16(floor(x->y)) - (int)b->own_lo.y) >> MACRO_SHIFT, live);
+  *cz = select((int16)0, (convert_int16(floor(x->z)) - (int)b->own_lo.z) >> MACRO_SHIFT, live);
+  const int16 cell = (*cz * b->macro_dims.y + *cy) * b->macro_dims.x + *cx;
+  return GATHER16(uchar, macro, cell) != 0.0f;
+}
+
+/* raycast.cl's jump out of an empty cell on one axis: the ray's exit distance. */
+INL float16 cell_exit(float16 t_exit, float16 o, float16 d, float lo, int16 c) {
+  const float m = (float)(1 << MACRO_SHIFT);
+  const float16 cell_lo = lo + convert_float16(c) * m;
+  t_exit = select(t_exit, fmin(t_exit, (cell_lo + m - o) / d), d > 0.0f);
+  return select(t_exit, fmin(t_exit, (cell_lo - o) / d), d < 0.0f);
+}
+
+__kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global const VOXEL_T* vol,
+                            __global const float4* tf4, __global const float4* frame,
+                            __global const uchar* macro, __global float4* block_image,
+                            __global uint* counters, __global uint* contributed) {
+  __global const float* tf = (__global const float*)tf4;
+  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
+  const int16 inside = (gx < blk.footprint.z) & (gy < blk.footprint.w);
+  if (!any(inside)) return;
+  const int16 px = blk.footprint.x + gx, py = blk.footprint.y + gy;
+  const int16 pixel = select((int16)0, py * cam.width + px, inside);
+
+  vec3x16 o, d;
+  pixel_rays(&cam, px, py, &o, &d);
+  /* Early ray termination across blocks, as in raycast.cl. */
+  __global const float* frame_f = (__global const float*)frame;
+  const float16 front = GATHERF16(frame_f, pixel * 4 + 3);
+  int16 n, last;
+  owned_interval(&o, &d, &blk, inside & (front < blk.ert), &n, &last);
+  int16 active = n <= last;
+  rgba16 acc = {0.0f, 0.0f, 0.0f, 0.0f};
+  int16 taken = 0;
+#if defined(CLASSIFY_PREINTEGRATED)
+  /* clvr_segment_end: whether segment n ends at sample n+1 (then its back
+   * value is the next front value), per ray. */
+  const float16 dmax = fmax(fabs(d.x), fmax(fabs(d.y), fabs(d.z)));
+  const int16 exact_next = dmax * blk.step <= 0.99f;
+  const float16 s = 0.99f / dmax;
+  int16 carried = 0;
+  float16 carried_value = 0.0f;
+#endif
+  while (any(active)) {
+    const vec3x16 x = position(&o, &d, n, blk.step);
+    int16 take = active;
+    rgba16 c;
+#if defined(CLASSIFY_PREINTEGRATED)
+    /* The front value is the last back value wherever that was sample n's
+     * own position (the same float, so the same value). */
+    float16 sf = carried_value;
+    if (any(active & ~carried)) sf = select(sample16(vol, &blk, &x, active, 1), carried_value, carried);
+    vec3x16 xb;
+    xb.x = select(x.x + d.x * s, o.x + convert_float16(n + 1) * blk.step * d.x, exact_next);
+    xb.y = select(x.y + d.y * s, o.y + convert_float16(n + 1) * blk.step * d.y, exact_next);
+    xb.z = select(x.z + d.z * s, o.z + convert_float16(n + 1) * blk.step * d.z, exact_next);
+    const float16 sb = sample16(vol, &blk, &xb, active, 0);
+    carried = exact_next;
+    carried_value = sb;
+    c = classify_preint16(tf, &blk, sf, sb);
+#else
+    int16 next = n + 1;
+    if (!blk.macro_full) {
+      int16 cx, cy, cz;
+      take &= occupied16(macro, &blk, &x, active, &cx, &cy, &cz);
+      const int16 skip = active & ~take;
+      if (any(skip)) {
+        float16 t_exit = 3.0e38f;
+        t_exit = cell_exit(t_exit, o.x, d.x, blk.own_lo.x, cx);
+        t_exit = cell_exit(t_exit, o.y, d.y, blk.own_lo.y, cy);
+        t_exit = cell_exit(t_exit, o.z, d.z, blk.own_lo.z, cz);
+        const float16 jump = floor(t_exit / blk.step) - 1.0f;
+        const int16 to = convert_int16(fmin(jump, convert_float16(last))) + 1;
+        next = select(next, to, skip & (jump > convert_float16(n)));
+      }
+    }
+    c = classify16(tf, &blk, sample16(vol, &blk, &x, active, 1));
+#endif
+    /* clvr_under for the lanes that take the sample. */
+    const float16 k = 1.0f - acc.a;
+    acc.r = select(acc.r, acc.r + k * c.r, take);
+    acc.g = select(acc.g, acc.g + k * c.g, take);
+    acc.b = select(acc.b, acc.b + k * c.b, take);
+    acc.a = select(acc.a, acc.a + k * c.a, take);
+    taken -= take;
+    active &= ~(take & (front + (1.0f - front) * acc.a >= blk.ert));
+#if defined(CLASSIFY_PREINTEGRATED)
+    n += 1;
+#else
+    n = next;
+#endif
+    active &= n <= last;
+  }
+  for (int k = 0; k < LANES; ++k) {
+    if (!inside[k]) continue;
+    block_image[pixel[k]] = (float4)(acc.r[k], acc.g[k], acc.b[k], acc.a[k]);
+  }
+  if (any(inside & (acc.a > 0.0f))) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
+  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
+  atomic_add(&counters[group & blk.counter_mask], (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 +
+                                                         taken.s5 + taken.s6 + taken.s7 + taken.s8 + taken.s9 +
+                                                         taken.sa + taken.sb + taken.sc + taken.sd + taken.se +
+                                                         taken.sf));
+}

@@ -1,0 +1,52 @@
+// The two ray casters (kernels/raycast.cl for GPUs, kernels/raycast_cpu.cl
+// for CPU devices): which one a render uses, how it is built and launched.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "cl/opencl.h"
+#include "cl/residency.h"
+#include "io/volume_info.h"
+
+namespace clvr {
+
+struct DeviceLimits;
+
+/// --kernel: the ray caster asked for.
+enum class KernelChoice { Auto, Cpu, Gpu };
+/// The ray caster a render uses. Both take the same samples and give the
+/// same images (tests/render/kernel_variants_cl_test.cpp).
+enum class KernelVariant { Cpu, Gpu };
+
+/// Parses --kernel auto|cpu|gpu; anything else is an InputError.
+KernelChoice parseKernelChoice(const std::string& text);
+/// "cpu" or "gpu" (the stats' "kernel").
+const char* kernelVariantName(KernelVariant v);
+
+/// The rule: --kernel cpu|gpu is obeyed; auto takes the CPU variant on a CPU
+/// device (CL_DEVICE_TYPE_CPU) unless --storage image is asked for, else the
+/// GPU variant. The CPU variant reads buffers only: --kernel cpu with
+/// --storage image is an InputError. `storage_is_image`: --storage image.
+KernelVariant chooseKernel(KernelChoice choice, const DeviceLimits& device, bool storage_is_image);
+
+/// The embedded program of a variant ("raycast" or "raycast_cpu").
+const char* kernelProgram(KernelVariant v);
+/// Build defines for a variant and the render's data type, storage, filter
+/// and classification.
+std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter_linear, bool preintegrated,
+                          int macro_shift);
+/// The largest block (voxels) a variant indexes: the CPU variant uses 32-bit
+/// voxel indices.
+uint64_t maxBlockVoxels(KernelVariant v);
+
+/// NDRange of a raycast launch over a footprint of w x h pixels.
+struct KernelLaunch {
+  cl::NDRange global, local;
+};
+/// The GPU variant runs one work-item per pixel in `local` x `local` groups;
+/// the CPU variant one per packet of 4x4 pixels (kernels/raycast_cpu.cl).
+KernelLaunch kernelLaunch(KernelVariant v, int w, int h, size_t local);
+
+}  // namespace clvr
