@@ -135,6 +135,35 @@ INL void owned_interval(const vec3x16* o, const vec3x16* d, const ClvrBlock* b, 
   *last = n1;
 }
 
+#if !defined(VOXEL_IS_FLOAT)
+/* A 32-bit word at any byte address (x86 loads need no alignment). */
+typedef uint uint_unaligned __attribute__((aligned(1)));
+
+/* The 32-bit word at voxel index i of each lane of 8- or 16-bit data: voxel
+ * i in its low bits, voxel i+1 above it (one gather for both x corners; the
+ * buffer slot has kBufferSlotPadding bytes past its last voxel). */
+INL uint16 words16(__global const uchar* bytes, int16 i) {
+  const int16 b = i * (int)sizeof(VOXEL_T);
+#define W(k) (*(__global const uint_unaligned*)(bytes + b.s##k))
+  return (uint16)(W(0), W(1), W(2), W(3), W(4), W(5), W(6), W(7), W(8), W(9), W(a), W(b), W(c), W(d), W(e), W(f));
+#undef W
+}
+
+/* The two voxels of words16 as floats, by VOXEL_T (constant-folded). */
+INL void unpack16(uint16 w, float16* lo, float16* hi) {
+  if (sizeof(VOXEL_T) == 1) {
+    *lo = convert_float16(w & 0xffu);
+    *hi = convert_float16((w >> 8) & 0xffu);
+  } else if ((VOXEL_T)-1 < (VOXEL_T)0) {
+    *lo = convert_float16(as_int16(w << 16) >> 16);
+    *hi = convert_float16(as_int16(w) >> 16);
+  } else {
+    *lo = convert_float16(w & 0xffffu);
+    *hi = convert_float16(w >> 16);
+  }
+}
+#endif
+
 /* Trilinear interpolation of the block's data at 16 positions, indices
  * relative to the data box. `interior`: every base voxel lies in the data
  * (owned samples), so only the +1 neighbours are clamped; otherwise (a
@@ -158,10 +187,25 @@ INL float16 sample16(__global const VOXEL_T* vol, const ClvrBlock* b, const vec3
   const int nx = b->data_dims.x, nxy = b->data_dims.x * b->data_dims.y;
   const int16 y0 = ly * nx, y1 = uy * nx, z0 = lz * nxy, z1 = uz * nxy;
   const int16 i00 = z0 + y0, i10 = z0 + y1, i01 = z1 + y0, i11 = z1 + y1;
+#if defined(VOXEL_IS_FLOAT)
   const float16 c0 = GATHER16(VOXEL_T, vol, i00 + lx), c1 = GATHER16(VOXEL_T, vol, i00 + ux);
   const float16 c2 = GATHER16(VOXEL_T, vol, i10 + lx), c3 = GATHER16(VOXEL_T, vol, i10 + ux);
   const float16 c4 = GATHER16(VOXEL_T, vol, i01 + lx), c5 = GATHER16(VOXEL_T, vol, i01 + ux);
   const float16 c6 = GATHER16(VOXEL_T, vol, i11 + lx), c7 = GATHER16(VOXEL_T, vol, i11 + ux);
+#else
+  /* ux is lx or lx + 1: where the clamp made it lx, the +x corner is c0's voxel. */
+  const int16 same = ux == lx;
+  __global const uchar* bytes = (__global const uchar*)vol;
+  float16 c0, c1, c2, c3, c4, c5, c6, c7;
+  unpack16(words16(bytes, i00 + lx), &c0, &c1);
+  unpack16(words16(bytes, i10 + lx), &c2, &c3);
+  unpack16(words16(bytes, i01 + lx), &c4, &c5);
+  unpack16(words16(bytes, i11 + lx), &c6, &c7);
+  c1 = select(c1, c0, same);
+  c3 = select(c3, c2, same);
+  c5 = select(c5, c4, same);
+  c7 = select(c7, c6, same);
+#endif
   /* clvr_lerp8, lane by lane. */
   const float16 x00 = c0 + (c1 - c0) * fx, x10 = c2 + (c3 - c2) * fx;
   const float16 x01 = c4 + (c5 - c4) * fx, x11 = c6 + (c7 - c6) * fx;
@@ -341,10 +385,11 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
 #endif
     active &= n <= last;
   }
-  for (int k = 0; k < LANES; ++k) {
-    if (!inside[k]) continue;
-    block_image[pixel[k]] = (float4)(acc.r[k], acc.g[k], acc.b[k], acc.a[k]);
-  }
+#define STORE(k) \
+  if (inside.s##k) block_image[pixel.s##k] = (float4)(acc.r.s##k, acc.g.s##k, acc.b.s##k, acc.a.s##k);
+  STORE(0) STORE(1) STORE(2) STORE(3) STORE(4) STORE(5) STORE(6) STORE(7)
+  STORE(8) STORE(9) STORE(a) STORE(b) STORE(c) STORE(d) STORE(e) STORE(f)
+#undef STORE
   if (any(inside & (acc.a > 0.0f))) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
   atomic_add(&counters[group & blk.counter_mask], (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 +

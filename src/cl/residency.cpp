@@ -64,7 +64,7 @@ LedgerBuffer& LedgerBuffer::operator=(LedgerBuffer&& o) noexcept {
 uint64_t slotBytes(Storage s, DType t, const SlotShape& shape) {
   const Index3& d = shape.dims;
   const uint64_t voxels = s == Storage::Image ? uint64_t(d[0]) * uint64_t(d[1]) * uint64_t(d[2]) : shape.voxels;
-  return voxels * uint64_t(dtypeBytes(t));
+  return voxels * uint64_t(dtypeBytes(t)) + (s == Storage::Buffer ? kBufferSlotPadding : 0);
 }
 
 static cl::ImageFormat imageFormat(DType t) {

@@ -72,6 +72,9 @@ struct SlotShape {
 };
 /// Device bytes of one slot of `shape`.
 uint64_t slotBytes(Storage s, DType t, const SlotShape& shape);
+/// Bytes a buffer slot holds past its last voxel: the CPU ray caster reads a
+/// voxel and its +x neighbour as one 32-bit word (kernels/raycast_cpu.cl).
+constexpr uint64_t kBufferSlotPadding = 4;
 
 /// A pool of up to `max_slots` slots of one shape. Slots are created on first
 /// need and then reused: creating a device object costs ~50x more than

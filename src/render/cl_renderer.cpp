@@ -71,7 +71,7 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
   uint64_t largest = 0;
   for (int64_t i = 0; i < src.brickCount(); ++i) {
     const BrickInfo& b = src.brick(i);
-    largest = std::max(largest, b.bytes + macroCellCount(b.core));
+    largest = std::max(largest, b.bytes + kBufferSlotPadding + macroCellCount(b.core));
   }
   return fixedDeviceBytes(src, s) + largest;
 }

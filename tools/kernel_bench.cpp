@@ -1,0 +1,201 @@
+// Benchmark of the ray casters: dense Msamples/s (no culling, no skipping) of
+// the CPU and GPU kernel variants and of the C++ reference renderer on all
+// cores, measured side by side in one run (rounds interleave the three; the
+// best round counts), then the rate with culling on for the demo volume and a
+// partly empty scene (macro-cell skipping in both variants).
+//
+//   kernel_bench [--quick] [--repeats N] [--image N] [--sizes 256,512] [--device N]
+//
+// Volumes are uint8 N^3 (default 256^3 and 512^3) of a smooth procedural
+// field, rendered into a 512x512 image with a faint transfer function so that
+// no ray terminates early. Every line also checks that the variants took the
+// same samples and gave the same image; --quick (64^3, 64x64, one round,
+// run by ctest) exits 1 when they do not.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "io/procedural.h"
+#include "render/cl_renderer.h"
+#include "render/reference_renderer.h"
+#include "store/memory_source.h"
+#include "util/error.h"
+
+using namespace clvr;
+
+namespace {
+
+struct Run {
+  double kernel_s = 1e300, wall_s = 1e300;
+  uint64_t samples = 0;
+  ImageRGBA image;
+};
+
+std::unique_ptr<MemorySource> volume(int64_t n, const std::function<double(double, double, double)>& f) {
+  VolumeInfo v;
+  v.dims = {n, n, n};
+  v.dtype = DType::U8;
+  return std::make_unique<MemorySource>(sampleField(v, f), v, 64, 2);
+}
+
+/// A smooth field filling the whole volume (no empty space to skip).
+double denseField(double x, double y, double z) {
+  return 0.5 + 0.25 * std::cos(3.0 * x) * std::cos(2.0 * y) + 0.2 * z * z;
+}
+
+/// A partly empty scene: three blobs in one octant, zero elsewhere.
+double sparseField(double x, double y, double z) {
+  double f = 0.0;
+  const double c[3][3] = {{-0.6, -0.5, -0.55}, {-0.3, -0.7, -0.4}, {-0.5, -0.3, -0.7}};
+  for (const auto& p : c) {
+    const double r2 = (x - p[0]) * (x - p[0]) + (y - p[1]) * (y - p[1]) + (z - p[2]) * (z - p[2]);
+    f = std::max(f, std::exp(-r2 / 0.02));
+  }
+  return f < 0.05 ? 0.0 : f;
+}
+
+RenderSettings settingsFor(int image, const TransferFunction& tf, bool cull) {
+  RenderSettings s;
+  s.width = s.height = image;
+  s.tf = tf;
+  s.camera.azimuth = 30;
+  s.camera.elevation = 20;
+  s.camera.distance = 2.0;
+  s.cull = cull;
+  s.block_cost_s = 1e-4;  // fixed, so the partition does not depend on the machine's load
+  return s;
+}
+
+/// A grey ramp faint enough that no ray reaches opacity 1.
+TransferFunction faint() {
+  TransferFunction tf;
+  tf.points = {{0, 0, 0, 0, 0}, {255, 1, 1, 1, 0.02}};
+  tf.unit_distance = 8.0;
+  return tf;
+}
+
+void keepBest(Run& best, const RenderStats& st, ImageRGBA img) {
+  if (st.kernel_s < best.kernel_s) {
+    best.kernel_s = st.kernel_s;
+    best.image = std::move(img);
+  }
+  best.wall_s = std::min(best.wall_s, st.total_s);
+  best.samples = st.samples;
+}
+
+Run renderVariant(const BrickSource& src, DeviceContext& dev, RenderSettings s, KernelChoice k, Run best) {
+  s.kernel = k;
+  RenderStats st;
+  ImageRGBA img = renderOpenCL(src, dev, s, &st);
+  keepBest(best, st, std::move(img));
+  return best;
+}
+
+/// Checks that the two variants agree; prints and returns false if not.
+bool agree(const char* what, const Run& cpu, const Run& gpu) {
+  const float diff = maxAbsDifference(cpu.image, gpu.image);
+  const bool same = cpu.samples == gpu.samples && diff <= 1e-5f;
+  std::printf("  %s: variants %s (samples cpu %llu gpu %llu, max |image diff| %.3g)\n", what,
+              same ? "agree" : "DISAGREE", (unsigned long long)cpu.samples, (unsigned long long)gpu.samples, diff);
+  return same;
+}
+
+double rate(const Run& r, double s) { return double(r.samples) / s * 1e-6; }
+
+bool dense(DeviceContext& dev, int64_t n, int image, int repeats) {
+  const auto src = volume(n, denseField);
+  const std::vector<float> whole = readWholeVolume(*src, 4ull << 30);
+  const RenderSettings s = settingsFor(image, faint(), false);
+  Run cpu, gpu, ref;
+  // One untimed render per variant builds (or loads) its kernel.
+  renderVariant(*src, dev, s, KernelChoice::Cpu, Run{});
+  renderVariant(*src, dev, s, KernelChoice::Gpu, Run{});
+  for (int r = 0; r < repeats; ++r) {
+    cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
+    gpu = renderVariant(*src, dev, s, KernelChoice::Gpu, std::move(gpu));
+    RenderStats st;
+    ImageRGBA img = renderReference(whole, src->info(), s, &st);
+    st.total_s = st.kernel_s;
+    keepBest(ref, st, std::move(img));
+  }
+  std::printf("dense %lld^3 uint8 into %dx%d (best of %d)\n", (long long)n, image, image, repeats);
+  std::printf("  %-10s %12s %10s %10s %14s %12s\n", "variant", "samples", "kernel s", "wall s", "Msamples/s", "vs reference");
+  const auto line = [&](const char* name, const Run& r) {
+    std::printf("  %-10s %12llu %10.4f %10.4f %8.1f (wall %.1f) %8.2fx\n", name, (unsigned long long)r.samples, r.kernel_s,
+                r.wall_s, rate(r, r.kernel_s), rate(r, r.wall_s), rate(r, r.kernel_s) / rate(ref, ref.kernel_s));
+  };
+  line("cpu", cpu);
+  line("gpu", gpu);
+  line("reference", ref);
+  std::printf("  cpu/gpu %.2fx, cpu/reference %.2fx; reference max |diff| cpu %.3g\n", gpu.kernel_s / cpu.kernel_s,
+              ref.kernel_s / cpu.kernel_s * double(cpu.samples) / double(ref.samples),
+              maxAbsDifference(cpu.image, ref.image));
+  return agree("dense", cpu, gpu) && cpu.samples == ref.samples;
+}
+
+bool culled(DeviceContext& dev, const char* name, int64_t n, int image, int repeats,
+            const std::function<double(double, double, double)>& f, const TransferFunction& tf) {
+  const auto src = volume(n, f);
+  std::printf("%s %lld^3 uint8 into %dx%d, culling off and on (best of %d)\n", name, (long long)n, image, image,
+              repeats);
+  bool ok = true;
+  for (const bool cull : {false, true}) {
+    const RenderSettings s = settingsFor(image, tf, cull);
+    Run cpu, gpu;
+    renderVariant(*src, dev, s, KernelChoice::Cpu, Run{});
+    for (int r = 0; r < repeats; ++r) {
+      cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
+      gpu = renderVariant(*src, dev, s, KernelChoice::Gpu, std::move(gpu));
+    }
+    std::printf("  cull %-3s cpu %10llu samples %8.4f s (%6.1f Msamples/s)   gpu %8.4f s (%6.1f Msamples/s)\n",
+                cull ? "on" : "off", (unsigned long long)cpu.samples, cpu.kernel_s, rate(cpu, cpu.kernel_s),
+                gpu.kernel_s, rate(gpu, gpu.kernel_s));
+    ok = agree(cull ? "culled" : "not culled", cpu, gpu) && ok;
+  }
+  return ok;
+}
+
+std::vector<int64_t> parseSizes(const std::string& text) {
+  std::vector<int64_t> out;
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    out.push_back(std::stoll(text.substr(at, comma - at)));
+    at = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    bool quick = false;
+    int repeats = 3, image = 512, device = -1;
+    std::vector<int64_t> sizes = {256, 512};
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--quick") quick = true;
+      else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
+      else if (a == "--image" && i + 1 < argc) image = std::atoi(argv[++i]);
+      else if (a == "--sizes" && i + 1 < argc) sizes = parseSizes(argv[++i]);
+      else if (a == "--device" && i + 1 < argc) device = std::atoi(argv[++i]);
+      else throw InputError(fmt("unknown argument '", a, "'"));
+    }
+    if (quick) sizes = {64}, image = 64, repeats = 1;
+    DeviceContext dev(device);
+    std::printf("device: %s\n", dev.limits().name.c_str());
+    bool ok = true;
+    for (const int64_t n : sizes) ok = dense(dev, n, image, repeats) && ok;
+    TransferFunction demo_tf = loadTransferFunction("demo", 0, 255);
+    ok = culled(dev, "demo", sizes.front(), image, repeats, demoField, demo_tf) && ok;
+    ok = culled(dev, "sparse", sizes.front(), image, repeats, sparseField, loadTransferFunction("fire", 0, 255)) && ok;
+    if (!ok) std::printf("FAIL: the kernel variants disagree\n");
+    return ok ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kernel_bench: error: %s\n", e.what());
+    return 2;
+  }
+}
