@@ -42,6 +42,15 @@ typedef struct {
   float16 x, y, z;
 } vec3x16;
 
+/* any() of a mask as an OR tree of vector halves (PoCL's any() tests the
+ * lanes one by one). */
+INL int any16(int16 m) {
+  const int8 a = m.lo | m.hi;
+  const int4 b = a.lo | a.hi;
+  const int2 c = b.lo | b.hi;
+  return (c.x | c.y) < 0;
+}
+
 /* clvr_pixel_ray for 16 pixels, the same float operations lane by lane. */
 INL void pixel_rays(const ClvrCamera* cam, int16 px, int16 py, vec3x16* o, vec3x16* d) {
   const float16 u = (convert_float16(px) + 0.5f) / (float)cam->width * 2.0f - 1.0f;
@@ -118,14 +127,14 @@ INL void owned_interval(const vec3x16* o, const vec3x16* d, const ClvrBlock* b, 
   int16 n1 = select((int16)0, convert_int16(select((float16)0.0f, l, hit)), hit);
   /* Forward to the first owned sample, then back to the last one. */
   int16 scan = n0 <= n1;
-  while (any(scan)) {
+  while (any16(scan)) {
     const vec3x16 x = position(o, d, n0, b->step);
     scan &= ~owns(&x, b);
     n0 = select(n0, n0 + 1, scan);
     scan &= n0 <= n1;
   }
   scan = n0 <= n1;
-  while (any(scan)) {
+  while (any16(scan)) {
     const vec3x16 x = position(o, d, n1, b->step);
     scan &= ~owns(&x, b);
     n1 = select(n1, n1 - 1, scan);
@@ -215,7 +224,7 @@ INL float16 sample16(__global const VOXEL_T* vol, const ClvrBlock* b, const vec3
   /* clvr_trilinear's non-finite rule for the lanes whose plain result is not
    * finite (only float data has such corners). */
   const int16 odd = live & ~((r - r) == 0.0f);
-  if (any(odd)) {
+  if (any16(odd)) {
     float cs[8][LANES], fs[3][LANES], rs[LANES];
     vstore16(c0, 0, cs[0]); vstore16(c1, 0, cs[1]); vstore16(c2, 0, cs[2]); vstore16(c3, 0, cs[3]);
     vstore16(c4, 0, cs[4]); vstore16(c5, 0, cs[5]); vstore16(c6, 0, cs[6]); vstore16(c7, 0, cs[7]);
@@ -312,7 +321,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
   const int16 inside = (gx < blk.footprint.z) & (gy < blk.footprint.w);
-  if (!any(inside)) return;
+  if (!any16(inside)) return;
   const int16 px = blk.footprint.x + gx, py = blk.footprint.y + gy;
   const int16 pixel = select((int16)0, py * cam.width + px, inside);
 
@@ -335,7 +344,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   int16 carried = 0;
   float16 carried_value = 0.0f;
 #endif
-  while (any(active)) {
+  while (any16(active)) {
     const vec3x16 x = position(&o, &d, n, blk.step);
     int16 take = active;
     rgba16 c;
@@ -343,7 +352,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     /* The front value is the last back value wherever that was sample n's
      * own position (the same float, so the same value). */
     float16 sf = carried_value;
-    if (any(active & ~carried)) sf = select(sample16(vol, &blk, &x, active, 1), carried_value, carried);
+    if (any16(active & ~carried)) sf = select(sample16(vol, &blk, &x, active, 1), carried_value, carried);
     vec3x16 xb;
     xb.x = select(x.x + d.x * s, o.x + convert_float16(n + 1) * blk.step * d.x, exact_next);
     xb.y = select(x.y + d.y * s, o.y + convert_float16(n + 1) * blk.step * d.y, exact_next);
@@ -358,7 +367,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
       int16 cx, cy, cz;
       take &= occupied16(macro, &blk, &x, active, &cx, &cy, &cz);
       const int16 skip = active & ~take;
-      if (any(skip)) {
+      if (any16(skip)) {
         float16 t_exit = 3.0e38f;
         t_exit = cell_exit(t_exit, o.x, d.x, blk.own_lo.x, cx);
         t_exit = cell_exit(t_exit, o.y, d.y, blk.own_lo.y, cy);
@@ -390,7 +399,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   STORE(0) STORE(1) STORE(2) STORE(3) STORE(4) STORE(5) STORE(6) STORE(7)
   STORE(8) STORE(9) STORE(a) STORE(b) STORE(c) STORE(d) STORE(e) STORE(f)
 #undef STORE
-  if (any(inside & (acc.a > 0.0f))) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
+  if (any16(inside & (acc.a > 0.0f))) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
   atomic_add(&counters[group & blk.counter_mask], (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 +
                                                          taken.s5 + taken.s6 + taken.s7 + taken.s8 + taken.s9 +

@@ -4,13 +4,17 @@
 // best round counts), then the rate with culling on for the demo volume and a
 // partly empty scene (macro-cell skipping in both variants).
 //
-//   kernel_bench [--quick] [--repeats N] [--image N] [--sizes 256,512] [--device N]
+//   kernel_bench [--quick] [--repeats N] [--image N] [--sizes 256,512] [--device N] [--profile cpu|gpu]
+//
+// --profile V renders only variant V's dense frames (for perf record).
 //
 // Volumes are uint8 N^3 (default 256^3 and 512^3) of a smooth procedural
 // field, rendered into a 512x512 image with a faint transfer function so that
 // no ray terminates early. Every line also checks that the variants took the
 // same samples and gave the same image; --quick (64^3, 64x64, one round,
 // run by ctest) exits 1 when they do not.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,8 +31,17 @@ using namespace clvr;
 
 namespace {
 
+/// CPU seconds this process (all its threads, PoCL's included) has used: on
+/// a machine shared with other jobs, samples per CPU second is the rate an
+/// idle core would give, where wall-clock rates depend on the load.
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 struct Run {
-  double kernel_s = 1e300, wall_s = 1e300;
+  double kernel_s = 1e300, wall_s = 1e300, cpu_s = 1e300;
   uint64_t samples = 0;
   ImageRGBA image;
 };
@@ -76,7 +89,8 @@ TransferFunction faint() {
   return tf;
 }
 
-void keepBest(Run& best, const RenderStats& st, ImageRGBA img) {
+void keepBest(Run& best, const RenderStats& st, ImageRGBA img, double cpu_s) {
+  best.cpu_s = std::min(best.cpu_s, cpu_s);
   if (st.kernel_s < best.kernel_s) {
     best.kernel_s = st.kernel_s;
     best.image = std::move(img);
@@ -88,8 +102,9 @@ void keepBest(Run& best, const RenderStats& st, ImageRGBA img) {
 Run renderVariant(const BrickSource& src, DeviceContext& dev, RenderSettings s, KernelChoice k, Run best) {
   s.kernel = k;
   RenderStats st;
+  const double cpu0 = cpuSeconds();
   ImageRGBA img = renderOpenCL(src, dev, s, &st);
-  keepBest(best, st, std::move(img));
+  keepBest(best, st, std::move(img), cpuSeconds() - cpu0);
   return best;
 }
 
@@ -116,15 +131,18 @@ bool dense(DeviceContext& dev, int64_t n, int image, int repeats) {
     cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
     gpu = renderVariant(*src, dev, s, KernelChoice::Gpu, std::move(gpu));
     RenderStats st;
+    const double cpu0 = cpuSeconds();
     ImageRGBA img = renderReference(whole, src->info(), s, &st);
     st.total_s = st.kernel_s;
-    keepBest(ref, st, std::move(img));
+    keepBest(ref, st, std::move(img), cpuSeconds() - cpu0);
   }
   std::printf("dense %lld^3 uint8 into %dx%d (best of %d)\n", (long long)n, image, image, repeats);
-  std::printf("  %-10s %12s %10s %10s %14s %12s\n", "variant", "samples", "kernel s", "wall s", "Msamples/s", "vs reference");
+  std::printf("  %-10s %12s %9s %9s %9s %11s %11s %11s %9s %9s\n", "variant", "samples", "kernel s", "wall s", "cpu s",
+              "Ms/s kernel", "Ms/s wall", "Ms/cpu-s", "vs ref", "vs ref cpu");
   const auto line = [&](const char* name, const Run& r) {
-    std::printf("  %-10s %12llu %10.4f %10.4f %8.1f (wall %.1f) %8.2fx\n", name, (unsigned long long)r.samples, r.kernel_s,
-                r.wall_s, rate(r, r.kernel_s), rate(r, r.wall_s), rate(r, r.kernel_s) / rate(ref, ref.kernel_s));
+    std::printf("  %-10s %12llu %9.4f %9.4f %9.4f %11.1f %11.1f %11.1f %8.2fx %8.2fx\n", name,
+                (unsigned long long)r.samples, r.kernel_s, r.wall_s, r.cpu_s, rate(r, r.kernel_s), rate(r, r.wall_s),
+                rate(r, r.cpu_s), rate(r, r.kernel_s) / rate(ref, ref.kernel_s), rate(r, r.cpu_s) / rate(ref, ref.cpu_s));
   };
   line("cpu", cpu);
   line("gpu", gpu);
@@ -157,6 +175,17 @@ bool culled(DeviceContext& dev, const char* name, int64_t n, int image, int repe
   return ok;
 }
 
+int profileVariant(DeviceContext& dev, KernelChoice k, int64_t n, int image, int repeats) {
+  const auto src = volume(n, denseField);
+  const RenderSettings s = settingsFor(image, faint(), false);
+  for (int r = 0; r < repeats; ++r) {
+    const Run run = renderVariant(*src, dev, s, k, Run{});
+    std::printf("%llu samples, kernel %.4f s: %.1f Msamples/s, %.1f Msamples per CPU second\n",
+                (unsigned long long)run.samples, run.kernel_s, rate(run, run.kernel_s), rate(run, run.cpu_s));
+  }
+  return 0;
+}
+
 std::vector<int64_t> parseSizes(const std::string& text) {
   std::vector<int64_t> out;
   size_t at = 0;
@@ -175,6 +204,7 @@ int main(int argc, char** argv) {
     bool quick = false;
     int repeats = 3, image = 512, device = -1;
     std::vector<int64_t> sizes = {256, 512};
+    std::string profile;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--quick") quick = true;
@@ -182,11 +212,13 @@ int main(int argc, char** argv) {
       else if (a == "--image" && i + 1 < argc) image = std::atoi(argv[++i]);
       else if (a == "--sizes" && i + 1 < argc) sizes = parseSizes(argv[++i]);
       else if (a == "--device" && i + 1 < argc) device = std::atoi(argv[++i]);
+      else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
       else throw InputError(fmt("unknown argument '", a, "'"));
     }
     if (quick) sizes = {64}, image = 64, repeats = 1;
     DeviceContext dev(device);
     std::printf("device: %s\n", dev.limits().name.c_str());
+    if (!profile.empty()) return profileVariant(dev, parseKernelChoice(profile), sizes.front(), image, repeats);
     bool ok = true;
     for (const int64_t n : sizes) ok = dense(dev, n, image, repeats) && ok;
     TransferFunction demo_tf = loadTransferFunction("demo", 0, 255);
