@@ -32,4 +32,8 @@ if(CLVR_BUILD_TOOLS)
     COMMAND sh -c "$<TARGET_FILE:accuracy_sweep> quick.csv --quick && grep -q '^scene,classify,step_voxels' quick.csv && test $(grep -c preintegrated quick.csv) -ge 6"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
+  # The kernel benchmark's quick mode: both ray casters and the reference on
+  # 64^3 into 64x64; it fails when the variants' samples or images differ.
+  add_test(NAME KernelBench.QuickRunAgreesAcrossVariants COMMAND $<TARGET_FILE:kernel_bench> --quick)
+  set_tests_properties(KernelBench.QuickRunAgreesAcrossVariants PROPERTIES LABELS opencl)
 endif()

@@ -1,4 +1,5 @@
-# Benchmarks: one executable per file, none run by CI.
+# Benchmarks: one executable per file; CI runs only their quick modes
+# (tests/CMakeLists.txt).
 file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${tool_sources})
   get_filename_component(name ${src} NAME_WE)

@@ -142,7 +142,8 @@ bool dense(DeviceContext& dev, int64_t n, int image, int repeats) {
   const auto line = [&](const char* name, const Run& r) {
     std::printf("  %-10s %12llu %9.4f %9.4f %9.4f %11.1f %11.1f %11.1f %8.2fx %8.2fx\n", name,
                 (unsigned long long)r.samples, r.kernel_s, r.wall_s, r.cpu_s, rate(r, r.kernel_s), rate(r, r.wall_s),
-                rate(r, r.cpu_s), rate(r, r.kernel_s) / rate(ref, ref.kernel_s), rate(r, r.cpu_s) / rate(ref, ref.cpu_s));
+                rate(r, r.cpu_s), rate(r, r.kernel_s) / rate(ref, ref.kernel_s),
+                rate(r, r.cpu_s) / rate(ref, ref.cpu_s));
   };
   line("cpu", cpu);
   line("gpu", gpu);
@@ -207,13 +208,20 @@ int main(int argc, char** argv) {
     std::string profile;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--quick") quick = true;
-      else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-      else if (a == "--image" && i + 1 < argc) image = std::atoi(argv[++i]);
-      else if (a == "--sizes" && i + 1 < argc) sizes = parseSizes(argv[++i]);
-      else if (a == "--device" && i + 1 < argc) device = std::atoi(argv[++i]);
-      else if (a == "--profile" && i + 1 < argc) profile = argv[++i];
-      else throw InputError(fmt("unknown argument '", a, "'"));
+      if (a == "--quick")
+        quick = true;
+      else if (a == "--repeats" && i + 1 < argc)
+        repeats = std::atoi(argv[++i]);
+      else if (a == "--image" && i + 1 < argc)
+        image = std::atoi(argv[++i]);
+      else if (a == "--sizes" && i + 1 < argc)
+        sizes = parseSizes(argv[++i]);
+      else if (a == "--device" && i + 1 < argc)
+        device = std::atoi(argv[++i]);
+      else if (a == "--profile" && i + 1 < argc)
+        profile = argv[++i];
+      else
+        throw InputError(fmt("unknown argument '", a, "'"));
     }
     if (quick) sizes = {64}, image = 64, repeats = 1;
     DeviceContext dev(device);

@@ -9,10 +9,14 @@ namespace {
 
 const char* voxelType(DType t) {
   switch (t) {
-    case DType::U8: return "uchar";
-    case DType::U16: return "ushort";
-    case DType::I16: return "short";
-    case DType::F32: return "float";
+    case DType::U8:
+      return "uchar";
+    case DType::U16:
+      return "ushort";
+    case DType::I16:
+      return "short";
+    case DType::F32:
+      return "float";
   }
   return "float";
 }
@@ -41,8 +45,10 @@ KernelVariant chooseKernel(KernelChoice choice, const DeviceLimits& device, bool
     case KernelChoice::Cpu:
       if (storage_is_image) throw InputError("--kernel cpu reads blocks from buffers: use --storage buffer or auto");
       return KernelVariant::Cpu;
-    case KernelChoice::Gpu: return KernelVariant::Gpu;
-    case KernelChoice::Auto: break;
+    case KernelChoice::Gpu:
+      return KernelVariant::Gpu;
+    case KernelChoice::Auto:
+      break;
   }
   return device.is_cpu && !storage_is_image ? KernelVariant::Cpu : KernelVariant::Gpu;
 }
@@ -59,9 +65,7 @@ std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter
   return d;
 }
 
-uint64_t maxBlockVoxels(KernelVariant v) {
-  return v == KernelVariant::Cpu ? (uint64_t(1) << 31) - 1 : ~uint64_t(0);
-}
+uint64_t maxBlockVoxels(KernelVariant v) { return v == KernelVariant::Cpu ? (uint64_t(1) << 31) - 1 : ~uint64_t(0); }
 
 KernelLaunch kernelLaunch(KernelVariant v, int w, int h, size_t local) {
   if (v == KernelVariant::Gpu)

@@ -27,23 +27,26 @@ TEST(AnalyticOpenCL, ConstantBoxOverManyBlocksMatchesBeerLambert) {
   s.tf.points = {{0, 1, 1, 1, a}, {255, 1, 1, 1, a}};
   uint64_t brick = 0;
   for (int64_t i = 0; i < src->brickCount(); ++i) brick = std::max(brick, src->brick(i).bytes);
-  for (const Classify method : {Classify::Post, Classify::Preintegrated}) {
-    for (const double step : {0.5, 0.125}) {
-      s.step = step;
-      s.classify = method;
-      s.device_mem = test::budgetForBlocks(*src, s, brick);
-      RenderStats stats;
-      const ImageRGBA img = renderOpenCL(*src, test::testDevice(), s, &stats);
-      const double exact = 1.0 - std::exp(-sigma * L);
-      const double predicted = std::exp(-sigma * L) * (1.0 - std::exp(-sigma * step));  // one extra step
-      double worst = 0.0;
-      for (size_t i = 0; i < img.rgba.size(); ++i) worst = std::max(worst, std::fabs(img.rgba[i] - exact - predicted));
-      std::printf("  %-13s step %-6g %2d blocks: |error - predicted error %.4g| <= %.3g\n",
-                  method == Classify::Post ? "post" : "preintegrated", step, stats.blocks_total, predicted, worst);
-      EXPECT_GE(stats.blocks_total, 20);
-      EXPECT_LE(worst, 2e-5);
+  for (const KernelChoice kernel : {KernelChoice::Cpu, KernelChoice::Gpu})
+    for (const Classify method : {Classify::Post, Classify::Preintegrated}) {
+      for (const double step : {0.5, 0.125}) {
+        s.step = step;
+        s.classify = method;
+        s.kernel = kernel;
+        s.device_mem = test::budgetForBlocks(*src, s, brick);
+        RenderStats stats;
+        const ImageRGBA img = renderOpenCL(*src, test::testDevice(), s, &stats);
+        const double exact = 1.0 - std::exp(-sigma * L);
+        const double predicted = std::exp(-sigma * L) * (1.0 - std::exp(-sigma * step));  // one extra step
+        double worst = 0.0;
+        for (size_t i = 0; i < img.rgba.size(); ++i)
+          worst = std::max(worst, std::fabs(img.rgba[i] - exact - predicted));
+        std::printf("  %s %-13s step %-6g %2d blocks: |error - predicted error %.4g| <= %.3g\n", stats.kernel.c_str(),
+                    method == Classify::Post ? "post" : "preintegrated", step, stats.blocks_total, predicted, worst);
+        EXPECT_GE(stats.blocks_total, 20);
+        EXPECT_LE(worst, 2e-5);
+      }
     }
-  }
 }
 
 }  // namespace

@@ -46,10 +46,19 @@ struct Pair {
   RenderStats culled_stats, all_stats;
 };
 
+/// Culled and not, with the default (CPU) ray caster; the culled frame also
+/// with the GPU one, which must take the same samples and give the same image.
 Pair renderBoth(const BrickSource& src, RenderSettings s) {
   Pair p;
   s.cull = true;
+  s.kernel = KernelChoice::Gpu;
+  RenderStats gpu_stats;
+  const ImageRGBA gpu = renderOpenCL(src, test::testDevice(), s, &gpu_stats);
+  s.kernel = KernelChoice::Cpu;
   p.culled = renderOpenCL(src, test::testDevice(), s, &p.culled_stats);
+  EXPECT_EQ(p.culled_stats.samples, gpu_stats.samples) << "the kernel variants take different samples";
+  EXPECT_EQ(p.culled_stats.blocks_rendered, gpu_stats.blocks_rendered);
+  EXPECT_LE(maxAbsDifference(p.culled, gpu), 1e-6f);
   s.cull = false;
   p.all = renderOpenCL(src, test::testDevice(), s, &p.all_stats);
   return p;
@@ -68,7 +77,8 @@ TEST(Culling, SparseSceneIsLosslessAndReadsOnlyContributingBlocks) {
   const auto& c = p.culled_stats;
   const double ratio = double(c.bytes_read) / double(std::max<uint64_t>(1, c.bytes_contributing));
   std::printf("  blocks %d: rendered %d, contributing %d, culled empty %d frustum %d occluded %d\n", c.blocks_total,
-              c.blocks_rendered, c.blocks_contributing, c.blocks_culled.count("empty") ? c.blocks_culled.at("empty") : 0,
+              c.blocks_rendered, c.blocks_contributing,
+              c.blocks_culled.count("empty") ? c.blocks_culled.at("empty") : 0,
               c.blocks_culled.count("frustum") ? c.blocks_culled.at("frustum") : 0,
               c.blocks_culled.count("occluded") ? c.blocks_culled.at("occluded") : 0);
   std::printf("  bytes read %llu (everything: %llu), contributing %llu, ratio %.3f; samples %llu vs %llu\n",

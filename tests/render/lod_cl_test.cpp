@@ -38,7 +38,8 @@ std::unique_ptr<Pyramid> makePyramid(int64_t n, int64_t brick) {
   auto p = std::make_unique<Pyramid>();
   VolumeInfo v;
   v.dims = {n, n, n};
-  convertToStore(MemoryRegionReader(sampleField(v, smoothField), v), p->dir.file("s"), ConvertOptions{brick, 2, 8u << 20});
+  convertToStore(MemoryRegionReader(sampleField(v, smoothField), v), p->dir.file("s"),
+                 ConvertOptions{brick, 2, 8u << 20});
   buildPyramid(p->dir.file("s"), 0, ConvertOptions{brick, 2, 8u << 20});
   p->levels = openPyramid(p->dir.file("s"));
   return p;
@@ -53,16 +54,19 @@ TEST(Lod, ABlockAtLevelOneSamplesLikeLevelOneAlone) {
   s.step = 0.7;
   s.lod = 1;
   s.device_mem = test::budgetForBlocks(*p->levels[0], s, 40 * 40 * 40);
-  RenderStats st;
-  const ImageRGBA img = renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
   const ImageRGBA ref = renderReference(*p->levels[1], s);  // the same rays and steps over level 1 alone
-  const float diff = maxAbsDifference(img, ref);
-  std::printf("  %d blocks, all at level %d; max |diff| vs the level-1 reference = %.3g\n", st.blocks_rendered,
-              st.blocks_by_lod.begin()->first, diff);
-  EXPECT_EQ(st.blocks_by_lod.size(), 1u);
-  EXPECT_EQ(st.blocks_by_lod.begin()->first, 1);
-  EXPECT_GE(st.blocks_rendered, 8);
-  EXPECT_LE(diff, 1.0f / 255.0f);
+  for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+    s.kernel = k;
+    RenderStats st;
+    const ImageRGBA img = renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
+    const float diff = maxAbsDifference(img, ref);
+    std::printf("  %s: %d blocks, all at level %d; max |diff| vs the level-1 reference = %.3g\n", st.kernel.c_str(),
+                st.blocks_rendered, st.blocks_by_lod.begin()->first, diff);
+    EXPECT_EQ(st.blocks_by_lod.size(), 1u);
+    EXPECT_EQ(st.blocks_by_lod.begin()->first, 1);
+    EXPECT_GE(st.blocks_rendered, 8);
+    EXPECT_LE(diff, 1.0f / 255.0f);
+  }
   EXPECT_GT(test::meanAlpha(ref), 0.05);
 }
 
@@ -72,10 +76,15 @@ TEST(Lod, AutoReadsFarFewerBytesForASmallImage) {
   s.camera.azimuth = 30;
   s.camera.elevation = 20;
   s.device_mem = 64u << 20;
-  RenderStats full, lod;
+  RenderStats full, lod, lod_gpu;
   const ImageRGBA a = renderOpenCL(p->ptrs(), test::testDevice(), s, &full);
   s.lod = -1;
   const ImageRGBA b = renderOpenCL(p->ptrs(), test::testDevice(), s, &lod);
+  s.kernel = KernelChoice::Gpu;
+  const ImageRGBA b_gpu = renderOpenCL(p->ptrs(), test::testDevice(), s, &lod_gpu);
+  EXPECT_EQ(lod.kernel, "cpu");
+  EXPECT_EQ(lod_gpu.samples, lod.samples) << "the kernel variants take different samples";
+  EXPECT_LE(maxAbsDifference(b, b_gpu), 1e-6f);
   const double ratio = double(full.bytes_read) / double(lod.bytes_read);
   std::printf("  --lod 0: %llu bytes, %.3f s; --lod auto: %llu bytes (levels", (unsigned long long)full.bytes_read,
               full.total_s, (unsigned long long)lod.bytes_read);

@@ -50,15 +50,17 @@ struct Case {
   std::string field;
   StorageChoice storage;
   Filter filter;
+  KernelChoice kernel = KernelChoice::Gpu;
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.field << "/" << int(c.storage) << "/" << int(c.filter); }
 
 std::string caseName(const testing::TestParamInfo<Case>& info) {
   std::string f = info.param.field == "marschner-lobb" ? "MarschnerLobb" : "Smooth";
-  const char* s = info.param.storage == StorageChoice::Buffer ? "Buffer"
-                  : info.param.filter == Filter::Hardware     ? "ImageHardwareFilter"
-                                                              : "ImageManualFilter";
+  const char* s = info.param.storage == StorageChoice::Buffer
+                      ? (info.param.kernel == KernelChoice::Cpu ? "BufferCpuKernel" : "BufferGpuKernel")
+                  : info.param.filter == Filter::Hardware ? "ImageHardwareFilter"
+                                                          : "ImageManualFilter";
   return f + s;
 }
 
@@ -70,6 +72,7 @@ TEST_P(OutOfCore, MatchesReferenceForEveryView) {
   RenderSettings s = test::baseSettings(160, 120);
   s.storage = k.storage;
   s.filter = k.filter;
+  s.kernel = k.kernel;
   s.device_mem = test::budgetForBlocks(*src, s, 200000);
 
   // The budget must force a real partition: at least 8 blocks of 2+ sizes.
@@ -95,9 +98,12 @@ TEST_P(OutOfCore, MatchesReferenceForEveryView) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, OutOfCore,
-                         testing::Values(Case{"smooth", StorageChoice::Buffer, Filter::Manual},
+                         testing::Values(Case{"smooth", StorageChoice::Buffer, Filter::Manual, KernelChoice::Cpu},
+                                         Case{"smooth", StorageChoice::Buffer, Filter::Manual},
                                          Case{"smooth", StorageChoice::Image, Filter::Hardware},
                                          Case{"smooth", StorageChoice::Image, Filter::Manual},
+                                         Case{"marschner-lobb", StorageChoice::Buffer, Filter::Manual,
+                                              KernelChoice::Cpu},
                                          Case{"marschner-lobb", StorageChoice::Buffer, Filter::Manual},
                                          Case{"marschner-lobb", StorageChoice::Image, Filter::Hardware},
                                          Case{"marschner-lobb", StorageChoice::Image, Filter::Manual}),
@@ -119,19 +125,21 @@ TEST(OutOfCoreBudgets, OneBlockEightBlocksAndSmallestBlocksAgree) {
                             {"eight blocks", 52 * 52 * 52 + 512, 8},
                             {"smallest blocks", smallest_budget, src->brickCount()}};
   std::vector<ImageRGBA> images;
-  for (const Budget& b : budgets) {
-    s.device_mem = test::budgetForBlocks(*src, s, b.block_bytes);
-    RenderStats stats;
-    images.push_back(renderOpenCL(*src, test::testDevice(), s, &stats));
-    const float diff = maxAbsDifference(images.back(), ref);
-    std::printf("  %-16s %3d blocks  device peak %8llu of %8llu bytes  max |diff| vs reference %.3g\n", b.name,
-                stats.blocks_total, (unsigned long long)stats.device_mem_peak, (unsigned long long)s.device_mem, diff);
-    EXPECT_LE(diff, kTolerance) << b.name;
-    EXPECT_LE(stats.device_mem_peak, s.device_mem) << b.name;
-    EXPECT_EQ(stats.blocks_total, b.expected_blocks) << b.name;
-  }
-  EXPECT_LE(maxAbsDifference(images[0], images[1]), kTolerance);
-  EXPECT_LE(maxAbsDifference(images[0], images[2]), kTolerance);
+  for (const Budget& b : budgets)
+    for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+      s.device_mem = test::budgetForBlocks(*src, s, b.block_bytes);
+      s.kernel = k;
+      RenderStats stats;
+      images.push_back(renderOpenCL(*src, test::testDevice(), s, &stats));
+      const float diff = maxAbsDifference(images.back(), ref);
+      std::printf("  %-16s %s %3d blocks  device peak %8llu of %8llu bytes  max |diff| vs reference %.3g\n", b.name,
+                  stats.kernel.c_str(), stats.blocks_total, (unsigned long long)stats.device_mem_peak,
+                  (unsigned long long)s.device_mem, diff);
+      EXPECT_LE(diff, kTolerance) << b.name;
+      EXPECT_LE(stats.device_mem_peak, s.device_mem) << b.name;
+      EXPECT_EQ(stats.blocks_total, b.expected_blocks) << b.name;
+    }
+  for (size_t i = 1; i < images.size(); ++i) EXPECT_LE(maxAbsDifference(images[0], images[i]), kTolerance) << i;
   EXPECT_GT(test::meanAlpha(ref), 0.05);
 }
 
@@ -155,15 +163,18 @@ TEST(OutOfCoreDtypes, SixteenBitAndFloatDataMatchTheReference) {
     RenderSettings s = test::baseSettings(96, 80, lo, hi);
     s.camera = orbit(120, -30);
     s.device_mem = test::budgetForBlocks(*src, s, 24 * 24 * 24 * uint64_t(dtypeBytes(t)) * 3);
-    for (StorageChoice st : {StorageChoice::Buffer, StorageChoice::Image}) {
-      s.storage = st;
-      RenderStats stats;
-      const float diff = test::renderAndCompare(*src, s, &stats);
-      std::printf("  %-8s %-6s %2d blocks  max |diff| = %.3g\n", dtypeName(t),
-                  st == StorageChoice::Buffer ? "buffer" : "image", stats.blocks_total, diff);
-      EXPECT_LE(diff, kTolerance) << dtypeName(t);
-      EXPECT_GE(stats.blocks_total, 4);
-    }
+    for (StorageChoice st : {StorageChoice::Buffer, StorageChoice::Image})
+      for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+        if (st == StorageChoice::Image && k == KernelChoice::Cpu) continue;  // the CPU variant reads buffers
+        s.storage = st;
+        s.kernel = k;
+        RenderStats stats;
+        const float diff = test::renderAndCompare(*src, s, &stats);
+        std::printf("  %-8s %-6s %s %2d blocks  max |diff| = %.3g\n", dtypeName(t),
+                    st == StorageChoice::Buffer ? "buffer" : "image", stats.kernel.c_str(), stats.blocks_total, diff);
+        EXPECT_LE(diff, kTolerance) << dtypeName(t);
+        EXPECT_GE(stats.blocks_total, 4);
+      }
   }
 }
 

@@ -1,7 +1,8 @@
 // Where bricked volume renderers are known to break: a table of named scenes,
-// each rendered out of core over many blocks (buffers, and images with manual
-// filtering; pre-integrated scenes also with the image sampler's filter) and
-// compared with the C++ reference, every measured error printed.
+// each rendered out of core over many blocks (buffers by both ray casters,
+// images with manual filtering; pre-integrated scenes also with the image
+// sampler's filter) and compared with the C++ reference, every measured
+// error printed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -291,6 +292,7 @@ struct Param {
   size_t scene;
   StorageChoice storage;
   Filter filter = Filter::Manual;
+  KernelChoice kernel = KernelChoice::Gpu;  ///< buffers run both variants; images the GPU one
 };
 
 class Stability : public testing::TestWithParam<Param> {};
@@ -301,6 +303,7 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   k.s.storage = GetParam().storage;
   k.s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
   k.s.filter = GetParam().filter;
+  k.s.kernel = GetParam().kernel;
   k.s.device_mem = test::budgetForBlocks(*k.src, k.s, k.block_bytes ? k.block_bytes : brickBytes(*k.src));
 
   const std::vector<float> volume = readWholeVolume(*k.src, 1ull << 30);
@@ -308,8 +311,8 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   RenderStats stats;
   const ImageRGBA img = renderOpenCL(*k.src, test::testDevice(), k.s, &stats);
   const ErrorMetrics m = computeErrorMetrics(img, ref);
-  std::printf("  %-40s %-7s %3d blocks (%3d rendered)  %s  mean alpha %.3f\n", scene.name,
-              GetParam().storage == StorageChoice::Buffer ? "buffer"
+  std::printf("  %-40s %-3s %-7s %3d blocks (%3d rendered)  %s  mean alpha %.3f\n", scene.name,
+              stats.kernel.c_str(), GetParam().storage == StorageChoice::Buffer ? "buffer"
               : GetParam().filter == Filter::Manual       ? "image"
                                                           : "imageHW", stats.blocks_total,
               stats.blocks_rendered, m.summary().c_str(), test::meanAlpha(ref));
@@ -358,7 +361,9 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
 std::vector<Param> params() {
   std::vector<Param> p;
   for (size_t i = 0; i < scenes().size(); ++i)
-    for (StorageChoice st : {StorageChoice::Buffer, StorageChoice::Image}) p.push_back({i, st});
+    for (KernelChoice kc : {KernelChoice::Cpu, KernelChoice::Gpu, KernelChoice::Auto})
+      p.push_back({i, kc == KernelChoice::Auto ? StorageChoice::Image : StorageChoice::Buffer, Filter::Manual,
+                   kc == KernelChoice::Auto ? KernelChoice::Gpu : kc});
   // The image sampler's filter where a pre-integrated segment ends past the
   // volume's faces (the slot is larger than most blocks).
   for (size_t i = 0; i < scenes().size(); ++i)
@@ -370,7 +375,7 @@ std::vector<Param> params() {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Stability, testing::ValuesIn(params()), [](const testing::TestParamInfo<Param>& p) {
   return std::string(scenes()[p.param.scene].name) +
-         (p.param.storage == StorageChoice::Buffer ? "_buffer"
+         (p.param.storage == StorageChoice::Buffer ? (p.param.kernel == KernelChoice::Cpu ? "_buffer_cpu" : "_buffer_gpu")
           : p.param.filter == Filter::Manual       ? "_image_manual"
                                                    : "_image_hardware");
 });
