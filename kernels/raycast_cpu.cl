@@ -295,6 +295,18 @@ INL rgba16 classify_preint16(__global const float* tf, const ClvrBlock* b, float
   return o;
 }
 
+/* clvr_under of c for the lanes in `take`, each counted; a lane whose
+ * opacity with the frame in front reaches ert stops (raycast.cl's rule). */
+INL void composite16(rgba16* acc, int16* taken, int16* active, rgba16 c, int16 take, float16 front, float ert) {
+  const float16 k = 1.0f - acc->a;
+  acc->r = select(acc->r, acc->r + k * c.r, take);
+  acc->g = select(acc->g, acc->g + k * c.g, take);
+  acc->b = select(acc->b, acc->b + k * c.b, take);
+  acc->a = select(acc->a, acc->a + k * c.a, take);
+  *taken -= take;
+  *active &= ~(take & (front + (1.0f - front) * acc->a >= ert));
+}
+
 /* Occupancy of the macro-cells of 16 owned positions (-1: occupied). */
 INL int16 occupied16(__global const uchar* macro, const ClvrBlock* b, const vec3x16* x, int16 live, int16* cx,
                      int16* cy, int16* cz) {
@@ -344,11 +356,9 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   int16 carried = 0;
   float16 carried_value = 0.0f;
 #endif
+#if defined(CLASSIFY_PREINTEGRATED)
   while (any16(active)) {
     const vec3x16 x = position(&o, &d, n, blk.step);
-    int16 take = active;
-    rgba16 c;
-#if defined(CLASSIFY_PREINTEGRATED)
     /* The front value is the last back value wherever that was sample n's
      * own position (the same float, so the same value). */
     float16 sf = carried_value;
@@ -360,8 +370,15 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     const float16 sb = sample16(vol, &blk, &xb, active, 0);
     carried = exact_next;
     carried_value = sb;
-    c = classify_preint16(tf, &blk, sf, sb);
+    composite16(&acc, &taken, &active, classify_preint16(tf, &blk, sf, sb), active, front, blk.ert);
+    n += 1;
+    active &= n <= last;
+  }
 #else
+  vec3x16 x = position(&o, &d, n, blk.step);
+  float16 value = sample16(vol, &blk, &x, active, 1);
+  while (any16(active)) {
+    int16 take = active;
     int16 next = n + 1;
     if (!blk.macro_full) {
       int16 cx, cy, cz;
@@ -377,23 +394,18 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
         next = select(next, to, skip & (jump > convert_float16(n)));
       }
     }
-    c = classify16(tf, &blk, sample16(vol, &blk, &x, active, 1));
-#endif
-    /* clvr_under for the lanes that take the sample. */
-    const float16 k = 1.0f - acc.a;
-    acc.r = select(acc.r, acc.r + k * c.r, take);
-    acc.g = select(acc.g, acc.g + k * c.g, take);
-    acc.b = select(acc.b, acc.b + k * c.b, take);
-    acc.a = select(acc.a, acc.a + k * c.a, take);
-    taken -= take;
-    active &= ~(take & (front + (1.0f - front) * acc.a >= blk.ert));
-#if defined(CLASSIFY_PREINTEGRATED)
-    n += 1;
-#else
+    /* The next sample's corners are fetched before this one is classified:
+     * its gathers do not wait for the table lookups. */
+    const int16 ahead = active & (next <= last);
+    const vec3x16 xn = position(&o, &d, next, blk.step);
+    const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
+    composite16(&acc, &taken, &active, classify16(tf, &blk, value), take, front, blk.ert);
+    active &= ahead;
     n = next;
-#endif
-    active &= n <= last;
+    x = xn;
+    value = vn;
   }
+#endif
 #define STORE(k) \
   if (inside.s##k) block_image[pixel.s##k] = (float4)(acc.r.s##k, acc.g.s##k, acc.b.s##k, acc.a.s##k);
   STORE(0) STORE(1) STORE(2) STORE(3) STORE(4) STORE(5) STORE(6) STORE(7)
