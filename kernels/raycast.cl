@@ -34,7 +34,7 @@ __constant sampler_t kLinear = CLK_NORMALIZED_COORDS_FALSE | CLK_ADDRESS_CLAMP_T
 #endif
 
 /* Voxel (x, y, z) of the block's data, local indices, clamped to the data. */
-inline float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z) {
+CLVR_INLINE float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z) {
   x = clamp(x, 0, blk->data_dims.x - 1);
   y = clamp(y, 0, blk->data_dims.y - 1);
   z = clamp(z, 0, blk->data_dims.z - 1);
@@ -47,7 +47,7 @@ inline float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z) {
 }
 
 /* The data value at voxel position x (global voxel coordinates). */
-inline float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
+CLVR_INLINE float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
 #if defined(STORAGE_IMAGE) && defined(FILTER_LINEAR)
   /* Clamped to the block's data, as the manual path clamps its indices: a
    * slot may be larger than the block, and a pre-integrated segment's back

@@ -9,7 +9,8 @@
 typedef float4 clvr_float4;
 typedef int4 clvr_int4;
 #define CLVR_GLOBAL __global
-#define CLVR_INLINE inline
+/* PoCL inlines nothing by itself: without this every sample is a call. */
+#define CLVR_INLINE inline __attribute__((always_inline))
 #else
 #include <cstdint>
 typedef struct alignas(16) { float x, y, z, w; } clvr_float4;
