@@ -37,4 +37,8 @@ if(CLVR_BUILD_TOOLS)
     COMMAND sh -c "$<TARGET_FILE:macro_bench> --quick --dir macro_bench_quick.clvr | grep -q 'speed-up'"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(MacroBench.QuickRunAgrees PROPERTIES LABELS unit)
+  # The kernel benchmark's quick mode: both ray casters and the reference on
+  # 64^3 into 64x64; it fails when the variants' samples or images differ.
+  add_test(NAME KernelBench.QuickRunAgreesAcrossVariants COMMAND $<TARGET_FILE:kernel_bench> --quick)
+  set_tests_properties(KernelBench.QuickRunAgreesAcrossVariants PROPERTIES LABELS opencl)
 endif()

@@ -9,7 +9,8 @@
 typedef float4 clvr_float4;
 typedef int4 clvr_int4;
 #define CLVR_GLOBAL __global
-#define CLVR_INLINE inline
+/* PoCL inlines nothing by itself: without this every sample is a call. */
+#define CLVR_INLINE inline __attribute__((always_inline))
 #else
 #include <cstdint>
 typedef struct alignas(16) { float x, y, z, w; } clvr_float4;
@@ -51,6 +52,8 @@ typedef struct {
   int counter_mask;       /* sample counters - 1 (a power of two minus one) */
   float ert;              /* stop a ray once its opacity reaches this */
   int leaf;               /* the block's index, for its contribution flag */
+  int macro_full;         /* 1: every macro-cell is occupied (the CPU kernel skips the lookup) */
+  int pad1, pad2, pad3;
 } ClvrBlock;
 
 #endif
