@@ -121,39 +121,74 @@ int ResidencyManager::takeSlot() {
   return victim;
 }
 
-cl::Memory& ResidencyManager::acquire(int block_id, const Index3& dims, const std::function<const std::byte*()>& load,
-                                      bool* uploaded) {
+void ResidencyManager::checkFits(int block_id, const Index3& dims) const {
   if (storage_ == Storage::Image)
     CLVR_CHECK(dims[0] <= shape_.dims[0] && dims[1] <= shape_.dims[1] && dims[2] <= shape_.dims[2], "block ",
                block_id, " does not fit its slot");
   else
     CLVR_CHECK(uint64_t(dims[0] * dims[1] * dims[2]) <= shape_.voxels, "block ", block_id, " does not fit its slot");
-  if (auto it = slot_of_block_.find(block_id); it != slot_of_block_.end()) {
-    lru_.remove(it->second);
-    lru_.push_front(it->second);
+}
+
+cl::Memory* ResidencyManager::find(int block_id) {
+  const auto it = slot_of_block_.find(block_id);
+  if (it == slot_of_block_.end()) return nullptr;
+  lru_.remove(it->second);
+  lru_.push_front(it->second);
+  return &slots_[size_t(it->second)].mem();
+}
+
+cl::Memory& ResidencyManager::acquire(int block_id, const Index3& dims, const std::function<const std::byte*()>& load,
+                                      bool* uploaded) {
+  checkFits(block_id, dims);
+  if (cl::Memory* m = find(block_id)) {
     if (uploaded) *uploaded = false;
-    return slots_[size_t(it->second)].mem();
+    return *m;
   }
   // Load before taking a slot: a load that fails (a corrupt brick) then
   // leaves the pool as it was.
   const std::byte* data = load();
-  const int slot = takeSlot();
   const auto t0 = std::chrono::steady_clock::now();
+  cl::Event done;
+  cl::Memory& m = upload(block_id, dims, data, &done);
+  done.wait();
+  upload_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (uploaded) *uploaded = true;
+  return m;
+}
+
+cl::Memory& ResidencyManager::upload(int block_id, const Index3& dims, const std::byte* data, cl::Event* done) {
+  checkFits(block_id, dims);
+  CLVR_CHECK(slot_of_block_.count(block_id) == 0, "block ", block_id, " is already resident");
+  const int slot = takeSlot();
   const size_t bpv = size_t(dtypeBytes(dtype_));
   cl::CommandQueue& q = dev_.queue();
   if (storage_ == Storage::Image) {
-    q.enqueueWriteImage(slots_[size_t(slot)].image, CL_TRUE, {0, 0, 0}, {size_t(dims[0]), size_t(dims[1]), size_t(dims[2])},
-                        size_t(dims[0]) * bpv, size_t(dims[0] * dims[1]) * bpv, data);
+    q.enqueueWriteImage(slots_[size_t(slot)].image, CL_FALSE, {0, 0, 0},
+                        {size_t(dims[0]), size_t(dims[1]), size_t(dims[2])}, size_t(dims[0]) * bpv,
+                        size_t(dims[0] * dims[1]) * bpv, data, nullptr, done);
   } else {
-    q.enqueueWriteBuffer(slots_[size_t(slot)].buffer, CL_TRUE, 0, size_t(dims[0] * dims[1] * dims[2]) * bpv, data);
+    q.enqueueWriteBuffer(slots_[size_t(slot)].buffer, CL_FALSE, 0, size_t(dims[0] * dims[1] * dims[2]) * bpv, data,
+                         nullptr, done);
   }
-  upload_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bytes_uploaded_ += uint64_t(dims[0] * dims[1] * dims[2]) * bpv;
   slots_[size_t(slot)].block = block_id;
   slot_of_block_[block_id] = slot;
   lru_.push_front(slot);
-  if (uploaded) *uploaded = true;
   return slots_[size_t(slot)].mem();
+}
+
+std::vector<bool> ResidencyManager::residentAtUse(const std::vector<int>& block_ids) const {
+  std::list<int> stack;  // block ids, most recently used first, as the pool would hold them
+  for (const int slot : lru_) stack.push_back(slots_[size_t(slot)].block);
+  std::vector<bool> hit(block_ids.size());
+  for (size_t i = 0; i < block_ids.size(); ++i) {
+    const auto it = std::find(stack.begin(), stack.end(), block_ids[i]);
+    hit[i] = it != stack.end();
+    if (hit[i]) stack.erase(it);
+    stack.push_front(block_ids[i]);
+    if (int(stack.size()) > max_slots_) stack.pop_back();
+  }
+  return hit;
 }
 
 }  // namespace clvr

@@ -89,6 +89,17 @@ class ResidencyManager {
   cl::Memory& acquire(int block_id, const Index3& dims, const std::function<const std::byte*()>& load,
                       bool* uploaded);
 
+  /// The memory of block `block_id` if it is resident (counted as a use), else null.
+  cl::Memory* find(int block_id);
+  /// Uploads block `block_id` (not resident) from `data` without blocking:
+  /// `data` must stay alive until `*done` completes. Evicts like acquire().
+  cl::Memory& upload(int block_id, const Index3& dims, const std::byte* data, cl::Event* done);
+  /// For blocks to be used in the order `block_ids` (no repeats), whether
+  /// each will still be resident at its use. LRU is a stack algorithm: a
+  /// block is a hit when fewer distinct blocks than slots were used since its
+  /// last use, so a frame that skips some of these blocks only adds hits.
+  std::vector<bool> residentAtUse(const std::vector<int>& block_ids) const;
+
   Storage storage() const { return storage_; }
   int slotCount() const { return int(slots_.size()); }
   uint64_t bytesUploaded() const { return bytes_uploaded_; }
@@ -103,6 +114,7 @@ class ResidencyManager {
     cl::Memory& mem() { return image() ? static_cast<cl::Memory&>(image) : buffer; }
   };
   int takeSlot();
+  void checkFits(int block_id, const Index3& dims) const;
 
   DeviceContext& dev_;
   DeviceMemoryLedger& ledger_;

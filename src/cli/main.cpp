@@ -17,8 +17,9 @@
 #include "io/procedural.h"
 #include "io/converting_reader.h"
 #include "io/open_volume.h"
-#include "render/cl_renderer.h"
+#include "render/camera_path.h"
 #include "render/reference_renderer.h"
+#include "render/renderer.h"
 #include "store/memory_source.h"
 #include "store/pyramid.h"
 #include "store/region_source.h"
@@ -132,6 +133,12 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   if (!background.empty()) s.background = parseVec3(background, "--background");
   if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
   if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
+  // A sequence: frame k is cameras[k], written as NAME_000k.EXT.
+  if (o.frames != 0 && !o.camera_path.empty()) throw InputError("--frames and --camera-path are exclusive");
+  const bool sequence = o.frames != 0 || !o.camera_path.empty();
+  std::vector<CameraSpec> cameras{s.camera};
+  if (o.frames != 0) cameras = turntable(s.camera, o.frames);
+  if (!o.camera_path.empty()) cameras = loadCameraPath(o.camera_path, s.camera);
 
   const std::vector<std::unique_ptr<BrickSource>> levels = openInput(o);
   const BrickSource* src = levels[0].get();
@@ -157,21 +164,48 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   }
   s.tf = loadTransferFunction(o.tf.empty() ? (o.demo ? "demo" : "grey") : o.tf, vlo, vhi);
 
-  RenderStats stats;
-  ImageRGBA img;
-  if (o.reference) {
-    img = renderReference(*src, s, &stats);
-  } else {
-    DeviceContext dev(o.device);
-    std::vector<const BrickSource*> ptrs;
-    for (const auto& l : levels) ptrs.push_back(l.get());
-    img = renderOpenCL(ptrs, dev, s, &stats);
+  std::vector<RenderStats> frames;
+  std::vector<std::string> written;
+  try {
+    // One device, partition, residency and cache for every frame.
+    std::unique_ptr<DeviceContext> dev;
+    std::unique_ptr<Renderer> renderer;
+    if (!o.reference) {
+      dev = std::make_unique<DeviceContext>(o.device);
+      std::vector<const BrickSource*> ptrs;
+      for (const auto& l : levels) ptrs.push_back(l.get());
+      renderer = std::make_unique<Renderer>(ptrs, *dev, s);
+    }
+    for (size_t k = 0; k < cameras.size(); ++k) {
+      RenderStats st;
+      ImageRGBA img;
+      if (renderer) {
+        img = renderer->render(cameras[k], &st);
+      } else {
+        RenderSettings fs = s;
+        fs.camera = cameras[k];
+        img = renderReference(*src, fs, &st);
+      }
+      for (const std::string& w : st.warnings) std::cerr << "clvr: warning: " << w << "\n";
+      const std::string name = sequence ? sequenceFrameName(o.output, int(k)) : o.output;
+      writeImage(name, img, s.background);
+      written.push_back(name);
+      frames.push_back(st);
+    }
+    if (!o.stats.empty())
+      writeTextAtomically(o.stats, (sequence ? sequenceJson(frames) : frames[0].toJson()).dump(2) + "\n");
+  } catch (...) {
+    for (const std::string& w : written) {  // a failed sequence leaves no frames behind
+      std::error_code ec;
+      std::filesystem::remove(w, ec);
+    }
+    throw;
   }
-  for (const std::string& w : stats.warnings) std::cerr << "clvr: warning: " << w << "\n";
-  writeImage(o.output, img, s.background);
-  if (!o.stats.empty()) writeTextAtomically(o.stats, stats.toJson().dump(2) + "\n");
-  std::cerr << "clvr: wrote " << o.output << " (" << s.width << "x" << s.height << ", " << stats.blocks_rendered
-            << " of " << stats.blocks_total << " blocks, " << stats.total_s << " s on " << stats.device << ")\n";
+  double total = 0.0;
+  for (const RenderStats& st : frames) total += st.total_s;
+  std::cerr << "clvr: wrote " << (sequence ? fmt(frames.size(), " frames ", written.front(), "..") : o.output) << " ("
+            << s.width << "x" << s.height << ", " << frames.back().blocks_rendered << " of "
+            << frames.back().blocks_total << " blocks, " << total << " s on " << frames.back().device << ")\n";
   return 0;
 }
 
@@ -205,6 +239,10 @@ int run(int argc, char** argv) {
                      "between samples integrated, Engel et al. 2001)");
   render->add_option("--background", background, "background colour R,G,B in [0,1] (default 0,0,0)");
   render->add_option("--stats", ro.stats, "write render statistics as JSON to this file");
+  render->add_option("--frames", ro.frames,
+                     "render a turntable of N frames (azimuth + k*360/N) as OUT_0000.EXT, OUT_0001.EXT, ...");
+  render->add_option("--camera-path", ro.camera_path,
+                     "render the frames of a JSON camera path (keyframes, see README) as OUT_0000.EXT, ...");
   render->add_option("--device", ro.device, "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
   render->add_flag("--reference", ro.reference, "render with the C++ in-core reference renderer");
   std::string lod = "0";

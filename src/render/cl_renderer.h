@@ -1,7 +1,9 @@
-// The out-of-core OpenCL render of one frame: partition the store for the
-// device at hand, visit the BSP leaves front to back, bring each needed block
-// through the host brick cache into a device slot, ray cast it into a block
-// image and composite that under the frame.
+// Planning the out-of-core OpenCL render: the partition of the store for the
+// device at hand and its slot pool, block footprints and level choice; and
+// renderOpenCL, one frame through a Renderer (render/renderer.h), which
+// visits the BSP leaves front to back, brings each needed block through the
+// host brick cache into a device slot, ray casts it into a block image and
+// composites that under the frame.
 #pragma once
 
 #include "cl/device_context.h"
@@ -12,6 +14,9 @@
 #include "store/brick_source.h"
 
 namespace clvr {
+
+/// Sample counters the kernels spread their counts over (keeps each far from 2^32).
+constexpr int kSampleCounters = 1024;
 
 /// The partition a render will use, with the budgets it was derived from.
 struct RenderPlan {
@@ -39,7 +44,8 @@ uint64_t macroCellCount(const Box3& core);
 /// largest brick with ghosts and its macro-cells.
 uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& settings);
 
-/// Renders one frame of `src` on `dev`.
+/// Renders one frame of `src` on `dev` (a Renderer for one frame; sequences
+/// keep a Renderer).
 ImageRGBA renderOpenCL(const BrickSource& src, DeviceContext& dev, const RenderSettings& settings,
                        RenderStats* stats = nullptr);
 /// Renders one frame of a pyramid: levels[0] at full resolution, levels[l]

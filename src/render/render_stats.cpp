@@ -1,6 +1,8 @@
 // Stats as JSON.
 #include "render/render_stats.h"
 
+#include <algorithm>
+
 namespace clvr {
 
 nlohmann::json RenderStats::toJson() const {
@@ -8,6 +10,7 @@ nlohmann::json RenderStats::toJson() const {
   j["time_s"] = {{"total", total_s},   {"io", io_s},           {"upload", upload_s},
                  {"kernel", kernel_s}, {"composite", composite_s}, {"partition", partition_s}};
   j["bytes_read"] = bytes_read;
+  j["bytes_uploaded"] = bytes_uploaded;
   j["bytes_contributing"] = bytes_contributing;
   nlohmann::json culled = nlohmann::json::object();
   for (const auto& [reason, n] : blocks_culled) culled[reason] = n;
@@ -25,6 +28,30 @@ nlohmann::json RenderStats::toJson() const {
   j["storage"] = storage;
   j["slots"] = slots;
   j["warnings"] = warnings;
+  return j;
+}
+
+nlohmann::json sequenceJson(const std::vector<RenderStats>& frames) {
+  RenderStats sum;
+  for (const RenderStats& f : frames) {
+    sum.total_s += f.total_s, sum.io_s += f.io_s, sum.upload_s += f.upload_s, sum.kernel_s += f.kernel_s;
+    sum.composite_s += f.composite_s, sum.partition_s += f.partition_s;
+    sum.bytes_read += f.bytes_read, sum.bytes_uploaded += f.bytes_uploaded;
+    sum.bytes_contributing += f.bytes_contributing, sum.samples += f.samples;
+    sum.blocks_total = f.blocks_total;
+    sum.blocks_rendered += f.blocks_rendered, sum.blocks_contributing += f.blocks_contributing;
+    for (const auto& [reason, n] : f.blocks_culled) sum.blocks_culled[reason] += n;
+    for (const auto& [level, n] : f.blocks_by_lod) sum.blocks_by_lod[level] += n;
+    sum.warnings.insert(sum.warnings.end(), f.warnings.begin(), f.warnings.end());
+    sum.device_mem_peak = std::max(sum.device_mem_peak, f.device_mem_peak);
+    sum.device_mem_limit = f.device_mem_limit;
+    sum.host_mem_peak = std::max(sum.host_mem_peak, f.host_mem_peak);
+    sum.device = f.device, sum.storage = f.storage, sum.slots = std::max(sum.slots, f.slots);
+    sum.block_sizes = f.block_sizes;  // the partition's, the same every frame
+  }
+  nlohmann::json j = sum.toJson();
+  j["frames"] = nlohmann::json::array();
+  for (const RenderStats& f : frames) j["frames"].push_back(f.toJson());
   return j;
 }
 

@@ -15,6 +15,7 @@ namespace clvr {
 struct RenderStats {
   double total_s = 0, io_s = 0, upload_s = 0, kernel_s = 0, composite_s = 0, partition_s = 0;
   uint64_t bytes_read = 0;
+  uint64_t bytes_uploaded = 0;       ///< block bytes written to the device
   int blocks_total = 0;
   int blocks_rendered = 0;
   int blocks_contributing = 0;       ///< rendered blocks that gave some pixel opacity
@@ -33,5 +34,10 @@ struct RenderStats {
 
   nlohmann::json toJson() const;
 };
+
+/// The stats of a sequence as one object: the keys of RenderStats::toJson
+/// summed over the frames (times, bytes, samples, block counts; peaks are
+/// the largest), and `frames`, each frame's own object.
+nlohmann::json sequenceJson(const std::vector<RenderStats>& frames);
 
 }  // namespace clvr

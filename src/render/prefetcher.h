@@ -1,0 +1,91 @@
+// Reading blocks ahead: I/O threads assemble a frame's blocks, in traversal
+// order, into pooled staging buffers while the device casts earlier ones.
+// The pool is the bound (its buffers count in --host-mem); a block whose
+// occlusion depends on blocks still in flight waits for the device's answer
+// before it is read, so hidden blocks are not read ahead.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "cl/opencl.h"
+
+namespace clvr {
+
+/// Host buffers of one size, allocated once and reused by every block and
+/// frame, so that no block first-touches fresh pages.
+class StagingPool {
+ public:
+  StagingPool(size_t count, size_t bytes_each) : buffers_(count), bytes_each_(bytes_each) {}
+  size_t count() const { return buffers_.size(); }
+  size_t bytesEach() const { return bytes_each_; }
+  /// Bytes of the buffers allocated so far (they are allocated on first use).
+  uint64_t allocatedBytes() const;
+  /// Buffer i, allocated on first use.
+  std::byte* buffer(size_t i);
+
+ private:
+  std::vector<std::vector<std::byte>> buffers_;
+  size_t bytes_each_;
+  mutable std::mutex mutex_;
+};
+
+/// One block's fetch as the cast loop receives it.
+struct Staged {
+  std::byte* data = nullptr;   ///< the assembled block in a staging buffer (null: not fetched)
+  std::shared_ptr<const void> cells;  ///< what the work function made of it (the renderer's macro-cells)
+  bool occluded = false;       ///< the device said the frame hides the block: not read
+  std::exception_ptr error;    ///< what reading it threw (rethrown or skipped by the caller)
+};
+
+/// One frame's read-ahead over `count` blocks in cast order.
+class Prefetcher {
+ public:
+  /// fetch(i): whether block i must be read (false: resident on the device).
+  /// gated(i): whether block i waits for its occlusion answer (openGate).
+  /// work(i, buffer, staged): reads block i into `buffer` and fills staged.cells.
+  struct Plan {
+    size_t count = 0;
+    std::function<bool(size_t)> fetch, gated;
+    std::function<void(size_t, std::byte*, Staged&)> work;
+  };
+  Prefetcher(Plan plan, StagingPool& pool, int threads);
+  /// Stops the threads and waits until the device has read every buffer.
+  ~Prefetcher();
+  Prefetcher(const Prefetcher&) = delete;
+  Prefetcher& operator=(const Prefetcher&) = delete;
+
+  /// Waits for block i (call in order, each once).
+  Staged& take(size_t i);
+  /// Block i's occlusion answer is on its way: when `answer` completes,
+  /// *visible says whether any pixel of its footprint can still show it.
+  void openGate(size_t i, cl::Event answer, const cl_uint* visible);
+  /// The device reads block i's buffer until `upload` completes (a null
+  /// event: nothing reads it); then the buffer returns to the pool.
+  void release(size_t i, cl::Event upload);
+
+ private:
+  struct Slot;
+  void run();
+  size_t takeBuffer(std::unique_lock<std::mutex>& lock, size_t i);
+
+  Plan plan_;
+  StagingPool& pool_;
+  std::vector<Slot> slots_;
+  std::vector<size_t> free_;                         // pool buffers free now
+  std::vector<std::pair<size_t, cl::Event>> busy_;   // buffers the device may still read
+  size_t next_task_ = 0;    // the next block a thread claims
+  size_t next_buffer_ = 0;  // the block whose turn it is to take a buffer (in order: no deadlock)
+  bool cancel_ = false;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace clvr

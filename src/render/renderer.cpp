@@ -1,0 +1,542 @@
+// The frame as named stages over a renderer that lives across frames:
+// plan (once, in the constructor), cull, fetch (on the read-ahead threads),
+// upload, cast, composite, finish. One in-order queue carries every command;
+// the host never waits for the device inside a frame except for the answer
+// to an occlusion test, and that wait happens on a read-ahead thread.
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "cache/block_assembly.h"
+#include "cache/brick_cache.h"
+#include "cl/residency.h"
+#include "cl/shared_types.h"
+#include "render/macro_cells.h"
+#include "render/preintegration.h"
+#include "render/prefetcher.h"
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+constexpr int kCounters = kSampleCounters;
+constexpr int kReadThreads = 2;
+constexpr size_t kMaxStaging = 8;  // read-ahead depth in blocks at most
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double eventSeconds(const cl::Event& e) {
+  return double(e.getProfilingInfo<CL_PROFILING_COMMAND_END>() - e.getProfilingInfo<CL_PROFILING_COMMAND_START>()) *
+         1e-9;
+}
+
+size_t roundUp(size_t v, size_t m) { return (v + m - 1) / m * m; }
+
+const char* voxelType(DType t) {
+  switch (t) {
+    case DType::U8: return "uchar";
+    case DType::U16: return "ushort";
+    case DType::I16: return "short";
+    case DType::F32: return "float";
+  }
+  return "float";
+}
+
+/// read_imagef returns normalized values for integer images; this brings them
+/// back to data units (CL_SNORM_INT16 maps -32768 to -1 as -32767 does).
+float imageValueScale(DType t) {
+  switch (t) {
+    case DType::U8: return 255.0f;
+    case DType::U16: return 65535.0f;
+    case DType::I16: return 32767.0f;
+    case DType::F32: return 1.0f;
+  }
+  return 1.0f;
+}
+
+bool overlaps(const Footprint& a, const Footprint& b) {
+  return a.x0 < b.x0 + b.w && b.x0 < a.x0 + a.w && a.y0 < b.y0 + b.h && b.y0 < a.y0 + a.h;
+}
+
+/// A block of one frame as culling decided it.
+struct BlockTask {
+  int leaf = 0, level = 0, key = 0;  ///< key: the residency key, leaf and level
+  Box3 data, bases;                  ///< stored box and trilinear bases, at `level`
+  float own_lo[3], own_hi[3];        ///< owned region, voxel coordinates of `level`
+  int closed[3];                     ///< whether the block owns its upper face per axis
+  Footprint fp;
+  bool fetch = false;  ///< not resident at its turn: read it
+  int gate = -1;       ///< the task after which its occlusion test runs (-1: none)
+};
+
+/// A block's macro-cells: ranges from its data, occupancy under the table.
+struct BlockCells {
+  MacroRanges ranges;
+  std::vector<uint8_t> occupancy;
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  /// One frame's state between its stages.
+  struct Frame {
+    ResolvedCamera rc;
+    ClvrCamera cam{};
+    std::vector<BlockTask> tasks;
+    std::vector<std::vector<size_t>> tests_after;  ///< per task: the tasks whose occlusion test follows it
+    std::vector<cl_uint> visible;                  ///< host copies of the occlusion answers
+    std::vector<cl::Event> kernels, composites, uploads;
+    RenderStats st;
+    std::chrono::steady_clock::time_point start;
+    uint64_t read0 = 0, uploaded0 = 0;
+    double io0 = 0.0;
+  };
+
+  std::vector<const BrickSource*> levels;
+  DeviceContext& dev;
+  RenderSettings s;
+  const BrickSource& src;
+  double step;
+  TfTable table;
+  RenderPlan plan;
+  double plan_s = 0.0;
+  int nlevels = 1;
+  DeviceMemoryLedger ledger;
+  LedgerBuffer frame, block_image, tf, counters, contributed, visible, macro;
+  std::unique_ptr<ResidencyManager> residency;
+  cl::Kernel raycast, composite, occlusion;
+  std::vector<std::unique_ptr<BrickCache>> caches;
+  std::unique_ptr<StagingPool> staging;
+  std::vector<uint8_t> saturating;  ///< per leaf: may turn a ray opaque (ert) on its own
+  std::map<int, std::shared_ptr<const BlockCells>> cells;  ///< per residency key, kept across frames
+  bool first = true;
+
+  Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const RenderSettings& settings);
+  void allocateDevice();
+  void openCaches();
+  void findSaturating();
+  Frame beginFrame(const CameraSpec& camera);
+  void cull(Frame& f);
+  bool placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const;
+  void gateOcclusion(Frame& f);
+  void fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const;
+  std::shared_ptr<const BlockCells> blockCells(const std::byte* data, const BlockTask& t) const;
+  cl::Memory& uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done);
+  void castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc);
+  void compositeBlock(Frame& f, const BlockTask& t);
+  void testOcclusion(Frame& f, size_t k, Prefetcher& pf);
+  ImageRGBA finishFrame(Frame& f, RenderStats* stats);
+};
+
+Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const RenderSettings& settings)
+    : levels(std::move(lv)),
+      dev(d),
+      s(settings),
+      src(*levels.at(0)),
+      step(s.stepFor(src.info().spacing)),
+      table(classificationTable(s, step)),
+      ledger(0) {
+  const auto t0 = std::chrono::steady_clock::now();
+  plan = planRender(src, dev, s, table);
+  plan_s = seconds(t0);
+  ledger = DeviceMemoryLedger(plan.device_mem);
+  nlevels = s.lod == 0 ? 1 : int(levels.size());
+  allocateDevice();
+  openCaches();
+  findSaturating();
+  composite = cl::Kernel(dev.program("composite", ""), "composite_under");
+  occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
+}
+
+void Renderer::Impl::allocateDevice() {
+  const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+  frame = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, pixels * 16, "the frame");
+  block_image = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, pixels * 16, "the block image");
+  tf = LedgerBuffer(dev, ledger, CL_MEM_READ_ONLY, table.entries.size() * 16, "the transfer-function table");
+  counters = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, kCounters * 4, "the sample counters");
+  // Contribution flags and occlusion answers, one per possible leaf (at most
+  // one per brick; fixedDeviceBytes counts both).
+  contributed = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, uint64_t(src.brickCount()) * 4, "the contribution flags");
+  visible = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, uint64_t(src.brickCount()) * 4, "the occlusion answers");
+  macro = LedgerBuffer(dev, ledger, CL_MEM_READ_ONLY, plan.macro_bytes, "the macro-cell occupancy");
+  // The table stays on the device for every frame (the settings hold).
+  dev.queue().enqueueWriteBuffer(tf.get(), CL_TRUE, 0, table.entries.size() * 16, table.entries.data());
+  residency = std::make_unique<ResidencyManager>(dev, ledger, plan.storage, src.info().dtype, plan.slot, plan.slots);
+}
+
+void Renderer::Impl::openCaches() {
+  // --host-mem holds the staging buffers (the read-ahead) and one brick
+  // cache per pyramid level in use.
+  const uint64_t each = std::max<uint64_t>(1, slotBytes(plan.storage, src.info().dtype, plan.slot));
+  const size_t count = size_t(std::clamp<uint64_t>(s.host_mem / 2 / each, 1, kMaxStaging));
+  uint64_t largest = 0;
+  for (int l = 0; l < nlevels; ++l)
+    for (int64_t i = 0; i < levels[size_t(l)]->brickCount(); ++i)
+      largest = std::max(largest, levels[size_t(l)]->brick(i).bytes);
+  const uint64_t need = each * count + largest * uint64_t(nlevels);
+  if (s.host_mem < need)
+    throw BudgetError(fmt("--host-mem ", s.host_mem, " bytes is too small: a staging buffer for the largest block (",
+                          each, " bytes) and the largest brick with ghosts (", largest, " bytes",
+                          nlevels > 1 ? fmt(" in each of ", nlevels, " levels") : "", ") need ", need));
+  staging = std::make_unique<StagingPool>(count, size_t(each));
+  const uint64_t share = (s.host_mem - each * count) / uint64_t(nlevels);
+  for (int l = 0; l < nlevels; ++l) caches.push_back(std::make_unique<BrickCache>(*levels[size_t(l)], share));
+}
+
+void Renderer::Impl::findSaturating() {
+  // A block can hide what lies behind it only if a ray through it can reach
+  // the termination opacity: 1 - (1 - a_max)^n >= ert for its most opaque
+  // table entry a_max and n samples along its diagonal (with a margin for the
+  // float accumulation). Blocks behind wait for such a block's answer.
+  const VolumeInfo& v = src.info();
+  saturating.assign(plan.tree.leaves.size(), 0);
+  for (size_t i = 0; i < plan.tree.leaves.size(); ++i) {
+    const BspLeaf& leaf = plan.tree.leaves[i];
+    if (leaf.empty) continue;
+    float vlo = INFINITY, vhi = -INFINITY;
+    bool ranged = true;
+    for (int64_t z = leaf.bricks.lo[2]; z < leaf.bricks.hi[2]; ++z)
+      for (int64_t y = leaf.bricks.lo[1]; y < leaf.bricks.hi[1]; ++y)
+        for (int64_t x = leaf.bricks.lo[0]; x < leaf.bricks.hi[0]; ++x) {
+          const BrickInfo& b = src.brick(src.brickIndex({x, y, z}));
+          ranged = ranged && b.has_range;
+          vlo = std::min(vlo, b.vmin);
+          vhi = std::max(vhi, b.vmax);
+        }
+    if (!ranged || table.preintegrated || !(vlo <= vhi)) {
+      saturating[i] = 1;
+      continue;
+    }
+    const double last = double(table.size - 1);
+    const int i0 = int(std::clamp(std::floor((double(vlo) - table.lo) * table.scale), 0.0, last));
+    const int i1 = int(std::clamp(std::ceil((double(vhi) - table.lo) * table.scale), 0.0, last));
+    double a_max = 0.0;
+    for (int e = i0; e <= i1; ++e) a_max = std::max(a_max, double(table.entries[size_t(e)].w));
+    const glm::dvec3 ext(leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2));
+    const double n = glm::length(ext * v.spacing) / step + 2.0;
+    const double transmitted = std::pow(1.0 - std::min(a_max, 1.0), n);
+    saturating[i] = transmitted < 1e-4 || 1.0 - transmitted >= double(s.ert) - 1e-4;
+  }
+}
+
+Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera) {
+  Frame f;
+  f.start = std::chrono::steady_clock::now();
+  const VolumeInfo& v = src.info();
+  f.rc = resolveCamera(camera, v, s.width, s.height);
+  f.cam = toDevice(f.rc, v);
+  for (const auto& c : caches) f.read0 += c->bytesRead(), f.io0 += c->ioSeconds();
+  f.uploaded0 = residency->bytesUploaded();
+  cl::CommandQueue& q = dev.queue();
+  const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+  const size_t leaves = plan.tree.leaves.size();
+  q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
+  q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
+  q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
+  q.enqueueFillBuffer(visible.get(), cl_uint(0), 0, leaves * 4);
+  f.st.blocks_total = int(leaves);
+  return f;
+}
+
+void Renderer::Impl::cull(Frame& f) {
+  const VolumeInfo& v = src.info();
+  const glm::dvec3 eye_voxel = (f.rc.eye - v.origin) / v.spacing;
+  const std::vector<int> order = f.rc.ortho() ? plan.tree.frontToBackParallel(f.rc.forward / v.spacing)
+                                              : plan.tree.frontToBack(eye_voxel);
+  for (const int id : order) {
+    const BspLeaf& leaf = plan.tree.leaves[size_t(id)];
+    f.st.block_sizes.push_back({leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)});
+    BlockTask t;
+    if (leaf.empty) {
+      f.st.blocks_culled["empty"]++;
+    } else if (!placeBlock(f, leaf, id, t)) {
+      f.st.blocks_culled["frustum"]++;
+    } else {
+      f.tasks.push_back(t);
+    }
+  }
+  // Which blocks will be resident at their turn: those need no read.
+  std::vector<int> keys;
+  for (const BlockTask& t : f.tasks) keys.push_back(t.key);
+  const std::vector<bool> hit = residency->residentAtUse(keys);
+  for (size_t i = 0; i < f.tasks.size(); ++i) f.tasks[i].fetch = !hit[i];
+  gateOcclusion(f);
+}
+
+bool Renderer::Impl::placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const {
+  const VolumeInfo& v = src.info();
+  // The owned region in voxel coordinates; the upper-face blocks own the face.
+  for (int a = 0; a < 3; ++a) {
+    t.own_lo[a] = float(leaf.core.lo[a]);
+    t.closed[a] = leaf.core.hi[a] == v.dims[a];
+    t.own_hi[a] = float(t.closed[a] ? v.dims[a] - 1 : leaf.core.hi[a]);
+  }
+  const glm::dvec3 wlo = v.origin + glm::dvec3(t.own_lo[0], t.own_lo[1], t.own_lo[2]) * v.spacing;
+  const glm::dvec3 whi = v.origin + glm::dvec3(t.own_hi[0], t.own_hi[1], t.own_hi[2]) * v.spacing;
+  t.fp = s.cull ? blockFootprint(f.rc, wlo, whi) : Footprint{0, 0, s.width, s.height};
+  if (t.fp.w == 0) return false;
+  // Level of detail: the coarsest level whose voxel projects to at most
+  // --lod-pixels pixels; a level whose data would not fit the slot falls
+  // back to a finer one. Level l's voxel coordinates are level 0's / 2^l
+  // exactly (a power of two), so ownership stays exact across levels.
+  int level = chooseLevel(f.rc, wlo, whi, v.spacing, nlevels, s);
+  for (;; --level) {
+    const BrickSource& ls = *levels[size_t(level)];
+    const float scale = float(int64_t(1) << level);
+    for (int a = 0; a < 3; ++a) {
+      t.bases.lo[a] = int64_t(std::floor(t.own_lo[a] / scale));
+      t.bases.hi[a] = std::min(ls.info().dims[a], int64_t(std::floor(t.own_hi[a] / scale)) + 1);
+    }
+    t.data = growClamped(t.bases, ls.ghost(), ls.info().dims);
+    bool fits = plan.storage == Storage::Image
+                    ? t.data.extent(0) <= plan.slot.dims[0] && t.data.extent(1) <= plan.slot.dims[1] &&
+                          t.data.extent(2) <= plan.slot.dims[2]
+                    : uint64_t(t.data.count()) <= plan.slot.voxels;
+    fits = fits && macroCellCount(t.bases) <= plan.macro_bytes;
+    if (level == 0) t.data = leaf.data, t.bases = leaf.core, fits = true;
+    if (fits) break;
+  }
+  const float scale = float(int64_t(1) << level);
+  for (int a = 0; a < 3; ++a) {
+    t.own_lo[a] /= scale;
+    t.own_hi[a] /= scale;
+  }
+  t.leaf = id;
+  t.level = level;
+  t.key = id * 32 + level;
+  return true;
+}
+
+void Renderer::Impl::gateOcclusion(Frame& f) {
+  // Occlusion is decided before a block is read, but without stopping the
+  // queue: a block that must be read waits (on a read-ahead thread) for the
+  // device's answer after the last block in front of it that overlaps its
+  // footprint and can saturate rays; blocks nothing in front can hide are
+  // read ahead at once. A resident block is not tested: casting it costs one
+  // launch whose rays all return at once when it is hidden.
+  const size_t n = f.tasks.size();
+  f.tests_after.assign(n, {});
+  f.visible.assign(n, 0);
+  if (!s.cull) return;
+  for (size_t k = 0; k < n; ++k) {
+    BlockTask& t = f.tasks[k];
+    if (!t.fetch) continue;
+    for (size_t j = k; j-- > 0;) {
+      if (saturating[size_t(f.tasks[j].leaf)] && overlaps(f.tasks[j].fp, t.fp)) {
+        t.gate = int(j);
+        f.tests_after[j].push_back(k);
+        break;
+      }
+    }
+  }
+}
+
+std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* data, const BlockTask& t) const {
+  // The one place macro-cells are made: ranges from the block's data and
+  // occupancy under the table (which holds for the renderer's life).
+  auto bc = std::make_shared<BlockCells>();
+  bc->ranges = macroRanges(data, t.data, t.bases, src.info().dtype);
+  bc->occupancy = s.cull ? macroOccupancy(bc->ranges, table) : std::vector<uint8_t>(bc->ranges.lo.size(), 1);
+  return bc;
+}
+
+void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
+  CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->bytesEach());
+  if (t.level == 0)
+    assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out);
+  else
+    assembleBlock(*caches[size_t(t.level)], *levels[size_t(t.level)], t.data, out);
+  staged.cells = blockCells(out, t);
+}
+
+cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done) {
+  if (cl::Memory* m = residency->find(t.key)) return *m;  // resident (a read ahead that was not needed)
+  std::vector<std::byte> now;
+  if (!b.data) {  // predicted resident but evicted after all: read it here
+    now.resize(staging->bytesEach());
+    fetchBlock(t, now.data(), b);
+    b.data = now.data();
+  }
+  const Index3 dims{t.data.extent(0), t.data.extent(1), t.data.extent(2)};
+  cl::Memory& m = residency->upload(t.key, dims, b.data, done);
+  cells[t.key] = std::static_pointer_cast<const BlockCells>(b.cells);
+  f.uploads.push_back(*done);
+  if (!now.empty()) done->wait();
+  return m;
+}
+
+void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc) {
+  const VolumeInfo& v = src.info();
+  if (!raycast()) {
+    const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
+    const std::string defines =
+        fmt("-DVOXEL_T=", voxelType(v.dtype), plan.storage == Storage::Image ? " -DSTORAGE_IMAGE" : " -DSTORAGE_BUFFER",
+            linear ? " -DFILTER_LINEAR" : "", table.preintegrated ? " -DCLASSIFY_PREINTEGRATED" : "",
+            " -DMACRO_SHIFT=", kMacroShift);
+    raycast = cl::Kernel(dev.program("raycast", defines), "raycast_block");
+  }
+  cl::CommandQueue& q = dev.queue();
+  q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
+  ClvrBlock blk{};
+  blk.own_lo = {t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f};
+  blk.own_hi = {t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f};
+  blk.own_closed = {t.closed[0], t.closed[1], t.closed[2], 0};
+  blk.data_lo = {int(t.data.lo[0]), int(t.data.lo[1]), int(t.data.lo[2]), 0};
+  blk.data_dims = {int(t.data.extent(0)), int(t.data.extent(1)), int(t.data.extent(2)), 0};
+  blk.slot_dims = {int(plan.slot.dims[0]), int(plan.slot.dims[1]), int(plan.slot.dims[2]), 0};
+  blk.footprint = {t.fp.x0, t.fp.y0, t.fp.w, t.fp.h};
+  blk.macro_dims = {int(bc.ranges.cells[0]), int(bc.ranges.cells[1]), int(bc.ranges.cells[2]), kMacroCell};
+  blk.step = float(step);
+  blk.value_scale = plan.storage == Storage::Image ? imageValueScale(v.dtype) : 1.0f;
+  blk.tf_lo = table.lo;
+  blk.tf_scale = table.scale;
+  blk.tf_size = table.size;
+  blk.counter_mask = kCounters - 1;
+  blk.ert = s.ert;
+  blk.leaf = t.leaf;
+  const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+  raycast.setArg(0, block_cam);
+  raycast.setArg(1, blk);
+  raycast.setArg(2, mem);
+  raycast.setArg(3, tf.get());
+  raycast.setArg(4, frame.get());
+  raycast.setArg(5, macro.get());
+  raycast.setArg(6, block_image.get());
+  raycast.setArg(7, counters.get());
+  raycast.setArg(8, contributed.get());
+  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+  const cl::NDRange global(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local));
+  f.kernels.emplace_back();
+  q.enqueueNDRangeKernel(raycast, cl::NullRange, global, cl::NDRange(local, local), nullptr, &f.kernels.back());
+}
+
+void Renderer::Impl::compositeBlock(Frame& f, const BlockTask& t) {
+  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+  composite.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
+  composite.setArg(1, cl_int(s.width));
+  composite.setArg(2, block_image.get());
+  composite.setArg(3, frame.get());
+  f.composites.emplace_back();
+  dev.queue().enqueueNDRangeKernel(composite, cl::NullRange,
+                                   cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
+                                   cl::NDRange(local, local), nullptr, &f.composites.back());
+}
+
+void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
+  // Blocks come front to back, so a footprint the frame already covers at
+  // the termination opacity hides block k. (1.0 is reached exactly by a
+  // saturating transfer function.) The answer is read without blocking.
+  const BlockTask& t = f.tasks[k];
+  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+  occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
+  occlusion.setArg(1, cl_int(s.width));
+  occlusion.setArg(2, cl_float(s.ert));
+  occlusion.setArg(3, frame.get());
+  occlusion.setArg(4, visible.get());
+  occlusion.setArg(5, cl_int(k));
+  cl::CommandQueue& q = dev.queue();
+  q.enqueueNDRangeKernel(occlusion, cl::NullRange,
+                         cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
+                         cl::NDRange(local, local));
+  cl::Event answer;
+  q.enqueueReadBuffer(visible.get(), CL_FALSE, k * 4, 4, &f.visible[k], nullptr, &answer);
+  pf.openGate(k, answer, &f.visible[k]);
+}
+
+ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
+  cl::CommandQueue& q = dev.queue();
+  const size_t leaves = plan.tree.leaves.size();
+  ImageRGBA img(s.width, s.height);
+  q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
+  std::vector<cl_uint> counts(kCounters), contrib(leaves);
+  q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
+  q.enqueueReadBuffer(contributed.get(), CL_TRUE, 0, leaves * 4, contrib.data());
+  RenderStats& st = f.st;
+  for (size_t i = 0; i < leaves; ++i)
+    if (contrib[i]) {
+      st.blocks_contributing++;
+      st.bytes_contributing += plan.tree.leaves[i].bytes;
+    }
+  if (stats) {
+    for (const cl_uint c : counts) st.samples += c;
+    for (const auto& e : f.kernels) st.kernel_s += eventSeconds(e);
+    for (const auto& e : f.composites) st.composite_s += eventSeconds(e);
+    for (const auto& e : f.uploads) st.upload_s += eventSeconds(e);
+    for (const auto& c : caches) {
+      st.io_s += c->ioSeconds();
+      st.bytes_read += c->bytesRead();
+      st.host_mem_peak += c->peakBytes();
+    }
+    st.io_s -= f.io0;
+    st.bytes_read -= f.read0;
+    st.host_mem_peak += staging->allocatedBytes();
+    st.bytes_uploaded = residency->bytesUploaded() - f.uploaded0;
+    st.partition_s = first ? plan_s : 0.0;
+    st.device_mem_peak = ledger.peak();
+    st.device_mem_limit = ledger.limit();
+    st.device = dev.limits().name;
+    st.storage = storageName(plan.storage);
+    st.slots = residency->slotCount();
+    st.total_s = seconds(f.start) + st.partition_s;
+    *stats = st;
+  }
+  first = false;
+  return img;
+}
+
+Renderer::Renderer(std::vector<const BrickSource*> levels, DeviceContext& dev, const RenderSettings& settings)
+    : impl_(std::make_unique<Impl>(std::move(levels), dev, settings)) {}
+
+Renderer::~Renderer() {
+  try {
+    impl_->dev.queue().finish();  // nothing on the queue may outlive the buffers
+  } catch (...) {
+  }
+}
+
+const RenderPlan& Renderer::plan() const { return impl_->plan; }
+
+ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
+  Impl& r = *impl_;
+  Impl::Frame f = r.beginFrame(camera);
+  r.cull(f);
+  Prefetcher::Plan pp;
+  pp.count = f.tasks.size();
+  pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
+  pp.gated = [&f](size_t i) { return f.tasks[i].gate >= 0; };
+  pp.work = [&r, &f](size_t i, std::byte* out, Staged& staged) { r.fetchBlock(f.tasks[i], out, staged); };
+  Prefetcher pf(std::move(pp), *r.staging, kReadThreads);
+  cl::CommandQueue& q = r.dev.queue();
+  for (size_t i = 0; i < f.tasks.size(); ++i) {
+    const BlockTask& t = f.tasks[i];
+    Staged& b = pf.take(i);
+    cl::Event upload;
+    if (b.occluded) {
+      f.st.blocks_culled["occluded"]++;
+    } else {
+      try {
+        if (b.error) std::rethrow_exception(b.error);
+        cl::Memory& mem = r.uploadBlock(f, t, b, &upload);
+        r.castBlock(f, t, mem, *r.cells.at(t.key));
+        r.compositeBlock(f, t);
+        f.st.blocks_by_lod[t.level]++;
+        f.st.blocks_rendered++;
+      } catch (const CorruptDataError& e) {
+        if (!r.s.skip_corrupt) throw;
+        f.st.blocks_culled["corrupt"]++;
+        f.st.warnings.push_back(fmt("skipped block ", t.leaf, ": ", e.what()));
+      }
+    }
+    pf.release(i, upload);
+    for (const size_t k : f.tests_after[i]) r.testOcclusion(f, k, pf);
+    q.flush();  // let the device start on what is queued while the host goes on
+  }
+  return r.finishFrame(f, stats);
+}
+
+}  // namespace clvr
