@@ -134,10 +134,10 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
   if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
   // A sequence: frame k is cameras[k], written as NAME_000k.EXT.
-  if (o.frames != 0 && !o.camera_path.empty()) throw InputError("--frames and --camera-path are exclusive");
-  const bool sequence = o.frames != 0 || !o.camera_path.empty();
+  if (o.frames >= 0 && !o.camera_path.empty()) throw InputError("--frames and --camera-path are exclusive");
+  const bool sequence = o.frames >= 0 || !o.camera_path.empty();
   std::vector<CameraSpec> cameras{s.camera};
-  if (o.frames != 0) cameras = turntable(s.camera, o.frames);
+  if (o.frames >= 0) cameras = turntable(s.camera, o.frames);
   if (!o.camera_path.empty()) cameras = loadCameraPath(o.camera_path, s.camera);
 
   const std::vector<std::unique_ptr<BrickSource>> levels = openInput(o);

@@ -21,7 +21,7 @@ struct RenderOptions {
   std::string tf = "";      ///< file or preset; default "demo" for the demo, else "grey"
   bool reference = false;
   int device = -1;
-  int frames = 0;           ///< --frames N: a turntable of N frames (0: one image)
+  int frames = -1;          ///< --frames N: a turntable of N frames (-1: one image)
   std::string camera_path;  ///< --camera-path FILE: JSON keyframes (render/camera_path.h)
   RawFlags raw;
   RenderSettings settings;

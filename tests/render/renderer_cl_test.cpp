@@ -1,0 +1,88 @@
+// The renderer across frames: every frame equals a fresh single-frame render
+// of its camera; a working set that fits the budgets is read and uploaded
+// once; read-ahead stays within --host-mem; hidden blocks are still not read.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "render/camera_path.h"
+#include "render/reference_renderer.h"
+#include "render/renderer.h"
+#include "support/scenes.h"
+#include "support/test_device.h"
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+constexpr float kTolerance = 1.0f / 255.0f;
+
+TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
+  auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 16);
+  RenderSettings s = test::baseSettings(64, 64);
+  s.partition = "uniform:32";  // 27 blocks; the default budget holds them all
+  const std::vector<CameraSpec> cams = turntable(s.camera, 4);
+  Renderer renderer({src.get()}, test::testDevice(), s);
+  for (size_t k = 0; k < cams.size(); ++k) {
+    RenderStats st, fresh_st;
+    const ImageRGBA img = renderer.render(cams[k], &st);
+    RenderSettings fs = s;
+    fs.camera = cams[k];
+    const ImageRGBA fresh = renderOpenCL(*src, test::testDevice(), fs, &fresh_st);
+    const float d = maxAbsDifference(img, fresh);
+    std::printf("  frame %zu: max |frame - fresh render| = %.3g; read %llu, uploaded %llu bytes, %d blocks\n", k, d,
+                (unsigned long long)st.bytes_read, (unsigned long long)st.bytes_uploaded, st.blocks_rendered);
+    EXPECT_LE(d, kTolerance);
+    EXPECT_GT(test::meanAlpha(img), 0.05);
+    EXPECT_EQ(st.blocks_rendered, fresh_st.blocks_rendered);
+    if (k == 0) {
+      EXPECT_EQ(st.bytes_read, fresh_st.bytes_read);
+      EXPECT_GT(st.bytes_uploaded, 0u);
+    } else {
+      EXPECT_EQ(st.bytes_read, 0u) << "frame " << k << " should find every block resident";
+      EXPECT_EQ(st.bytes_uploaded, 0u) << "frame " << k;
+      EXPECT_EQ(st.partition_s, 0.0) << "the partition is planned once";
+    }
+  }
+}
+
+TEST(Renderer, ReadAheadStaysWithinHostMemoryAndMatchesTheReference) {
+  // Many small blocks, a device pool of a few slots and a host budget of a
+  // few blocks: every frame reads and evicts, the read-ahead is bounded.
+  auto src = test::fieldVolume("smooth", 128, DType::U8, 16);
+  RenderSettings s = test::baseSettings(48, 48);
+  s.block_cost_s = 1e-4;
+  s.device_mem = test::budgetForBlocks(*src, s, 3 * 36 * 36 * 36);
+  s.host_mem = 6 * 36 * 36 * 36;
+  const std::vector<CameraSpec> cams = turntable(s.camera, 3);
+  Renderer renderer({src.get()}, test::testDevice(), s);
+  for (size_t k = 0; k < cams.size(); ++k) {
+    RenderStats st;
+    const ImageRGBA img = renderer.render(cams[k], &st);
+    RenderSettings fs = s;
+    fs.camera = cams[k];
+    const float d = maxAbsDifference(img, renderReference(*src, fs));
+    std::printf("  frame %zu: %d blocks, %d slots, read %llu bytes, host_mem_peak %llu of %llu, max |d| %.3g\n", k,
+                st.blocks_rendered, st.slots, (unsigned long long)st.bytes_read,
+                (unsigned long long)st.host_mem_peak, (unsigned long long)s.host_mem, d);
+    EXPECT_LE(d, kTolerance);
+    EXPECT_GT(st.blocks_rendered, st.slots) << "the test wants evictions";
+    EXPECT_GT(st.bytes_read, 0u);
+    EXPECT_LE(st.host_mem_peak, s.host_mem);
+  }
+}
+
+TEST(Renderer, HostMemoryBelowAStagingBufferAndABrickIsAClearError) {
+  auto src = test::fieldVolume("smooth", 64, DType::U8, 16);
+  RenderSettings s = test::baseSettings(32, 32);
+  s.host_mem = 20 * 20 * 20;  // one brick with ghosts, no room for a block
+  try {
+    Renderer r({src.get()}, test::testDevice(), s);
+    FAIL() << "expected a BudgetError";
+  } catch (const BudgetError& e) {
+    EXPECT_NE(std::string(e.what()).find("--host-mem"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace clvr
