@@ -33,3 +33,13 @@ if(CLVR_BUILD_TOOLS)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
 endif()
+
+# The out-of-core sequence benchmark's quick mode (a small store, caches not
+# dropped): keeps tools/ooc_bench.sh running and checks that later frames of
+# a turntable that fits the budgets read and upload nothing (it exits 1 if not).
+if(CLVR_BUILD_TOOLS)
+  add_test(NAME OocBench.QuickRunPrintsTheGoalRatios
+    COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/ooc_bench.sh --quick --no-build --build ${CMAKE_BINARY_DIR} --dir ${CMAKE_CURRENT_BINARY_DIR}/ooc-quick > ooc-quick.txt && grep -q '^goal 3: bytes read / contributing' ooc-quick.txt"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(OocBench.QuickRunPrintsTheGoalRatios PROPERTIES LABELS opencl)
+endif()
