@@ -12,6 +12,62 @@ namespace clvr {
 struct BrickCache::Accounting {
   std::atomic<uint64_t> live{0};
   std::atomic<uint64_t> peak{0};
+  // The buffer of the last evicted brick, kept for the next read, so that a
+  // read lands in pages already touched instead of fresh ones the kernel
+  // must clear. Buffers are counted by capacity, the spare included.
+  // Only a buffer the cache itself frees by evicting becomes the spare (one
+  // a caller releases later is freed, as before).
+  std::mutex spare_mutex;
+  std::vector<std::byte>* spare = nullptr;
+  bool keep_next = false;  // the next buffer freed is an evicted one
+
+  ~Accounting() { delete spare; }
+  uint64_t spareBytes() {
+    std::lock_guard<std::mutex> lock(spare_mutex);
+    return spare ? spare->capacity() : 0;
+  }
+  /// The deleter of a brick's buffer: kept as the spare, or freed.
+  void recycle(std::vector<std::byte>* p) {
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex);
+      const bool keep = keep_next && !spare;
+      keep_next = false;
+      if (keep) {
+        spare = p;
+        return;
+      }
+    }
+    release(p->capacity());
+    delete p;
+  }
+  /// The next buffer freed (by the eviction about to happen) becomes the spare.
+  void keepNext() {
+    std::lock_guard<std::mutex> lock(spare_mutex);
+    keep_next = true;
+  }
+  /// Frees the spare.
+  void dropSpare() {
+    std::vector<std::byte>* p = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex);
+      std::swap(p, spare);
+    }
+    if (p) release(p->capacity());
+    delete p;
+  }
+  /// A buffer with room for `bytes`: the spare if there is one.
+  std::vector<std::byte>* take(uint64_t bytes) {
+    std::vector<std::byte>* p = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex);
+      std::swap(p, spare);
+    }
+    if (!p) p = new std::vector<std::byte>();
+    const uint64_t before = p->capacity();
+    p->reserve(size_t(bytes));
+    add(p->capacity() - before);
+    return p;
+  }
 
   void add(uint64_t n) {
     const uint64_t now = live.fetch_add(n) + n;
@@ -43,27 +99,31 @@ BrickCache::Brick BrickCache::get(int64_t brick) {
   }
   ++misses_;
   const uint64_t bytes = src_.brick(brick).bytes;
-  // Evict before allocating, so the peak reflects what must be alive at once.
-  while (cached_ + bytes > budget_) {
-    CLVR_CHECK(!lru_.empty(), "budget ", budget_, " cannot hold brick ", brick);
+  // Evict before allocating, so the peak reflects what must be alive at once
+  // (the spare becomes the new brick's buffer, so it counts once).
+  while (cached_ + std::max(bytes, acct_->spareBytes()) > budget_) {
+    if (lru_.empty()) {
+      acct_->dropSpare();
+      continue;
+    }
     const auto victim = entries_.find(lru_.back());
-    cached_ -= src_.brick(victim->first).bytes;
+    cached_ -= victim->second.held;
+    const bool freed = victim->second.data.use_count() == 1;  // under mutex_: no copy can appear
+    if (freed) acct_->keepNext();
     entries_.erase(victim);
     lru_.pop_back();
   }
   std::shared_ptr<Accounting> acct = acct_;
-  acct->add(bytes);
-  std::shared_ptr<std::vector<std::byte>> data(new std::vector<std::byte>(), [acct, bytes](std::vector<std::byte>* p) {
-    acct->release(bytes);
-    delete p;
-  });
+  std::shared_ptr<std::vector<std::byte>> data(acct->take(bytes),
+                                               [acct](std::vector<std::byte>* p) { acct->recycle(p); });
   const auto t0 = std::chrono::steady_clock::now();
   src_.readBrick(brick, *data);
   io_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bytes_read_ += bytes;
   lru_.push_front(brick);
-  entries_.emplace(brick, Entry{data, lru_.begin()});
-  cached_ += bytes;
+  const uint64_t held = data->capacity();
+  entries_.emplace(brick, Entry{data, lru_.begin(), held});
+  cached_ += held;
   return data;
 }
 

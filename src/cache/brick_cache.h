@@ -21,6 +21,8 @@ namespace clvr {
 /// honestly, every brick buffer still alive, cached or held by a caller after
 /// eviction, until its last pointer is released; peakBytes() is liveBytes()'s
 /// high-water mark. get() is thread-safe; reads are serialised under its lock.
+/// The buffer of the last evicted brick is kept (and counted, within the
+/// budget) for the next read, so reads do not first-touch fresh pages.
 class BrickCache {
  public:
   using Brick = std::shared_ptr<const std::vector<std::byte>>;
@@ -39,7 +41,7 @@ class BrickCache {
   /// The source this cache reads from.
   const BrickSource& source() const { return src_; }
   uint64_t budgetBytes() const { return budget_; }
-  /// Bytes of the bricks the cache holds.
+  /// Bytes of the bricks the cache holds (their buffers' capacity).
   uint64_t cachedBytes() const;
   /// Bytes of every brick buffer still alive (cached, or evicted but held).
   uint64_t liveBytes() const;
@@ -58,6 +60,7 @@ class BrickCache {
   struct Entry {
     Brick data;
     std::list<int64_t>::iterator lru;  // position in lru_
+    uint64_t held = 0;                 // the buffer's capacity, what it costs
   };
 
   const BrickSource& src_;

@@ -122,7 +122,12 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
 
   PartitionLimits pl;
-  pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
+  // A block is staged in host memory on its way to the device, and the
+  // read-ahead wants at least two staging buffers with room left for bricks:
+  // blocks stay within a quarter of --host-mem (or one brick).
+  uint64_t largest_brick = 0;
+  for (int64_t i = 0; i < src.brickCount(); ++i) largest_brick = std::max(largest_brick, src.brick(i).bytes);
+  pl.max_block_bytes = std::min({block_budget, lim.max_alloc, std::max(s.host_mem / 4, largest_brick)});
   pl.cost.block_s = s.block_cost_s > 0.0 ? s.block_cost_s : dev.blockOverheadSeconds();
   Index3 axis_max;
   for (int a = 0; a < 3; ++a)
