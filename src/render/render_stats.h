@@ -14,6 +14,8 @@ namespace clvr {
 
 struct RenderStats {
   double total_s = 0, io_s = 0, upload_s = 0, kernel_s = 0, composite_s = 0, partition_s = 0;
+  double assemble_s = 0, cells_s = 0;  ///< read-ahead threads: blocks assembled (reads included), macro-cells made
+  double fetch_wait_s = 0;  ///< the cast loop waiting for the read-ahead (the device may starve meanwhile)
   uint64_t bytes_read = 0;
   uint64_t bytes_uploaded = 0;       ///< block bytes written to the device
   int blocks_total = 0;

@@ -347,11 +347,15 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
 
 void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
   CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->bytesEach());
+  const auto t0 = std::chrono::steady_clock::now();
   if (t.level == 0)
     assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out);
   else
     assembleBlock(*caches[size_t(t.level)], *levels[size_t(t.level)], t.data, out);
+  const auto t1 = std::chrono::steady_clock::now();
   staged.cells = blockCells(out, t);
+  staged.assemble_s += std::chrono::duration<double>(t1 - t0).count();
+  staged.cells_s += seconds(t1);
 }
 
 cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done) {
@@ -514,7 +518,11 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   cl::CommandQueue& q = r.dev.queue();
   for (size_t i = 0; i < f.tasks.size(); ++i) {
     const BlockTask& t = f.tasks[i];
+    const auto wait = std::chrono::steady_clock::now();
     Staged& b = pf.take(i);
+    f.st.fetch_wait_s += seconds(wait);
+    f.st.assemble_s += b.assemble_s;
+    f.st.cells_s += b.cells_s;
     cl::Event upload;
     if (b.occluded) {
       f.st.blocks_culled["occluded"]++;
