@@ -15,6 +15,7 @@
 
 #include "cl/cl_error.h"
 #include "cl/kernel_sources.h"
+#include "util/cache_dir.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -57,13 +58,6 @@ DeviceLimits readLimits(const cl::Device& d) {
   l.correctly_rounded_sqrt =
       (d.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
   return l;
-}
-
-std::filesystem::path cacheDir() {
-  if (const char* x = std::getenv("CLVR_CACHE_DIR")) return x;
-  if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::filesystem::path(x) / "clvr";
-  if (const char* h = std::getenv("HOME")) return std::filesystem::path(h) / ".cache" / "clvr";
-  return {};
 }
 
 }  // namespace
@@ -111,7 +105,7 @@ cl::Program& DeviceContext::program(const std::string& name, const std::string& 
                                "|" + options + "|" + source;
   std::ostringstream hex;
   hex << std::hex << XXH3_64bits(identity.data(), identity.size());
-  const std::filesystem::path dir = cacheDir();
+  const std::filesystem::path dir = cacheRoot();
   const std::filesystem::path file = dir.empty() ? std::filesystem::path() : dir / (name + "-" + hex.str() + ".bin");
 
   // A cached binary that fails to load or build is ignored and rebuilt.

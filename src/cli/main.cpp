@@ -19,44 +19,29 @@
 #include "io/open_volume.h"
 #include "render/cl_renderer.h"
 #include "render/reference_renderer.h"
+#include "store/input_source.h"
 #include "store/memory_source.h"
-#include "store/pyramid.h"
-#include "store/region_source.h"
-#include "store/store_source.h"
+#include "store/store_writer.h"
 #include "util/error.h"
 
 namespace clvr {
 namespace {
 
 constexpr int64_t kDemoSize = 128;
-// An input read in place (any format but a store) gets 32^3 virtual bricks,
-// small enough for tight device budgets; a store keeps the bricks it was
-// written with.
-constexpr int64_t kInPlaceBrick = 32;
 
-std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o);
-
-/// The input's brick sources: level 0 first, then any pyramid levels.
-std::vector<std::unique_ptr<BrickSource>> openInput(const RenderOptions& o) {
-  std::vector<std::unique_ptr<BrickSource>> levels;
-  if (!o.demo && !o.input.empty() && isStore(o.input)) {
-    for (auto& l : openPyramid(o.input)) levels.push_back(std::move(l));
-    return levels;
+/// The input's brick sources by the input policy (store/input_source.h).
+InputSource openRenderInput(const RenderOptions& o) {
+  if (!o.demo) {
+    if (o.input.empty()) throw InputError("render: give an input (store, volume file, image slices) or --demo");
+    return openInput(o.input, o.raw, o.settings.host_mem);
   }
-  levels.push_back(openLevel0(o));
-  return levels;
-}
-
-std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o) {
-  if (o.demo) {
-    VolumeInfo v;
-    v.dims = {kDemoSize, kDemoSize, kDemoSize};
-    v.dtype = DType::U8;
-    return std::make_unique<MemorySource>(sampleField(v, demoField), v, 32, 2);
-  }
-  if (o.input.empty()) throw InputError("render: give an input (store, volume file, image slices) or --demo");
-  if (isStore(o.input)) return std::make_unique<StoreSource>(o.input);
-  return std::make_unique<RegionSource>(openVolume(o.input, o.raw), kInPlaceBrick, 2);
+  VolumeInfo v;
+  v.dims = {kDemoSize, kDemoSize, kDemoSize};
+  v.dtype = DType::U8;
+  InputSource in;
+  in.mode = InputMode::Memory;
+  in.levels.push_back(std::make_unique<MemorySource>(sampleField(v, demoField), v, kInputBrick, 2));
+  return in;
 }
 
 /// Writes `text` to `path` through a temporary file and a rename.
@@ -133,7 +118,11 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
   if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
 
-  const std::vector<std::unique_ptr<BrickSource>> levels = openInput(o);
+  const InputSource input = openRenderInput(o);
+  for (const std::string& n : input.notes) std::cerr << "clvr: note: " << n << "\n";
+  // A decoded volume in memory counts against --host-mem; the brick cache gets the rest.
+  s.host_mem -= input.memory_bytes;
+  const auto& levels = input.levels;
   const BrickSource* src = levels[0].get();
   const VolumeInfo& v = src->info();
   if (s.step > 0.0 && s.step < 1e-4 * std::min({v.spacing.x, v.spacing.y, v.spacing.z}))
@@ -167,6 +156,8 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
     for (const auto& l : levels) ptrs.push_back(l.get());
     img = renderOpenCL(ptrs, dev, s, &stats);
   }
+  stats.input_mode = inputModeName(input.mode);
+  stats.input_bytes_decoded = input.bytesDecoded();
   for (const std::string& w : stats.warnings) std::cerr << "clvr: warning: " << w << "\n";
   writeImage(o.output, img, s.background);
   if (!o.stats.empty()) writeTextAtomically(o.stats, stats.toJson().dump(2) + "\n");
@@ -268,22 +259,12 @@ int run(int argc, char** argv) {
       }
       if (levels == 0) levels = -1;  // none
     }
-    // Level 0 and the pyramid are built under a partial name and renamed
-    // together, so OUT appears complete or not at all.
-    const std::string partial = cc.output + ".partial-" + std::to_string(::getpid());
-    try {
-      const auto t0 = std::chrono::steady_clock::now();
-      const ConvertReport r = convertToStore(*reader, partial, cc.options);
-      const int built = levels < 0 ? 0 : buildPyramid(partial, levels, cc.options);
-      std::filesystem::rename(partial, cc.output);
-      std::cerr << "clvr: wrote " << cc.output << ": " << r.bricks << " bricks, " << built << " pyramid levels, "
-                << r.bytes_read << " bytes read, " << r.bytes_written << " written (level 0) in "
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove_all(partial, ec);
-      throw;
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const StoreWriteReport w = writeStore(*reader, cc.output, cc.options, levels);
+    std::cerr << "clvr: wrote " << cc.output << ": " << w.level0.bricks << " bricks, " << w.levels
+              << " pyramid levels, " << w.level0.bytes_read << " bytes read, " << w.level0.bytes_written
+              << " written (level 0) in " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s\n";
     if (const auto* conv = dynamic_cast<const ConvertingReader*>(reader.get())) {
       const NonFiniteReport nf = conv->nonFinite();
       if (nf.scanned)

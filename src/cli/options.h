@@ -10,6 +10,7 @@
 #include "io/open_volume.h"
 #include "render/render_settings.h"
 #include "store/volume_divider.h"
+#include "util/byte_size.h"
 
 namespace clvr {
 
@@ -30,9 +31,5 @@ struct ConvertCommand {
   RawFlags raw;
   ConvertOptions options;
 };
-
-/// Parses "512M", "2G", "64K" or a plain byte count; throws InputError naming `flag`.
-uint64_t parseBytes(const std::string& text, const std::string& flag);
-
 
 }  // namespace clvr

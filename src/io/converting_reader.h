@@ -48,6 +48,7 @@ class ConvertingReader : public RegionReader {
   const VolumeInfo& info() const override { return info_; }
   void readBox(const Box3& box, std::byte* out) const override;
   std::string describe() const override;
+  const SampleReader* sampleReader() const override { return src_.get(); }
   /// The file's sample type.
   FileType fileType() const { return src_->type(); }
   /// Non-finite samples found so far (complete once a pass has run).

@@ -25,6 +25,11 @@ GzipSampleReader::~GzipSampleReader() {
   for (auto& c : checkpoints_) inflateEnd(c.strm.get());
 }
 
+uint64_t GzipSampleReader::bytesDecoded() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return inflated_;
+}
+
 std::string GzipSampleReader::describe() const { return fmt("gzip data of '", d_.path, "'"); }
 
 void GzipSampleReader::endStream() const {

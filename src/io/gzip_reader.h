@@ -34,11 +34,14 @@ class GzipSampleReader : public SampleReader {
   FileType type() const override { return d_.type; }
   std::string describe() const override;
   void readBox(const Box3& box, std::byte* out) const override;
+  bool seekable() const override { return false; }
+  uint64_t bytesDecoded() const override;
+  std::vector<std::string> files() const override { return {d_.path}; }
 
   /// Decompressed bytes between checkpoints.
   uint64_t checkpointInterval() const { return interval_; }
-  /// Decompressed bytes produced so far (all restarts included), for tests.
-  uint64_t bytesInflated() const { return inflated_; }
+  /// Decompressed bytes produced so far (all restarts included).
+  uint64_t bytesInflated() const { return bytesDecoded(); }
   /// Times a read had to go back to a checkpoint or the start.
   int64_t restarts() const { return restarts_; }
 

@@ -176,10 +176,16 @@ void ImageStackReader::readBox(const Box3& box, std::byte* out) const {
     // Channel 0 only, converted by OIIO to the slice's own type (no change).
     if (!in->read_scanlines(sub, 0, int(box.lo[1]), int(box.hi[1]), 0, 0, 1, oiioType(type_), rows.data()))
       throw InputError(fmt(file, ": reading slice ", z, " failed: ", trimmed(in->geterror())));
+    decoded_ += row_bytes;
     for (int64_t y = 0; y < ey; ++y)
       std::copy_n(rows.data() + (size_t(y) * size_t(dims_[0]) + size_t(box.lo[0])) * s, size_t(ex) * s,
                   out + ((size_t(z - box.lo[2]) * size_t(ey) + size_t(y)) * size_t(ex)) * s);
   }
+}
+
+uint64_t ImageStackReader::bytesDecoded() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return decoded_;
 }
 
 std::unique_ptr<RegionReader> openImageStack(const std::string& spec) {

@@ -30,6 +30,9 @@ class ImageStackReader : public SampleReader {
   FileType type() const override { return type_; }
   void readBox(const Box3& box, std::byte* out) const override;
   std::string describe() const override { return what_; }
+  bool seekable() const override { return false; }
+  uint64_t bytesDecoded() const override;
+  std::vector<std::string> files() const override { return files_; }
 
  private:
   std::vector<std::string> files_;
@@ -39,6 +42,7 @@ class ImageStackReader : public SampleReader {
   int channels_ = 1;
   FileType type_ = FileType::U8;
   mutable std::mutex mu_;
+  mutable uint64_t decoded_ = 0;  // scanline bytes OIIO delivered
 };
 
 /// The slice files of `spec`: a directory (its .tif, .tiff, .png and .dcm

@@ -88,7 +88,7 @@ class PlacedReader : public RegionReader {
   const VolumeInfo& info() const override { return info_; }
   void readBox(const Box3& box, std::byte* out) const override { in_->readBox(box, out); }
   std::string describe() const override { return in_->describe(); }
-  const RegionReader& inner() const { return *in_; }
+  const SampleReader* sampleReader() const override { return in_->sampleReader(); }
 
  private:
   std::unique_ptr<RegionReader> in_;

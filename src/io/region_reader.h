@@ -10,6 +10,8 @@
 
 namespace clvr {
 
+class SampleReader;
+
 /// Reads boxes of samples from one volume.
 class RegionReader {
  public:
@@ -23,6 +25,9 @@ class RegionReader {
   virtual void readBox(const Box3& box, std::byte* out) const = 0;
   /// What this reader reads, for messages ("raw file 'x.raw'").
   virtual std::string describe() const = 0;
+  /// The file reader underneath, for readers of input files (openVolume);
+  /// nullptr for data that is not a file's (memory, procedural, stores).
+  virtual const SampleReader* sampleReader() const { return nullptr; }
 };
 
 /// Throws std::logic_error (a bug in the caller) unless `box` is non-empty and inside `v`.

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 
 #include "io/converting_reader.h"
@@ -35,12 +36,15 @@ class RawSampleReader : public SampleReader {
   const Index3& dims() const override { return d_.info.dims; }
   FileType type() const override { return d_.type; }
   std::string describe() const override { return fmt("data file '", d_.path, "'"); }
+  uint64_t bytesDecoded() const override { return read_.load(); }
+  std::vector<std::string> files() const override { return {d_.path}; }
   void readBox(const Box3& box, std::byte* out) const override {
     checkBoxInVolume(box, d_.info);
     const uint64_t s = uint64_t(fileTypeBytes(d_.type));
     forEachRun(d_.info.dims, box, [&](uint64_t index, uint64_t at, uint64_t n) {
       const uint64_t offset = d_.offset + index * s;
       const uint64_t got = file_.readAt(offset, out + at * s, n * s);
+      read_ += got;
       if (got != n * s)
         throw InputError(fmt(d_.path, ": file ended at byte ", offset + got, " while reading ", n * s,
                              " bytes at offset ", offset, " (was it truncated after it was opened?)"));
@@ -51,6 +55,7 @@ class RawSampleReader : public SampleReader {
  private:
   DataDesc d_;
   File file_;
+  mutable std::atomic<uint64_t> read_{0};
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "io/file_dtype.h"
 #include "io/region_reader.h"
@@ -47,6 +48,16 @@ class SampleReader {
   virtual void readBox(const Box3& box, std::byte* out) const = 0;
   /// What is read, for messages ("gzip data of 'x.nii.gz'").
   virtual std::string describe() const = 0;
+  /// False when a box costs more than its own bytes to read (compressed data
+  /// decodes from a checkpoint, image slices decode whole rows), so the input
+  /// policy (store/input_source.h) reads such an input once, in order.
+  virtual bool seekable() const { return true; }
+  /// Bytes read from the file or decompressed so far, in the file's type
+  /// (restarts included): what reading the input has cost.
+  virtual uint64_t bytesDecoded() const { return 0; }
+  /// The files the samples come from (a data file, or every slice), so a
+  /// cache keyed by them notices a change to any.
+  virtual std::vector<std::string> files() const { return {}; }
 };
 
 /// A SampleReader for `d`: positioned reads for raw data (after checking the

@@ -25,6 +25,7 @@ nlohmann::json RenderStats::toJson() const {
   j["storage"] = storage;
   j["slots"] = slots;
   j["warnings"] = warnings;
+  j["input"] = {{"mode", input_mode}, {"bytes_decoded", input_bytes_decoded}};
   return j;
 }
 

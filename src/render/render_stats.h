@@ -30,6 +30,8 @@ struct RenderStats {
   std::string storage;
   int slots = 0;
   std::vector<std::array<int64_t, 3>> block_sizes;  ///< data-box voxels of every leaf
+  std::string input_mode;            ///< input.mode: store, memory, cached-store or in-place (input_source.h)
+  uint64_t input_bytes_decoded = 0;  ///< input.bytes_decoded: bytes read or decompressed from the input file
 
   nlohmann::json toJson() const;
 };

@@ -1,10 +1,8 @@
-// Value parsers shared by the subcommands.
-#include "cli/options.h"
+// Parsing byte sizes with K/M/G/T suffixes.
+#include "util/byte_size.h"
 
 #include <cctype>
 #include <cmath>
-#include <sstream>
-#include <vector>
 
 #include "util/error.h"
 
