@@ -32,4 +32,9 @@ if(CLVR_BUILD_TOOLS)
     COMMAND sh -c "$<TARGET_FILE:accuracy_sweep> quick.csv --quick && grep -q '^scene,classify,step_voxels' quick.csv && test $(grep -c preintegrated quick.csv) -ge 6"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
+  # The direct-render benchmark's quick mode: every format, every input mode.
+  add_test(NAME DirectRenderBench.QuickRunTimesEveryFormatAndMode
+    COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/direct_render_bench.sh --quick --build ${PROJECT_BINARY_DIR} > direct_quick.txt && cat direct_quick.txt && test $(grep -c '^v\\.' direct_quick.txt) -eq 13 && test $(grep -c 'cached-store' direct_quick.txt) -eq 6 && test $(grep -c 'in-place' direct_quick.txt) -eq 2 && test $(grep -c ' memory ' direct_quick.txt) -eq 5 && ! grep -q nan direct_quick.txt"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(DirectRenderBench.QuickRunTimesEveryFormatAndMode PROPERTIES LABELS opencl)
 endif()
