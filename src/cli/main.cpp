@@ -188,7 +188,7 @@ int run(int argc, char** argv) {
   render->add_option("--step", ro.settings.step, "sample distance, world units (default half the smallest spacing)");
   render->add_option("--ert", ro.settings.ert, "early ray termination opacity in (0, 1] (default 1: only when opaque)");
   render->add_option("--device-mem", device_mem, "device memory budget, e.g. 512M (default: half the device's)");
-  render->add_option("--host-mem", host_mem, "host brick cache budget (default 1G)");
+  render->add_option("--host-mem", host_mem, "host budget: brick cache plus an input decoded into memory (default 1G)");
   render->add_option("--storage", storage, "block storage on the device: image|buffer|auto (default auto)");
   render->add_option("--filter", filter, "image interpolation: hardware|manual (default hardware)");
   render->add_option("--classify", classify,

@@ -72,7 +72,8 @@ void openCached(InputSource& s, const std::string& path, const RawFlags& flags, 
     return;
   }
   ConvertOptions opt;
-  opt.mem_bytes = std::clamp<uint64_t>(host_mem / 4, minConvertMemory(reader->info(), opt), opt.mem_bytes);
+  // The conversion runs before the render allocates anything: it may use the whole host budget.
+  opt.mem_bytes = std::clamp<uint64_t>(host_mem, minConvertMemory(reader->info(), opt), opt.mem_bytes);
   const uint64_t need = expectedStoreBytes(reader->info(), opt);
   if (!cache.makeRoom(need)) {
     s.notes.push_back(fmt("the store of '", path, "' (", need, " bytes) exceeds the store cache budget of ",
