@@ -20,50 +20,29 @@
 #include "render/camera_path.h"
 #include "render/reference_renderer.h"
 #include "render/renderer.h"
+#include "store/input_source.h"
 #include "store/memory_source.h"
-#include "store/pyramid.h"
-#include "store/region_source.h"
-#include "store/store_source.h"
+#include "store/store_writer.h"
 #include "util/error.h"
 
 namespace clvr {
 namespace {
 
 constexpr int64_t kDemoSize = 128;
-// An input read in place (any format but a store) gets 32^3 virtual bricks,
-// small enough for tight device budgets; a store keeps the bricks it was
-// written with.
-constexpr int64_t kInPlaceBrick = 32;
 
-std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o);
-
-/// The input's brick sources: level 0 first, then any pyramid levels.
-std::vector<std::unique_ptr<BrickSource>> openInput(const RenderOptions& o) {
-  std::vector<std::unique_ptr<BrickSource>> levels;
-  if (!o.demo && !o.input.empty() && isStore(o.input)) {
-    for (auto& l : openPyramid(o.input)) {
-      if (levels.empty() && !l->storesCellRanges())
-        std::cerr << "clvr: note: " << l->describe() << " is an older format (version " << l->manifest().version
-                  << ", no stored macro-cell ranges): computing them as its bricks are first read; convert it again "
-                     "to store them\n";
-      levels.push_back(std::move(l));
-    }
-    return levels;
+/// The input's brick sources by the input policy (store/input_source.h).
+InputSource openRenderInput(const RenderOptions& o) {
+  if (!o.demo) {
+    if (o.input.empty()) throw InputError("render: give an input (store, volume file, image slices) or --demo");
+    return openInput(o.input, o.raw, o.settings.host_mem);
   }
-  levels.push_back(openLevel0(o));
-  return levels;
-}
-
-std::unique_ptr<BrickSource> openLevel0(const RenderOptions& o) {
-  if (o.demo) {
-    VolumeInfo v;
-    v.dims = {kDemoSize, kDemoSize, kDemoSize};
-    v.dtype = DType::U8;
-    return std::make_unique<MemorySource>(sampleField(v, demoField), v, 32, 2);
-  }
-  if (o.input.empty()) throw InputError("render: give an input (store, volume file, image slices) or --demo");
-  if (isStore(o.input)) return std::make_unique<StoreSource>(o.input);
-  return std::make_unique<RegionSource>(openVolume(o.input, o.raw), kInPlaceBrick, 2);
+  VolumeInfo v;
+  v.dims = {kDemoSize, kDemoSize, kDemoSize};
+  v.dtype = DType::U8;
+  InputSource in;
+  in.mode = InputMode::Memory;
+  in.levels.push_back(std::make_unique<MemorySource>(sampleField(v, demoField), v, kInputBrick, 2));
+  return in;
 }
 
 /// Writes `text` to `path` through a temporary file and a rename.
@@ -146,7 +125,11 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   if (o.frames >= 0) cameras = turntable(s.camera, o.frames);
   if (!o.camera_path.empty()) cameras = loadCameraPath(o.camera_path, s.camera);
 
-  const std::vector<std::unique_ptr<BrickSource>> levels = openInput(o);
+  const InputSource input = openRenderInput(o);
+  for (const std::string& n : input.notes) std::cerr << "clvr: note: " << n << "\n";
+  // A decoded volume in memory counts against --host-mem; the brick cache gets the rest.
+  s.host_mem -= input.memory_bytes;
+  const auto& levels = input.levels;
   const BrickSource* src = levels[0].get();
   const VolumeInfo& v = src->info();
   if (s.step > 0.0 && s.step < 1e-4 * std::min({v.spacing.x, v.spacing.y, v.spacing.z}))
@@ -192,6 +175,8 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
         fs.camera = cameras[k];
         img = renderReference(*src, fs, &st);
       }
+      st.input_mode = inputModeName(input.mode);
+      st.input_bytes_decoded = k == 0 ? input.bytesDecoded() : 0;  // read once, before the first frame
       for (const std::string& w : st.warnings) std::cerr << "clvr: warning: " << w << "\n";
       const std::string name = sequence ? sequenceFrameName(o.output, int(k)) : o.output;
       writeImage(name, img, s.background);
@@ -237,7 +222,7 @@ int run(int argc, char** argv) {
   render->add_option("--step", ro.settings.step, "sample distance, world units (default half the smallest spacing)");
   render->add_option("--ert", ro.settings.ert, "early ray termination opacity in (0, 1] (default 1: only when opaque)");
   render->add_option("--device-mem", device_mem, "device memory budget, e.g. 512M (default: half the device's)");
-  render->add_option("--host-mem", host_mem, "host brick cache budget (default 1G)");
+  render->add_option("--host-mem", host_mem, "host budget: brick cache plus an input decoded into memory (default 1G)");
   render->add_option("--storage", storage, "block storage on the device: image|buffer|auto (default auto)");
   render->add_option("--filter", filter, "image interpolation: hardware|manual (default hardware)");
   render->add_option("--classify", classify,
@@ -316,22 +301,12 @@ int run(int argc, char** argv) {
       }
       if (levels == 0) levels = -1;  // none
     }
-    // Level 0 and the pyramid are built under a partial name and renamed
-    // together, so OUT appears complete or not at all.
-    const std::string partial = cc.output + ".partial-" + std::to_string(::getpid());
-    try {
-      const auto t0 = std::chrono::steady_clock::now();
-      const ConvertReport r = convertToStore(*reader, partial, cc.options);
-      const int built = levels < 0 ? 0 : buildPyramid(partial, levels, cc.options);
-      std::filesystem::rename(partial, cc.output);
-      std::cerr << "clvr: wrote " << cc.output << ": " << r.bricks << " bricks, " << built << " pyramid levels, "
-                << r.bytes_read << " bytes read, " << r.bytes_written << " written (level 0) in "
-                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove_all(partial, ec);
-      throw;
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const StoreWriteReport w = writeStore(*reader, cc.output, cc.options, levels);
+    std::cerr << "clvr: wrote " << cc.output << ": " << w.level0.bricks << " bricks, " << w.levels
+              << " pyramid levels, " << w.level0.bytes_read << " bytes read, " << w.level0.bytes_written
+              << " written (level 0) in " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s\n";
     if (const auto* conv = dynamic_cast<const ConvertingReader*>(reader.get())) {
       const NonFiniteReport nf = conv->nonFinite();
       if (nf.scanned)

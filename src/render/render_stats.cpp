@@ -30,6 +30,7 @@ nlohmann::json RenderStats::toJson() const {
   if (!kernel.empty()) j["kernel"] = kernel;
   j["slots"] = slots;
   j["warnings"] = warnings;
+  j["input"] = {{"mode", input_mode}, {"bytes_decoded", input_bytes_decoded}};
   return j;
 }
 
