@@ -34,6 +34,18 @@ AxisCells axisCells(const BrickSource& src, const Box3& data_box, const Box3& co
   return ax;
 }
 
+// Brick `index`'s ranges: from the source when it has them, else from the
+// block's samples when they hold the brick's data box (kept by the source
+// for the next block), else read by the source.
+MacroRanges brickRanges(const BrickSource& src, int64_t index, const std::byte* data, const Box3& data_box) {
+  if (src.cellRangesReady(index)) return src.cellRanges(index);
+  const BrickInfo& b = src.brick(index);
+  if (!(intersect(data_box, b.data) == b.data)) return src.cellRanges(index);
+  MacroRanges r = macroRanges(data, data_box, b.core, src.info().dtype, b.data);
+  src.keepCellRanges(index, r);
+  return r;
+}
+
 }  // namespace
 
 MacroRanges blockMacroRanges(const BrickSource& src, const std::byte* data, const Box3& data_box, const Box3& core) {
@@ -59,7 +71,7 @@ MacroRanges blockMacroRanges(const BrickSource& src, const std::byte* data, cons
         }
         const int64_t index = src.brickIndex({bx, by, bz});
         auto it = bricks.find(index);
-        if (it == bricks.end()) it = bricks.emplace(index, src.cellRanges(index)).first;
+        if (it == bricks.end()) it = bricks.emplace(index, brickRanges(src, index, data, data_box)).first;
         const MacroRanges& br = it->second;
         const size_t j = size_t((ax[2].cell[size_t(cz)] * br.cells[1] + ax[1].cell[size_t(cy)]) * br.cells[0] +
                                 ax[0].cell[size_t(cx)]);

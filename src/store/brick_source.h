@@ -52,6 +52,13 @@ class BrickSource {
   /// every other source computes them from the brick once and keeps them.
   /// Safe to call from several threads.
   virtual MacroRanges cellRanges(int64_t index) const = 0;
+  /// Whether cellRanges(index) reads no samples (stored, or kept). When not,
+  /// a caller holding the brick's samples computes them and hands them to
+  /// keepCellRanges, so no brick is read twice.
+  virtual bool cellRangesReady(int64_t index) const = 0;
+  /// Keeps ranges computed from brick `index`'s own samples (a store that
+  /// holds them ignores this).
+  virtual void keepCellRanges(int64_t index, const MacroRanges& r) const = 0;
   /// What this source reads from, for messages ("store 'x.clvr'").
   virtual std::string describe() const = 0;
 };

@@ -53,6 +53,11 @@ void sampleRange(const std::byte* data, const Box3& data_box, const int64_t from
 }
 
 MacroRanges macroRanges(const std::byte* data, const Box3& d, const Box3& core, DType t) {
+  return macroRanges(data, d, core, t, d);
+}
+
+MacroRanges macroRanges(const std::byte* data, const Box3& d, const Box3& core, DType t, const Box3& reach) {
+  CLVR_CHECK(intersect(d, reach) == reach);
   MacroRanges r;
   r.cells = macroCellGrid(core);
   const size_t n = size_t(r.cells[0] * r.cells[1] * r.cells[2]);
@@ -66,7 +71,7 @@ MacroRanges macroRanges(const std::byte* data, const Box3& d, const Box3& core, 
         for (int a = 0; a < 3; ++a) {
           from[a] = core.lo[a] + c[a] * kMacroCell;
           to[a] = std::min(core.lo[a] + (c[a] + 1) * kMacroCell, core.hi[a]);  // last base + 1
-          to[a] = std::min(to[a], d.hi[a] - 1);
+          to[a] = std::min(to[a], reach.hi[a] - 1);
         }
         const size_t i = size_t((cz * r.cells[1] + cy) * r.cells[0] + cx);
         sampleRange(data, d, from, to, t, r.lo[i], r.hi[i]);
@@ -106,13 +111,31 @@ MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std
   return r;
 }
 
+void ComputedCellRanges::sizeFor(const BrickSource& src) const {
+  if (!done_.empty()) return;
+  done_.assign(size_t(src.brickCount()), 0);
+  cached_.resize(size_t(src.brickCount()));
+}
+
+bool ComputedCellRanges::known(const BrickSource& src, int64_t index) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sizeFor(src);
+  CLVR_CHECK(index >= 0 && index < int64_t(done_.size()), index);
+  return done_[size_t(index)] != 0;
+}
+
+void ComputedCellRanges::keep(const BrickSource& src, int64_t index, const MacroRanges& r) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sizeFor(src);
+  CLVR_CHECK(index >= 0 && index < int64_t(done_.size()), index);
+  cached_[size_t(index)] = r;
+  done_[size_t(index)] = 1;
+}
+
 MacroRanges ComputedCellRanges::get(const BrickSource& src, int64_t index) const {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (done_.empty()) {
-      done_.assign(size_t(src.brickCount()), 0);
-      cached_.resize(size_t(src.brickCount()));
-    }
+    sizeFor(src);
     CLVR_CHECK(index >= 0 && index < int64_t(done_.size()), index);
     if (done_[size_t(index)]) return cached_[size_t(index)];
   }
@@ -122,9 +145,7 @@ MacroRanges ComputedCellRanges::get(const BrickSource& src, int64_t index) const
   std::vector<std::byte> buf;
   src.readBrick(index, buf);
   MacroRanges r = macroRanges(buf.data(), b.data, b.core, src.info().dtype);
-  std::lock_guard<std::mutex> lock(mutex_);
-  cached_[size_t(index)] = r;
-  done_[size_t(index)] = 1;
+  keep(src, index, r);
   return r;
 }
 

@@ -40,6 +40,10 @@ Index3 macroCellGrid(const Box3& core);
 /// Ranges over the core `core` of samples `data` (type `t`, x fastest) that
 /// fill `data_box`, which holds the core with its ghosts.
 MacroRanges macroRanges(const std::byte* data, const Box3& data_box, const Box3& core, DType t);
+/// The same for a core whose own data box `reach` (inside `data_box`) bounds
+/// what its cells read: macroRanges over just the samples of `reach`, read
+/// from the larger buffer (a brick's ranges from a block's samples).
+MacroRanges macroRanges(const std::byte* data, const Box3& data_box, const Box3& core, DType t, const Box3& reach);
 
 /// The range [lo, hi] of the samples in the inclusive box [from, to] of
 /// `data` (lo > hi when all are NaN).
@@ -59,9 +63,16 @@ MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std
 /// volumes, stores written before format version 2). Thread-safe.
 class ComputedCellRanges {
  public:
+  /// Brick `index`'s ranges, computed by reading the brick if not kept yet.
   MacroRanges get(const BrickSource& src, int64_t index) const;
+  /// Whether brick `index`'s ranges are kept (then get reads nothing).
+  bool known(const BrickSource& src, int64_t index) const;
+  /// Keeps ranges computed from brick `index`'s samples elsewhere.
+  void keep(const BrickSource& src, int64_t index, const MacroRanges& r) const;
 
  private:
+  void sizeFor(const BrickSource& src) const;  // with mutex_ held
+
   mutable std::mutex mutex_;
   mutable std::vector<MacroRanges> cached_;  ///< by brick index
   mutable std::vector<uint8_t> done_;        ///< whether cached_[i] is computed

@@ -25,6 +25,8 @@ class RegionSource : public BrickSource {
   void readBrick(int64_t index, std::vector<std::byte>& out) const override;
   /// Computed from the brick the first time it is asked for, then kept.
   MacroRanges cellRanges(int64_t index) const override { return cells_.get(*this, index); }
+  bool cellRangesReady(int64_t index) const override { return cells_.known(*this, index); }
+  void keepCellRanges(int64_t index, const MacroRanges& r) const override { cells_.keep(*this, index, r); }
   std::string describe() const override { return reader_->describe(); }
   /// The reader underneath.
   const RegionReader& reader() const { return *reader_; }

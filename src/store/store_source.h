@@ -32,6 +32,10 @@ class StoreSource : public BrickSource {
   /// mismatch throws CorruptDataError); computed from the brick once and kept
   /// when the store has none (storesCellRanges() false).
   MacroRanges cellRanges(int64_t index) const override;
+  bool cellRangesReady(int64_t index) const override { return cells_file_ || computed_.known(*this, index); }
+  void keepCellRanges(int64_t index, const MacroRanges& r) const override {
+    if (!cells_file_) computed_.keep(*this, index, r);
+  }
   std::string describe() const override;
   /// Whether the store holds its bricks' cell ranges (format version 2 with
   /// this clvr's kMacroCell). The CLI notes when it does not.

@@ -71,13 +71,22 @@ class CountingSource : public BrickSource {
   int64_t brickSize() const override { return s_.brickSize(); }
   int ghost() const override { return s_.ghost(); }
   const BrickInfo& brick(int64_t i) const override { return s_.brick(i); }
-  void readBrick(int64_t i, std::vector<std::byte>& out) const override { s_.readBrick(i, out); }
+  void readBrick(int64_t i, std::vector<std::byte>& out) const override {
+    ++reads;
+    s_.readBrick(i, out);
+  }
   MacroRanges cellRanges(int64_t i) const override {
     ++asked;
     return s_.cellRanges(i);
   }
+  bool cellRangesReady(int64_t i) const override { return s_.cellRangesReady(i); }
+  void keepCellRanges(int64_t i, const MacroRanges& r) const override {
+    ++asked;
+    s_.keepCellRanges(i, r);
+  }
   std::string describe() const override { return s_.describe(); }
-  mutable int asked = 0;
+  mutable int asked = 0;  ///< bricks whose ranges were looked up or kept
+  mutable int reads = 0;
 
  private:
   const BrickSource& s_;
@@ -85,7 +94,9 @@ class CountingSource : public BrickSource {
 
 // blockMacroRanges against macroRanges over the block's samples, for random
 // blocks of `src`: unions of bricks (level-0 blocks) and boxes at any
-// offset (coarse levels' blocks). Returns the cell ranges asked of bricks.
+// offset (coarse levels' blocks). Returns the bricks whose ranges were used.
+// A union of bricks holds its bricks' data boxes, so it never reads a brick
+// (a source that stores no ranges keeps those the block's samples give).
 int expectBlockRangesFromSamples(const BrickSource& src, const std::vector<std::byte>& volume, std::mt19937& rng) {
   const VolumeInfo& v = src.info();
   const CountingSource counting(src);
@@ -105,7 +116,11 @@ int expectBlockRangesFromSamples(const BrickSource& src, const std::vector<std::
     const Box3 data = growClamped(core, src.ghost(), v.dims);
     const std::vector<std::byte> bytes = test::extractBox(volume, v, data);
     const MacroRanges expect = macroRanges(bytes.data(), data, core, v.dtype);
+    const int reads = counting.reads;
     const MacroRanges got = blockMacroRanges(counting, bytes.data(), data, core);
+    if (k % 2 == 0) {
+      EXPECT_EQ(counting.reads, reads) << "block " << k << " read a brick";
+    }
     EXPECT_EQ(got.cells, expect.cells);
     for (size_t c = 0; c < expect.lo.size(); ++c) {
       // Bit-exact, NaN-free: the same floats the samples give.
