@@ -44,6 +44,8 @@ Prefetcher::~Prefetcher() {
   for (auto& t : threads_) t.join();
   for (auto& [buffer, event] : busy_)
     if (event()) event.wait();  // the device may still be reading the buffer
+  for (Slot& s : slots_)
+    if (s.gate_open) s.answer.wait();  // ... or writing an answer into the caller's frame
 }
 
 size_t Prefetcher::takeBuffer(std::unique_lock<std::mutex>& lock, size_t) {

@@ -57,7 +57,8 @@ class Prefetcher {
     std::function<void(size_t, std::byte*, Staged&)> work;
   };
   Prefetcher(Plan plan, StagingPool& pool, int threads);
-  /// Stops the threads and waits until the device has read every buffer.
+  /// Stops the threads and waits until the device has read every buffer and
+  /// written every answer (so the caller may free them, also on an exception).
   ~Prefetcher();
   Prefetcher(const Prefetcher&) = delete;
   Prefetcher& operator=(const Prefetcher&) = delete;

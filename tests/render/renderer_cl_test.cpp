@@ -47,8 +47,9 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
 }
 
 TEST(Renderer, ReadAheadStaysWithinHostMemoryAndMatchesTheReference) {
-  // Many small blocks, a device pool of a few slots and a host budget of a
-  // few blocks: every frame reads and evicts, the read-ahead is bounded.
+  // Many small blocks, a device pool with fewer slots than blocks and a host
+  // budget of six blocks: every frame reads and evicts, the read-ahead is
+  // bounded by --host-mem.
   auto src = test::fieldVolume("smooth", 128, DType::U8, 16);
   RenderSettings s = test::baseSettings(48, 48);
   s.block_cost_s = 1e-4;
