@@ -13,7 +13,7 @@ namespace {
 TEST(Residency, EvictsLeastRecentlyUsed) {
   DeviceContext& dev = test::testDevice();
   const SlotShape shape{{8, 8, 8}, 512};
-  DeviceMemoryLedger ledger(2 * 512);  // room for exactly two uint8 slots
+  DeviceMemoryLedger ledger(2 * slotBytes(Storage::Buffer, DType::U8, shape));  // room for exactly two slots
   ResidencyManager rm(dev, ledger, Storage::Buffer, DType::U8, shape, 2);
   std::vector<std::byte> data(512);
   int loads = 0;
