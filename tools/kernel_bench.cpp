@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
         throw InputError(fmt("unknown argument '", a, "'"));
     }
     if (quick) sizes = {64}, image = 64, repeats = 1;
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines as they come, also into a file
     DeviceContext dev(device);
     std::printf("device: %s\n", dev.limits().name.c_str());
     if (!profile.empty()) return profileVariant(dev, parseKernelChoice(profile), sizes.front(), image, repeats);
