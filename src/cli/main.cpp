@@ -22,7 +22,10 @@
 #include "store/memory_source.h"
 #include "store/pyramid.h"
 #include "store/region_source.h"
+#include "store/stale_debris.h"
 #include "store/store_source.h"
+#include "store/store_verify.h"
+#include "store/volume_summary.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -175,6 +178,31 @@ int runRender(RenderOptions& o, const std::string& size, const std::string& eye,
   return 0;
 }
 
+int runInfo(const std::string& path, const RawFlags& raw, bool scan, bool json) {
+  const VolumeSummary summary = summarizeVolume(path, raw, scan);
+  std::cout << (json ? summary.toJson().dump(2) + "\n" : summary.toText());
+  return 0;
+}
+
+/// Prints each bad brick as it is found and a closing line; exit 1 if any.
+int runVerify(const std::string& store) {
+  const VerifyReport r = verifyStore(store, [&](const BadBrick& b) {
+    std::cerr << "clvr: verify: " << store << (b.level ? fmt("/lod", b.level) : "") << ": brick " << b.index
+              << " is corrupt: " << b.reason << "\n";
+  });
+  for (const std::string& p : r.problems) std::cerr << "clvr: verify: " << store << ": " << p << "\n";
+  const double mbs = r.seconds > 0 ? double(r.bytes) / r.seconds / 1e6 : 0.0;
+  if (r.ok()) {
+    std::cerr << "clvr: verify: " << store << ": ok, " << r.bricks << " bricks in " << r.levels << " levels, "
+              << r.bytes << " bytes in " << r.seconds << " s (" << mbs << " MB/s)\n";
+    return 0;
+  }
+  std::cerr << "clvr: error: verify " << store << ": " << r.bad.size() << " of " << r.bricks
+            << " bricks corrupt" << (r.problems.empty() ? "" : fmt(", ", r.problems.size(), " store problems"))
+            << "\n";
+  return 1;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"clvr: out-of-core OpenCL volume renderer"};
   app.require_subcommand(1);
@@ -185,7 +213,7 @@ int run(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "render a volume to an image");
   render->add_option("input", ro.input, "store, .json sidecar, raw file (with --dims/--dtype), .nrrd/.nhdr, .nii[.gz], .mha/.mhd, .tif, or a folder/glob of slices");
   render->add_flag("--demo", ro.demo, "render the built-in procedural volume (no input file)");
-  render->add_option("-o,--output", ro.output, "output image (.png, .exr, .tif)")->required();
+  render->add_option("-o,--output", ro.output, "output image (.png, .jpg, .exr, .tif)")->required();
   render->add_option("--size", size, "image size WxH (default 512x512)");
   render->add_option("--eye", eye, "camera position X,Y,Z (world units)");
   render->add_option("--center", center, "point looked at X,Y,Z (default: the volume's centre)");
@@ -232,6 +260,19 @@ int run(int argc, char** argv) {
 
   app.add_subcommand("devices", "list the OpenCL devices");
 
+  std::string info_path;
+  RawFlags info_raw;
+  bool info_scan = false, info_json = false;
+  CLI::App* info = app.add_subcommand("info", "show what a store or volume file holds");
+  info->add_option("path", info_path, "store directory or any input clvr reads")->required();
+  info->add_flag("--scan", info_scan, "read every sample once for the value range and histogram");
+  info->add_flag("--json", info_json, "print one JSON object instead of text");
+  addRawFlags(info, info_raw);
+
+  std::string verify_path;
+  CLI::App* verify = app.add_subcommand("verify", "check every brick of a store against its checksum");
+  verify->add_option("store", verify_path, "store directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -252,8 +293,12 @@ int run(int argc, char** argv) {
   if (!(ro.settings.lod_pixels > 0.0)) throw InputError("--lod-pixels: expected a positive number of pixels");
   if (render->parsed())
     return runRender(ro, size, eye, center, up, orbit, device_mem, host_mem, storage, filter, classify, background);
+  if (info->parsed()) return runInfo(info_path, info_raw, info_scan, info_json);
+  if (verify->parsed()) return runVerify(verify_path);
   if (convert->parsed()) {
     if (!mem.empty()) cc.options.mem_bytes = parseBytes(mem, "--mem");
+    for (const std::string& d : removeStaleDebris(cc.output))
+      std::cerr << "clvr: removed '" << d << "', left by a conversion that was killed\n";
     if (std::filesystem::exists(cc.output))
       throw InputError(fmt("'", cc.output, "' already exists; remove it or choose another name"));
     const std::unique_ptr<RegionReader> reader = openVolume(cc.input, cc.raw);

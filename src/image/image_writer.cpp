@@ -24,8 +24,9 @@ std::string extensionOf(const std::string& path) {
 
 void checkImagePath(const std::string& path) {
   const std::string ext = extensionOf(path);
-  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
-    throw InputError(fmt("-o '", path, "': unsupported image format '", ext, "' (expected .png, .exr or .tif)"));
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
+    throw InputError(
+        fmt("-o '", path, "': unsupported image format '", ext, "' (expected .png, .jpg, .exr or .tif)"));
 }
 
 std::vector<float> compositeOverBackground(const ImageRGBA& img, const glm::dvec3& bg) {
@@ -49,7 +50,8 @@ void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3&
   std::vector<uint8_t> u8;
   std::vector<uint16_t> u16;
   const void* pixels = rgb.data();
-  if (ext == ".png") {
+  const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+  if (ext == ".png" || jpeg) {
     type = OIIO::TypeDesc::UINT8;
     u8.resize(rgb.size());
     for (size_t i = 0; i < rgb.size(); ++i) u8[i] = uint8_t(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255.0f));
@@ -64,6 +66,7 @@ void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3&
   auto out = OIIO::ImageOutput::create(tmp.string());
   if (!out) throw InputError(fmt("-o '", path, "': OpenImageIO cannot write this format: ", OIIO::geterror()));
   OIIO::ImageSpec spec(img.width, img.height, 3, type);
+  if (jpeg) spec.attribute("Compression", "jpeg:95");  // quality 95: visually lossless, ~1/8 the PNG size
   bool ok = out->open(tmp.string(), spec) && out->write_image(type, pixels) && out->close();
   if (!ok) {
     const std::string err = out->geterror();

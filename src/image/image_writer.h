@@ -12,7 +12,8 @@
 namespace clvr {
 
 /// Writes `img` (premultiplied RGBA) over `background` to `path`; the
-/// extension picks the format: .png 8-bit (rounding clamp(x,0,1)*255),
+/// extension picks the format: .png and .jpg/.jpeg (quality 95) 8-bit
+/// (rounding clamp(x,0,1)*255),
 /// .tif 16-bit, .exr float. Throws InputError for other extensions or when
 /// the file cannot be written.
 void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3& background);
