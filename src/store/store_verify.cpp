@@ -20,8 +20,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // Bricks are read in runs of consecutive offsets up to this many bytes: large
-// enough for full disk bandwidth, small enough to keep memory flat.
-constexpr uint64_t kChunkBytes = uint64_t(64) << 20;
+// enough for full disk bandwidth, small enough that the reused buffer stays in
+// cache (64 MiB runs were 1.7x slower from the page cache: first-touch faults
+// and a cold buffer).
+constexpr uint64_t kChunkBytes = uint64_t(8) << 20;
 
 void verifyLevel(const fs::path& dir, int level, VerifyReport& r, const std::function<void(const BadBrick&)>& on_bad) {
   const std::string manifest_path = (dir / kManifestFile).string();
