@@ -1,5 +1,6 @@
 # The core library holds every stage (one folder each, see README.md); the
-# `clvr` executable is only src/cli.
+# public API (include/clvr, implemented in src/api) is a thin layer over it;
+# the `clvr` executable is only src/cli, built on that API.
 file(GLOB core_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/util/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/partition/*.cpp
@@ -7,12 +8,34 @@ file(GLOB core_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
 add_library(clvr_core STATIC ${core_sources})
 clvr_embed_kernels(clvr_core)
-target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels)
+# Position-independent: the core is linked into libclvr.so and the Python module.
+set_target_properties(clvr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels
+  ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(clvr_core PUBLIC CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120
   CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL PkgConfig::OIIO glm::glm
   nlohmann_json::nlohmann_json PkgConfig::XXHASH ZLIB::ZLIB)
 
+# The API, compiled once: linked statically into the CLI, the tests and the
+# Python module (clvr_api), and as the installed libclvr.so (clvr::clvr).
+file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*.cpp)
+add_library(clvr_api_objects OBJECT ${api_sources})
+set_target_properties(clvr_api_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(clvr_api_objects PUBLIC clvr_core)
+target_compile_definitions(clvr_api_objects PRIVATE CLVR_VERSION="${PROJECT_VERSION}")
+
+add_library(clvr_api STATIC $<TARGET_OBJECTS:clvr_api_objects>)
+target_link_libraries(clvr_api PUBLIC clvr_core)
+
+add_library(clvr_shared SHARED $<TARGET_OBJECTS:clvr_api_objects>)
+target_link_libraries(clvr_shared PRIVATE clvr_core)
+target_include_directories(clvr_shared PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(clvr_shared PROPERTIES OUTPUT_NAME clvr EXPORT_NAME clvr
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+add_library(clvr::clvr ALIAS clvr_shared)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(clvr ${cli_sources})
-target_link_libraries(clvr PRIVATE clvr_core CLI11::CLI11)
+target_link_libraries(clvr PRIVATE clvr_api CLI11::CLI11)

@@ -33,3 +33,17 @@ if(CLVR_BUILD_TOOLS)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
 endif()
+
+# The installed package: `cmake --install` into a fresh prefix, then
+# examples/ configured, built and run against it (see the script).
+add_test(NAME Install.ExampleBuildsAgainstThePackage
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/example_against_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.ExampleBuildsAgainstThePackage PROPERTIES LABELS opencl)
+
+# The Python module's tests (python/tests), against the build tree's package.
+if(CLVR_PYTHON)
+  add_test(NAME Python.Module
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.Module PROPERTIES LABELS opencl
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CLVR_BINARY=$<TARGET_FILE:clvr>;PYTHONDONTWRITEBYTECODE=1")
+endif()

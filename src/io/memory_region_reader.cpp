@@ -16,10 +16,16 @@ MemoryRegionReader::MemoryRegionReader(std::vector<std::byte> data, const Volume
                          info_.dims[2], " ", dtypeName(info_.dtype), " needs ", info_.bytes()));
 }
 
+MemoryRegionReader::MemoryRegionReader(const std::byte* samples, const VolumeInfo& info, std::string name)
+    : view_(samples), info_(info), name_(std::move(name)) {
+  validateVolumeInfo(info_, name_);
+  CLVR_CHECK(view_ != nullptr);
+}
+
 void MemoryRegionReader::readBox(const Box3& box, std::byte* out) const {
   checkBoxInVolume(box, info_);
   const Box3 all{{0, 0, 0}, info_.dims};
-  copyBox(data_.data(), all, out, box, box, dtypeBytes(info_.dtype));
+  copyBox(samples(), all, out, box, box, dtypeBytes(info_.dtype));
 }
 
 }  // namespace clvr

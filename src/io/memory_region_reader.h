@@ -16,15 +16,22 @@ class MemoryRegionReader : public RegionReader {
   /// Takes `data` (info.bytes() bytes); throws InputError naming `name` if
   /// `info` is invalid or the size does not match.
   MemoryRegionReader(std::vector<std::byte> data, const VolumeInfo& info, std::string name = "memory volume");
+  /// A view of `samples` (info.bytes() bytes), which the caller keeps alive
+  /// and unchanged while the reader exists: nothing is copied (the Python
+  /// module renders NumPy arrays this way).
+  MemoryRegionReader(const std::byte* samples, const VolumeInfo& info, std::string name = "memory volume");
 
   const VolumeInfo& info() const override { return info_; }
   void readBox(const Box3& box, std::byte* out) const override;
   std::string describe() const override { return name_; }
-  /// All samples of the volume.
+  /// All samples of the volume (empty for a view: see samples()).
   const std::vector<std::byte>& data() const { return data_; }
+  /// Where the samples are: data()'s buffer, or the viewed memory.
+  const std::byte* samples() const { return view_ ? view_ : data_.data(); }
 
  private:
   std::vector<std::byte> data_;
+  const std::byte* view_ = nullptr;  ///< set for a view
   VolumeInfo info_;
   std::string name_;
 };

@@ -307,7 +307,10 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
   std::vector<cl::Event> kernel_events, composite_events;
   RenderStats st;
   st.blocks_total = int(leaves);
+  uint64_t visited = 0;
   for (const int id : order) {
+    if (s.progress) s.progress(visited, leaves);
+    ++visited;
     const BspLeaf& leaf = plan.tree.leaves[size_t(id)];
     st.block_sizes.push_back({leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)});
     if (leaf.empty) {
@@ -449,6 +452,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
 
   ImageRGBA img(s.width, s.height);
   q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, pixels * 16, img.rgba.data());
+  if (s.progress) s.progress(leaves, leaves);
   std::vector<cl_uint> counts(kCounters);
   q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
   std::vector<cl_uint> contrib(leaves);

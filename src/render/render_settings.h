@@ -12,6 +12,7 @@
 #include "cl/residency.h"
 #include "render/camera.h"
 #include "render/transfer_function.h"
+#include "util/progress.h"
 
 namespace clvr {
 
@@ -56,6 +57,9 @@ struct RenderSettings {
   double lod_pixels = 1.0;
   Classify classify = Classify::Post;
   int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
+  /// Called with (BSP leaves visited, leaves) as the frame's blocks are
+  /// visited (culled ones count too); empty: no reports.
+  ProgressFn progress;
 
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {

@@ -81,6 +81,11 @@ TransferFunction loadTransferFunction(const std::string& arg, double vlo, double
     }
     return tf;
   }
+  // Inline JSON (the Python module's list of points): an object, or just the points.
+  const size_t first = arg.find_first_not_of(" \t\n");
+  if (first != std::string::npos && arg[first] == '{') return parseTransferFunction(arg, "--tf");
+  if (first != std::string::npos && arg[first] == '[')
+    return parseTransferFunction("{\"points\": " + arg + "}", "--tf");
   if (!std::filesystem::exists(arg))
     throw InputError(fmt("--tf '", arg, "': no such file, and not a preset (grey, fire, bone, demo)"));
   std::ifstream in(arg);

@@ -27,8 +27,9 @@ struct TransferFunction {
 
 /// Parses a JSON transfer function; throws InputError naming the file.
 TransferFunction parseTransferFunction(const std::string& json_text, const std::string& what);
-/// `arg` is a file path, or a preset name ("grey", "fire", "bone", "demo")
-/// laid over the value range [vlo, vhi].
+/// `arg` is a file path, a preset name ("grey", "fire", "bone", "demo")
+/// laid over the value range [vlo, vhi], or inline JSON: an object as in a
+/// file, or its list of points "[[v, r, g, b, a], ...]".
 TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi);
 
 /// The sampled table: premultiplied colour and opacity corrected for `step`

@@ -11,7 +11,18 @@ namespace clvr {
 
 MemorySource::MemorySource(std::vector<std::byte> data, const VolumeInfo& info, int64_t brick_size, int ghost)
     : reader_(std::move(data), info), brick_size_(brick_size), ghost_(ghost) {
-  validateBrickParams(brick_size, ghost, reader_.describe());
+  computeRanges();
+}
+
+MemorySource::MemorySource(const std::byte* samples, const VolumeInfo& info, int64_t brick_size, int ghost,
+                           std::string name)
+    : reader_(samples, info, std::move(name)), brick_size_(brick_size), ghost_(ghost) {
+  computeRanges();
+}
+
+void MemorySource::computeRanges() {
+  const VolumeInfo& info = reader_.info();
+  validateBrickParams(brick_size_, ghost_, reader_.describe());
   bricks_ = layoutBricks(info, brick_size_, ghost_);
   std::vector<std::byte> buf;
   for (int64_t i = 0; i < int64_t(bricks_.size()); ++i) {

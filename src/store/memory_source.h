@@ -17,6 +17,10 @@ class MemorySource : public BrickSource {
   /// Takes `data` (info.bytes() bytes, x fastest); throws InputError if the
   /// grid, the buffer size or the brick parameters are invalid.
   MemorySource(std::vector<std::byte> data, const VolumeInfo& info, int64_t brick_size = 64, int ghost = 2);
+  /// Bricks over `samples` without a copy; the caller keeps them alive and
+  /// unchanged while the source exists (MemoryRegionReader's view).
+  MemorySource(const std::byte* samples, const VolumeInfo& info, int64_t brick_size = 64, int ghost = 2,
+               std::string name = "memory volume");
 
   const VolumeInfo& info() const override { return reader_.info(); }
   int64_t brickSize() const override { return brick_size_; }
@@ -28,8 +32,12 @@ class MemorySource : public BrickSource {
   const RegionReader& reader() const { return reader_; }
   /// All samples of the volume.
   const std::vector<std::byte>& data() const { return reader_.data(); }
+  /// Where the samples are (the viewed memory for a view).
+  const std::byte* samples() const { return reader_.samples(); }
 
  private:
+  void computeRanges();
+
   MemoryRegionReader reader_;
   int64_t brick_size_;
   int ghost_;

@@ -98,11 +98,16 @@ int buildPyramid(const std::string& dir, int levels, const ConvertOptions& opt) 
   std::vector<std::unique_ptr<StoreSource>> chain;
   chain.push_back(std::make_unique<StoreSource>(dir));
   if (levels <= 0) levels = autoLevels(chain[0]->info(), chain[0]->brickSize());
+  uint64_t all_bytes = 0, done_before = 0;  // progress over every level together
+  for (int l = 1; l <= levels; ++l) all_bytes += levelInfo(chain[0]->info(), l).bytes();
   for (int l = 1; l <= levels; ++l) {
     // The level below is read through a cache of a quarter of the budget;
     // the divider keeps to the rest.
     ConvertOptions o = opt;
     o.mem_bytes = opt.mem_bytes - opt.mem_bytes / 4;
+    if (opt.progress)
+      o.progress = [&, done_before](uint64_t done, uint64_t) { opt.progress(done_before + done, all_bytes); };
+    done_before += levelInfo(chain[0]->info(), l).bytes();
     const SourceRegionReader finer(*chain.back(), opt.mem_bytes / 4);
     const DownsampleReader half(finer);
     convertToStore(half, levelDir(dir, l), o);

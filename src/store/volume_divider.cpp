@@ -143,6 +143,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   const int64_t gx = (v.dims[0] + B - 1) / B, gy = (v.dims[1] + B - 1) / B, gz = (v.dims[2] + B - 1) / B;
   uint64_t offset = 0;
   int64_t next_index = 0;
+  uint64_t done_bytes = 0;  // core samples cut so far, for opt.progress
   for (int64_t bz = 0; bz < gz; ++bz)
     for (int64_t by0 = 0; by0 < gy; by0 += plan.tile_y)
       for (int64_t bx0 = 0; bx0 < gx; bx0 += plan.tile_x) {
@@ -154,6 +155,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
         CLVR_CHECK(tile_bytes <= plan.read_bytes, tile_bytes, " > ", plan.read_bytes);
         in.readBox(tile_box, tile.get());
         report.bytes_read += tile_bytes;
+        done_bytes += uint64_t(cores.count()) * uint64_t(s);
         for (int64_t by = by0; by < by1; ++by)
           for (int64_t bx = bx0; bx < bx1; ++bx) {
             const int64_t index = (bz * gy + by) * gx + bx;
@@ -175,6 +177,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
             data.write(bytes, b.bytes);
             offset += b.bytes;
           }
+        if (opt.progress) opt.progress(done_bytes, v.bytes());
       }
   tile.reset();
   cut.reset();

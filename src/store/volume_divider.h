@@ -20,6 +20,7 @@
 #include <string>
 
 #include "io/region_reader.h"
+#include "util/progress.h"
 
 namespace clvr {
 
@@ -28,6 +29,9 @@ struct ConvertOptions {
   int64_t brick_size = 64;            ///< brick core edge in samples
   int ghost = 2;                      ///< ghost width stored on every inner face
   uint64_t mem_bytes = 256ull << 20;  ///< read buffer + brick buffer budget
+  /// Called with (bytes of the volume done, its bytes) after each tile;
+  /// buildPyramid reports over all its levels together.
+  ProgressFn progress;
 };
 
 /// How the pass tiles each z-slab of bricks.

@@ -2,6 +2,7 @@
 #include "support/run_clvr.h"
 
 #include <fcntl.h>
+#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,6 +48,33 @@ CommandResult runClvr(const std::vector<std::string>& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(out_path);
   r.err = slurp(err_path);
+  return r;
+}
+
+CommandResult runClvrOnPty(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s{CLVR_BINARY};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  CommandResult r;
+  if (pid < 0) return r;
+  char buf[4096];
+  for (;;) {  // until the child closes the terminal (read fails with EIO)
+    const ssize_t n = read(master, buf, sizeof buf);
+    if (n <= 0) break;
+    r.out.append(buf, size_t(n));
+  }
+  close(master);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
 }
 

@@ -15,4 +15,8 @@ struct CommandResult {
 /// Runs clvr with `args` (no shell), with standard input closed.
 CommandResult runClvr(const std::vector<std::string>& args);
 
+/// Runs clvr with stdin, stdout and stderr on a new pseudo-terminal (as in
+/// a user's shell); `out` holds everything it wrote there, `err` is empty.
+CommandResult runClvrOnPty(const std::vector<std::string>& args);
+
 }  // namespace clvr::test

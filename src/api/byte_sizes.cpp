@@ -1,5 +1,5 @@
-// Value parsers shared by the subcommands.
-#include "cli/options.h"
+// Byte sizes from flag text, for every budget flag (--mem, --device-mem, --host-mem).
+#include "api/byte_sizes.h"
 
 #include <cctype>
 #include <cmath>

@@ -1,0 +1,196 @@
+// Render flags from text to RenderSettings, with the CLI's messages (moved
+// here from the CLI's runRender so the API and the Python module share it).
+#include "api/render_flags.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "api/byte_sizes.h"
+#include "io/header_text.h"
+#include "util/error.h"
+
+namespace clvr {
+namespace {
+
+/// Image size "WxH", each side 1..16384.
+void parseSize(const std::string& size, RenderSettings& s) {
+  const auto x = size.find('x');
+  size_t used = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("");
+    s.width = std::stoi(size.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument("");
+    s.height = std::stoi(size.substr(x + 1), &used);
+    if (used != size.size() - x - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw InputError(fmt("--size '", size, "': expected WIDTHxHEIGHT, e.g. 512x512"));
+  }
+  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
+    throw InputError(fmt("--size '", size, "': each side must be in 1..16384"));
+}
+
+/// The camera flags: a look-at camera (--eye, --center, --up) or an orbit.
+void parseCamera(const std::map<std::string, std::string>& f, RenderSettings& s) {
+  const auto get = [&](const char* k) { const auto it = f.find(k); return it == f.end() ? std::string() : it->second; };
+  const std::string eye = get("eye"), center = get("center"), up = get("up"), orbit = get("orbit");
+  if (!eye.empty() || !center.empty() || !up.empty()) {
+    if (eye.empty()) throw InputError("--center and --up need --eye");
+    s.camera.eye = parseVec3(eye, "--eye");
+    if (!center.empty()) s.camera.center = parseVec3(center, "--center");
+    if (!up.empty()) s.camera.up = parseVec3(up, "--up");
+  }
+  if (!orbit.empty()) {
+    if (!eye.empty()) throw InputError("--orbit and --eye are exclusive: give one camera");
+    std::string o3 = orbit;
+    if (std::count(o3.begin(), o3.end(), ',') == 1) o3 += ",3";
+    const glm::dvec3 a = parseVec3(o3, "--orbit");
+    s.camera.azimuth = a.x;
+    s.camera.elevation = a.y;
+    s.camera.distance = a.z;
+  }
+}
+
+void parseLod(const std::string& lod, RenderSettings& s) {
+  if (lod == "auto") {
+    s.lod = -1;
+    return;
+  }
+  try {
+    size_t used = 0;
+    s.lod = std::stoi(lod, &used);
+    if (used != lod.size() || s.lod < 0) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw InputError(fmt("--lod '", lod, "': expected auto or a level number >= 0"));
+  }
+}
+
+/// The choice flags (--storage, --filter, --classify).
+void parseChoice(const std::string& name, const std::string& v, RenderSettings& s) {
+  if (name == "storage") {
+    if (v == "image") s.storage = StorageChoice::Image;
+    else if (v == "buffer") s.storage = StorageChoice::Buffer;
+    else if (v == "auto") s.storage = StorageChoice::Auto;
+    else throw InputError(fmt("--storage '", v, "': expected image, buffer or auto"));
+  } else if (name == "filter") {
+    if (v == "manual") s.filter = Filter::Manual;
+    else if (v == "hardware") s.filter = Filter::Hardware;
+    else throw InputError(fmt("--filter '", v, "': expected hardware or manual"));
+  } else if (name == "classify") {
+    if (v == "preintegrated") s.classify = Classify::Preintegrated;
+    else if (v == "post") s.classify = Classify::Post;
+    else throw InputError(fmt("--classify '", v, "': expected post or preintegrated"));
+  }
+}
+
+}  // namespace
+
+std::string canonicalFlag(const std::string& name) {
+  std::string n = name.substr(std::min(name.find_first_not_of('-'), name.size()));
+  std::replace(n.begin(), n.end(), '_', '-');
+  return n;
+}
+
+const std::vector<std::string>& renderFlagList() {
+  static const std::vector<std::string> names{
+      "size",   "eye",    "center", "up",         "orbit",     "fov",       "ortho",        "tf",
+      "step",   "ert",    "device-mem", "host-mem", "storage", "filter",    "classify",     "background",
+      "device", "reference", "lod", "lod-pixels", "partition", "skip-corrupt", "no-cull"};
+  return names;
+}
+
+bool parseSwitch(const std::string& text, const std::string& flag) {
+  if (text.empty() || text == "true" || text == "1" || text == "on" || text == "yes") return true;
+  if (text == "false" || text == "0" || text == "off" || text == "no") return false;
+  throw InputError(fmt(flag, " '", text, "': expected true or false"));
+}
+
+double parseNumber(const std::string& text, const std::string& flag) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v))
+    throw InputError(fmt(flag, " '", text, "': expected a number"));
+  return v;
+}
+
+int64_t parseInteger(const std::string& text, const std::string& flag) {
+  size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw InputError(fmt(flag, " '", text, "': expected an integer"));
+  return int64_t(v);
+}
+
+RenderRequest parseRenderFlags(const FlagList& flags) {
+  std::map<std::string, std::string> f;
+  const auto& known = renderFlagList();
+  for (const auto& [raw_name, text] : flags) {
+    const std::string name = canonicalFlag(raw_name);
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw InputError(fmt("--", name, ": not a render option"));
+    f[name] = text;  // the last one given wins, as on the command line
+  }
+  RenderRequest r;
+  RenderSettings& s = r.settings;
+  for (const auto& [name, v] : f) {
+    const std::string flag = "--" + name;
+    if (name == "size") parseSize(v, s);
+    else if (name == "fov") s.camera.fov = parseNumber(v, flag);
+    else if (name == "ortho") s.camera.ortho_half_height = parseNumber(v, flag);
+    else if (name == "tf") r.tf = v;
+    else if (name == "step") s.step = parseNumber(v, flag);
+    else if (name == "ert") s.ert = float(parseNumber(v, flag));
+    else if (name == "device-mem") s.device_mem = parseBytes(v, flag);
+    else if (name == "host-mem") s.host_mem = parseBytes(v, flag);
+    else if (name == "storage" || name == "filter" || name == "classify") parseChoice(name, v, s);
+    else if (name == "background") s.background = parseVec3(v, flag);
+    else if (name == "device") r.device = int(parseInteger(v, flag));
+    else if (name == "reference") r.reference = parseSwitch(v, flag);
+    else if (name == "lod") parseLod(v, s);
+    else if (name == "lod-pixels") s.lod_pixels = parseNumber(v, flag);
+    else if (name == "partition") s.partition = v;
+    else if (name == "skip-corrupt") s.skip_corrupt = parseSwitch(v, flag);
+    else if (name == "no-cull") s.cull = !parseSwitch(v, flag);
+  }
+  parseCamera(f, s);
+  if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
+  if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
+  if (!(s.lod_pixels > 0.0)) throw InputError("--lod-pixels: expected a positive number of pixels");
+  return r;
+}
+
+void resolveForVolume(RenderRequest& r, const BrickSource& src, bool demo) {
+  RenderSettings& s = r.settings;
+  const VolumeInfo& v = src.info();
+  if (s.step > 0.0 && s.step < 1e-4 * std::min({v.spacing.x, v.spacing.y, v.spacing.z}))
+    throw InputError(fmt("--step ", s.step, ": below 1e-4 of the spacing; that many samples is not a render"));
+  // Presets span the data's value range: the dtype's range for integers, the
+  // bricks' recorded range (else 0..1) for floats.
+  double vlo = 0.0, vhi = 255.0;
+  if (v.dtype == DType::U16) vhi = 65535.0;
+  if (v.dtype == DType::I16) vlo = -32768.0, vhi = 32767.0;
+  if (v.dtype == DType::F32) {
+    vlo = 0.0, vhi = 1.0;
+    bool first = true;
+    for (int64_t i = 0; i < src.brickCount(); ++i) {
+      const BrickInfo& b = src.brick(i);
+      if (!b.has_range) continue;
+      vlo = first ? b.vmin : std::min<double>(vlo, b.vmin);
+      vhi = first ? b.vmax : std::max<double>(vhi, b.vmax);
+      first = false;
+    }
+    if (!(vhi > vlo)) vhi = vlo + 1.0;
+  }
+  s.tf = loadTransferFunction(r.tf.empty() ? (demo ? "demo" : "grey") : r.tf, vlo, vhi);
+}
+
+}  // namespace clvr
