@@ -138,6 +138,10 @@ using ProgressCallback = std::function<void(const Progress&)>;
 Image render(const Volume& volume, const Options& settings = {}, Stats* stats = nullptr,
              const ProgressCallback& progress = {});
 
+/// Throws the Error render() would for `settings` before it reads a volume
+/// (flags that need the volume, like a preset's range, are checked by render).
+void checkRenderSettings(const Options& settings);
+
 /// Renders one frame per entry of `frames` (e.g. orbit angles), on one
 /// device. `stats`, when given, receives one Stats per frame.
 std::vector<Image> renderFrames(const Volume& volume, const std::vector<Options>& frames,

@@ -118,7 +118,7 @@ def cli_error(*args):
 def test_bad_arguments_raise_the_cli_message(tmp_path, kwargs, flags):
     expected = cli_error("render", "--demo", "-o", tmp_path / "x.png", *flags)
     with pytest.raises(clvr.Error) as e:
-        clvr.render(clvr.Volume.demo(), **kwargs)
+        clvr.render(np.zeros((8, 8, 8), np.uint8), **kwargs)
     assert str(e.value) == expected
     assert isinstance(e.value, RuntimeError)
 
@@ -128,7 +128,7 @@ def test_bad_inputs_raise_the_cli_message(tmp_path):
     with pytest.raises(clvr.Error, match=re.escape(expected)):
         clvr.render(tmp_path / "missing.nrrd")
     with pytest.raises(clvr.Error, match="not a render option"):
-        clvr.render(clvr.Volume.demo(), sizes=(4, 4))
+        clvr.render(np.zeros((8, 8, 8), np.uint8), sizes=(4, 4))
     with pytest.raises(clvr.Error, match="expected a 3D array"):
         clvr.render(np.zeros((4, 4), np.uint8))
     with pytest.raises(clvr.Error, match="dtype int32 is not one clvr renders in place"):

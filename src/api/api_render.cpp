@@ -72,6 +72,10 @@ std::vector<Image> renderFrames(const Volume& volume, const std::vector<Options>
   });
 }
 
+void checkRenderSettings(const Options& settings) {
+  translateErrors([&] { parseRenderFlags(settings.items()); });
+}
+
 void saveImage(const std::string& path, const Image& image, const Options& settings) {
   translateErrors([&] {
     const RenderRequest r = parseRenderFlags(settings.items());

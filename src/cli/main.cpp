@@ -129,6 +129,7 @@ struct RenderCommand {
 int runRender(const RenderCommand& c) {
   checkSavePath(c.output);
   const auto [input_flags, settings] = splitInputFlags(c.flags.given());
+  checkRenderSettings(settings);  // a bad flag fails before the input is read
   const Volume volume = c.demo ? Volume::demo() : Volume::open(c.input, input_flags);
   Stats stats;
   ProgressBar bar(c.verbosity.mode(), "render", "blocks");
