@@ -8,5 +8,4 @@ set_target_properties(_clvr PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_
 configure_file(clvr/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/clvr/__init__.py COPYONLY)
 if(SKBUILD)
   install(TARGETS _clvr LIBRARY DESTINATION clvr)
-  install(FILES clvr/__init__.py DESTINATION clvr)
 endif()

@@ -13,14 +13,14 @@ file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 
 add_executable(clvr_unit_tests ${unit_tests} ${support_sources})
 target_include_directories(clvr_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clvr_unit_tests PRIVATE clvr_core GTest::gtest_main)
+target_link_libraries(clvr_unit_tests PRIVATE clvr_api GTest::gtest_main)
 target_compile_definitions(clvr_unit_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_unit_tests clvr)
 gtest_discover_tests(clvr_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(clvr_opencl_tests ${cl_tests} ${support_sources})
 target_include_directories(clvr_opencl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clvr_opencl_tests PRIVATE clvr_core GTest::gtest_main)
+target_link_libraries(clvr_opencl_tests PRIVATE clvr_api GTest::gtest_main)
 target_compile_definitions(clvr_opencl_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_opencl_tests clvr)
 gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl DISCOVERY_TIMEOUT 60)
