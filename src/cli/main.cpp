@@ -3,6 +3,7 @@
 // collects each flag's text and the API's one parser checks it. Every error
 // ends here as one line on stderr and a non-zero exit; outputs are written
 // atomically after the work succeeds, so a failure leaves no file behind.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
