@@ -13,14 +13,14 @@ file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/
 
 add_executable(clvr_unit_tests ${unit_tests} ${support_sources})
 target_include_directories(clvr_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clvr_unit_tests PRIVATE clvr_core GTest::gtest_main)
+target_link_libraries(clvr_unit_tests PRIVATE clvr_api GTest::gtest_main)
 target_compile_definitions(clvr_unit_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_unit_tests clvr)
 gtest_discover_tests(clvr_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(clvr_opencl_tests ${cl_tests} ${support_sources})
 target_include_directories(clvr_opencl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clvr_opencl_tests PRIVATE clvr_core GTest::gtest_main)
+target_link_libraries(clvr_opencl_tests PRIVATE clvr_api GTest::gtest_main)
 target_compile_definitions(clvr_opencl_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_opencl_tests clvr)
 gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl DISCOVERY_TIMEOUT 60)
@@ -56,4 +56,18 @@ if(CLVR_BUILD_TOOLS)
     COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/direct_render_bench.sh --quick --build ${PROJECT_BINARY_DIR} > direct_quick.txt && cat direct_quick.txt && test $(grep -c '^v\\.' direct_quick.txt) -eq 13 && test $(grep -c 'cached-store' direct_quick.txt) -eq 6 && test $(grep -c 'in-place' direct_quick.txt) -eq 2 && test $(grep -c ' memory ' direct_quick.txt) -eq 5 && ! grep -q nan direct_quick.txt"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(DirectRenderBench.QuickRunTimesEveryFormatAndMode PROPERTIES LABELS opencl)
+endif()
+
+# The installed package: `cmake --install` into a fresh prefix, then
+# examples/ configured, built and run against it (see the script).
+add_test(NAME Install.ExampleBuildsAgainstThePackage
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/example_against_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.ExampleBuildsAgainstThePackage PROPERTIES LABELS opencl)
+
+# The Python module's tests (python/tests), against the build tree's package.
+if(CLVR_PYTHON)
+  add_test(NAME Python.Module
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.Module PROPERTIES LABELS opencl
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CLVR_BINARY=$<TARGET_FILE:clvr>;PYTHONDONTWRITEBYTECODE=1")
 endif()

@@ -507,6 +507,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   Prefetcher pf(std::move(pp), *r.staging, kReadThreads);
   cl::CommandQueue& q = r.dev.queue();
   for (size_t i = 0; i < f.tasks.size(); ++i) {
+    if (r.s.progress) r.s.progress(i, f.tasks.size());
     const BlockTask& t = f.tasks[i];
     const auto wait = std::chrono::steady_clock::now();
     Staged& b = pf.take(i);
@@ -534,7 +535,9 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     for (const size_t k : f.tests_after[i]) r.testOcclusion(f, k, pf);
     q.flush();  // let the device start on what is queued while the host goes on
   }
-  return r.finishFrame(f, stats);
+  ImageRGBA img = r.finishFrame(f, stats);
+  if (r.s.progress) r.s.progress(f.tasks.size(), f.tasks.size());
+  return img;
 }
 
 }  // namespace clvr

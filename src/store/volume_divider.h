@@ -21,6 +21,7 @@
 
 #include "io/region_reader.h"
 #include "store/manifest.h"
+#include "util/progress.h"
 
 namespace clvr {
 
@@ -32,6 +33,9 @@ struct ConvertOptions {
   /// Format version to write: kStoreVersion, or 1 (no macro.bin), which
   /// tests use to make the stores an older clvr wrote.
   int store_version = kStoreVersion;
+  /// Called with (bytes of the volume done, its bytes) after each tile;
+  /// buildPyramid reports over all its levels together.
+  ProgressFn progress;
 };
 
 /// How the pass tiles each z-slab of bricks.
