@@ -399,7 +399,8 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     const int16 ahead = active & (next <= last);
     const vec3x16 xn = position(&o, &d, next, blk.step);
     const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
-    composite16(&acc, &taken, &active, classify16(tf, &blk, value), take, front, blk.ert);
+    /* Where every lane is in an empty cell, there is nothing to classify. */
+    if (any16(take)) composite16(&acc, &taken, &active, classify16(tf, &blk, value), take, front, blk.ert);
     active &= ahead;
     n = next;
     x = xn;
