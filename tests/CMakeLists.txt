@@ -37,4 +37,9 @@ if(CLVR_BUILD_TOOLS)
     COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/direct_render_bench.sh --quick --build ${PROJECT_BINARY_DIR} > direct_quick.txt && cat direct_quick.txt && test $(grep -c '^v\\.' direct_quick.txt) -eq 13 && test $(grep -c 'cached-store' direct_quick.txt) -eq 6 && test $(grep -c 'in-place' direct_quick.txt) -eq 2 && test $(grep -c ' memory ' direct_quick.txt) -eq 5 && ! grep -q nan direct_quick.txt"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(DirectRenderBench.QuickRunTimesEveryFormatAndMode PROPERTIES LABELS opencl)
+  # The in-place read benchmark's quick mode: both ways, three orders.
+  add_test(NAME InPlaceReadBench.QuickRunComparesPerBrickAndTiledReads
+    COMMAND sh -c "$<TARGET_FILE:in_place_read_bench> --quick > in_place_quick.txt && cat in_place_quick.txt && test $(grep -c '^per-brick' in_place_quick.txt) -eq 3 && test $(grep -c '^tiles' in_place_quick.txt) -eq 3"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(InPlaceReadBench.QuickRunComparesPerBrickAndTiledReads PROPERTIES LABELS unit)
 endif()

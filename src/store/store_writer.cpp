@@ -9,7 +9,7 @@
 
 namespace clvr {
 
-std::string partialStorePath(const std::string& out) { return out + ".partial-" + std::to_string(::getpid()); }
+static std::string partialStorePath(const std::string& out) { return out + ".partial-" + std::to_string(::getpid()); }
 
 StoreWriteReport writeStore(const RegionReader& in, const std::string& out, const ConvertOptions& opt, int levels) {
   const std::string partial = partialStorePath(out);

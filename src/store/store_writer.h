@@ -23,7 +23,4 @@ struct StoreWriteReport {
 /// removed and the error rethrown.
 StoreWriteReport writeStore(const RegionReader& in, const std::string& out, const ConvertOptions& opt, int levels);
 
-/// The partial name writeStore builds `out` under in this process.
-std::string partialStorePath(const std::string& out);
-
 }  // namespace clvr
