@@ -65,7 +65,13 @@ TEST(KilledConversion, NeverLeavesAValidStoreAtTheOutput) {
     ::kill(pid, SIGKILL);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    if (WIFSIGNALED(status)) {
+    if (WIFSIGNALED(status) && fs::exists(out)) {
+      // Killed after the rename, before the child exited: the store is complete.
+      ++finished;
+      const StoreSource s(out);
+      std::vector<std::byte> b;
+      for (int64_t i = 0; i < s.brickCount(); ++i) s.readBrick(i, b);
+    } else if (WIFSIGNALED(status)) {
       ++killed;
       // Nothing at the output path, and opening it fails with a clear error.
       EXPECT_FALSE(fs::exists(out)) << "killed after " << delay_ms << " ms";
