@@ -51,13 +51,27 @@ struct Builder {
     return bytesOf(bricks) <= limits.max_block_bytes;
   }
 
+  // The model's work for `bricks` rendered as one block.
+  BlockWork workOf(const Box3& bricks) const {
+    BlockWork w;
+    w.bytes_uploaded = bytesOf(bricks);
+    w.bytes_read = w.bytes_uploaded;  // without a view: every byte counts as read at read_byte_s
+    if (limits.view) {
+      w.rays = limits.view->rays(bricks);
+      w.samples = limits.view->samples(bricks);
+      w.skipped = limits.view->skipped(bricks);
+      w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
+      w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
+    }
+    return w;
+  }
+
   // The cost of rendering `bricks` as it is: max(1, bytes / max) blocks (a
   // fraction: ceil would favour lopsided cuts of boxes that must be cut
-  // again anyway) plus its bytes.
+  // again anyway), each with its fixed cost, plus the box's work.
   double asIs(const Box3& bricks) const {
-    const double bytes = double(bytesOf(bricks));
-    const double blocks = std::max(1.0, bytes / double(limits.max_block_bytes));
-    return blocks * limits.cost.block_s + bytes * limits.cost.byte_s;
+    const double blocks = std::max(1.0, double(bytesOf(bricks)) / double(limits.max_block_bytes));
+    return predictSeconds(limits.cost, workOf(bricks)) + (blocks - 1.0) * limits.cost.block_s;
   }
 
   // The smallest box holding every occupied brick of `bricks` (empty if none).
@@ -94,6 +108,10 @@ struct Builder {
     const bool fits_here = fits(bricks);
     const auto make_leaf = [&] {
       BspLeaf leaf{bricks, coreOf(bricks), dataOf(bricks), bytesOf(bricks), empties == n};
+      if (!leaf.empty) {
+        leaf.work = workOf(bricks);
+        leaf.predicted_s = predictSeconds(limits.cost, leaf.work);
+      }
       tree.nodes[size_t(id)].leaf = int(tree.leaves.size());
       tree.leaves.push_back(leaf);
       return id;

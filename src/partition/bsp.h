@@ -2,12 +2,14 @@
 // grid whose leaves are blocks (boxes of bricks) of different sizes, each
 // small enough for the device, and the front-to-back order of its leaves.
 //
-// Split rule: a cost model. Rendering a set of leaves costs
+// Split rule: a cost model (cost_model.h). Rendering a set of leaves costs
 //   sum over leaves that are not wholly empty of
-//     block_s                    (launch, upload latency and compositing of one block)
-//   + bytes(leaf) * byte_s       (reading and uploading its data, ghosts included)
+//     block_s                          (launches, compositing, latency)
+//   + rays * ray_s                     (its footprint's rays, for this view)
+//   + samples * sample_s + skipped * skip_s  (its samples, for this view)
+//   + bytes(leaf) * (read + upload)    (its data, ghosts included)
 // and nothing for wholly empty leaves, which are culled unread. Empty bricks
-// inside an occupied leaf are paid for as bytes. The tree is built top down
+// inside an occupied leaf are paid for as bytes and skipped samples. The tree is built top down
 // over the brick grid (split planes on brick boundaries: adaptive positions,
 // a bounded number of candidates, cheap to build). At each node every plane
 // on every axis is scored by the potential cost of its two children: zero for
@@ -28,21 +30,19 @@
 
 #include <glm/glm.hpp>
 
+#include "partition/cost_model.h"
 #include "store/brick_source.h"
 
 namespace clvr {
-
-/// The costs the split rule weighs, in seconds.
-struct CostModel {
-  double block_s = 1e-4;  ///< per block: launch, upload latency, compositing (measured per device)
-  double byte_s = 1e-9;   ///< per byte read and uploaded (~1 GB/s from page cache or disk)
-};
 
 /// What one block may be, and what blocks cost.
 struct PartitionLimits {
   uint64_t max_block_bytes = 0;    ///< data box (core + ghosts) in bytes
   Index3 max_block_dims{0, 0, 0};  ///< data box voxels per axis
   CostModel cost;
+  /// The view's work per brick (samples, rays); null: the bytes and block
+  /// terms alone decide (a partition independent of the view).
+  const ViewWork* view = nullptr;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.
@@ -52,6 +52,8 @@ struct BspLeaf {
   Box3 data;       ///< stored samples: core grown by the ghost width, clamped
   uint64_t bytes = 0;
   bool empty = false;  ///< every brick transparent: never read
+  BlockWork work;           ///< the cost model's estimate for the view it was built for
+  double predicted_s = 0.0; ///< predictSeconds of `work` (0 for empty leaves)
 };
 
 struct BspNode {

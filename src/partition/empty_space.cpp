@@ -13,4 +13,10 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
   return out;
 }
 
+std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty) {
+  std::vector<float> f(size_t(src.brickCount()), 1.0f);
+  for (size_t i = 0; i < empty.size() && i < f.size(); ++i) f[i] = empty[i] ? 0.0f : 1.0f;
+  return f;
+}
+
 }  // namespace clvr

@@ -21,4 +21,8 @@ bool brickTransparent(const BrickInfo& b, const TfTable& table);
 /// brickTransparent for every brick of `src`, by brick index.
 std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& table);
 
+/// For the cost model, the fraction of each brick's samples the renderer
+/// takes rather than skips: 0 for a transparent brick (`empty[i]`), else 1.
+std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty);
+
 }  // namespace clvr

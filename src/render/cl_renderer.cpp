@@ -12,11 +12,13 @@
 
 #include "cache/block_assembly.h"
 #include "cache/brick_cache.h"
+#include "cache/page_residency.h"
 #include "cl/cl_error.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
 #include "partition/alternatives.h"
 #include "partition/empty_space.h"
+#include "render/cost_calibration.h"
 #include "render/macro_cells.h"
 #include "render/preintegration.h"
 #include "util/error.h"
@@ -86,63 +88,6 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
   return fixedDeviceBytes(src, s) + largest;
 }
 
-Footprint blockFootprint(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi) {
-  const int W = cam.width, H = cam.height;
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  const double half_h = cam.ortho() ? cam.ortho_half_height : cam.tan_half_fov;
-  const double half_w = half_h * cam.aspect();
-  const double scale = std::max(glm::length(hi - lo), 1e-30);
-  // Invert u = ((px+0.5)/W*2-1)*half_w and v = (1-(py+0.5)/H*2)*half_h for a
-  // point with camera coordinates (u, v) on the image plane.
-  const auto add = [&](double u, double w) {
-    const double px = (u / half_w + 1.0) * 0.5 * W - 0.5;
-    const double py = (1.0 - w / half_h) * 0.5 * H - 0.5;
-    xmin = std::min(xmin, px);
-    xmax = std::max(xmax, px);
-    ymin = std::min(ymin, py);
-    ymax = std::max(ymax, py);
-  };
-  glm::dvec3 corner[8];
-  double depth[8];
-  for (int k = 0; k < 8; ++k) {
-    corner[k] = glm::dvec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z) - cam.eye;
-    depth[k] = glm::dot(corner[k], cam.forward);
-  }
-  if (cam.ortho()) {
-    for (const auto& c : corner) add(glm::dot(c, cam.right), glm::dot(c, cam.up));
-  } else {
-    const glm::dvec3 rel_lo = lo - cam.eye, rel_hi = hi - cam.eye;
-    const double m = 1e-9 * scale;
-    if (rel_lo.x <= m && rel_lo.y <= m && rel_lo.z <= m && rel_hi.x >= -m && rel_hi.y >= -m && rel_hi.z >= -m)
-      return Footprint{0, 0, W, H};  // the eye is in the box: rays start inside it
-    // The box's part in front of the near plane z = near is convex; its
-    // vertices are the corners in front and the edges' crossings of the plane.
-    const double near = 1e-7 * scale;
-    const auto project = [&](const glm::dvec3& c, double z) { add(glm::dot(c, cam.right) / z, glm::dot(c, cam.up) / z); };
-    bool any = false;
-    for (int k = 0; k < 8; ++k) {
-      if (depth[k] >= near) {
-        project(corner[k], depth[k]);
-        any = true;
-      }
-      for (int bit = 1; bit < 8; bit <<= 1) {
-        const int j = k | bit;
-        if (j == k || (depth[k] >= near) == (depth[j] >= near)) continue;
-        const double f = (near - depth[k]) / (depth[j] - depth[k]);
-        project(corner[k] + f * (corner[j] - corner[k]), near);
-      }
-    }
-    if (!any) return Footprint{};  // wholly behind the eye
-  }
-  // Pixels whose centres fall inside the projected box, widened by a hundredth
-  // of a pixel for the rounding of float rays (much less than that here).
-  constexpr double eps = 0.01;
-  const double x0 = std::max(0.0, std::ceil(xmin - eps)), x1 = std::min(double(W - 1), std::floor(xmax + eps));
-  const double y0 = std::max(0.0, std::ceil(ymin - eps)), y1 = std::min(double(H - 1), std::floor(ymax + eps));
-  if (x0 > x1 || y0 > y1) return Footprint{};
-  return Footprint{int(x0), int(y0), int(x1 - x0) + 1, int(y1 - y0) + 1};
-}
-
 RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& s, const TfTable& table) {
   const DeviceLimits& lim = dev.limits();
   const VolumeInfo& v = src.info();
@@ -170,7 +115,18 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
 
   PartitionLimits pl;
   pl.max_block_bytes = std::min(block_budget, lim.max_alloc);
-  pl.cost.block_s = s.block_cost_s > 0.0 ? s.block_cost_s : dev.blockOverheadSeconds();
+  // The cost model: fixed by the caller, the block term alone (tests: the
+  // view-independent model of blocks and bytes), or measured on the device
+  // with the view's work per brick.
+  const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
+  pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s);
+  std::unique_ptr<ViewWork> view;
+  if (!blocks_only) {
+    view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
+                                      brickOccupancy(src, empty), brickBytesOnDisk(src));
+    pl.view = view.get();
+  }
+  plan.cost = pl.cost;
   Index3 axis_max;
   for (int a = 0; a < 3; ++a)
     axis_max[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
@@ -386,6 +342,12 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     const int key = id * 32 + level;
     bool uploaded = false;
     cl::Memory* acquired = nullptr;
+    BlockTiming timing;
+    timing.leaf = id;
+    timing.predicted_s = leaf.predicted_s;
+    timing.rays = leaf.work.rays, timing.samples = leaf.work.samples, timing.skipped = leaf.work.skipped;
+    timing.bytes = leaf.bytes;
+    const double io_before = caches[size_t(level)]->ioSeconds(), upload_before = residency.uploadSeconds();
     try {
       acquired = &residency.acquire(key, dims, [&] {
         staging.resize(size_t(data.count()) * size_t(dtypeBytes(v.dtype)));
@@ -403,6 +365,8 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
       continue;
     }
     cl::Memory& mem = *acquired;
+    timing.io_s = caches[size_t(level)]->ioSeconds() - io_before;
+    timing.upload_s = residency.uploadSeconds() - upload_before;
     const MacroRanges& mr = ranges.at(key);
     occupancy.push_back(s.cull ? macroOccupancy(mr, table) : std::vector<uint8_t>(mr.lo.size(), 1));
     q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, occupancy.back().size(), occupancy.back().data());
@@ -445,6 +409,7 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
     q.enqueueNDRangeKernel(composite, cl::NullRange, global, cl::NDRange(local, local), nullptr,
                            &composite_events.back());
     st.blocks_rendered++;
+    st.block_times.push_back(timing);
   }
 
   ImageRGBA img(s.width, s.height);
@@ -461,8 +426,19 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
 
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
-    for (const auto& e : kernel_events) st.kernel_s += eventSeconds(e);
-    for (const auto& e : composite_events) st.composite_s += eventSeconds(e);
+    for (size_t i = 0; i < kernel_events.size(); ++i) {
+      BlockTiming& b = st.block_times[i];
+      b.kernel_s = eventSeconds(kernel_events[i]);
+      b.measured_s = b.kernel_s + eventSeconds(composite_events[i]) + b.io_s + b.upload_s;
+      st.kernel_s += b.kernel_s;
+      st.composite_s += eventSeconds(composite_events[i]);
+      st.predicted_s += b.predicted_s;
+    }
+    const CostModel& c = plan.cost;
+    st.cost_model = {{"block_s", c.block_s},         {"ray_s", c.ray_s},
+                     {"sample_s", c.sample_s},       {"skip_s", c.skip_s},
+                     {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
+                     {"upload_byte_s", c.upload_byte_s}};
     st.partition_s = partition_s;
     for (const auto& c : caches) {
       st.io_s += c->ioSeconds();

@@ -6,6 +6,7 @@
 
 #include "cl/device_context.h"
 #include "partition/bsp.h"
+#include "render/footprint.h"
 #include "render/image.h"
 #include "render/render_settings.h"
 #include "render/render_stats.h"
@@ -22,6 +23,7 @@ struct RenderPlan {
   uint64_t fixed_bytes = 0;   ///< frame, block image, table, counters, flags
   uint64_t macro_bytes = 0;   ///< the macro-cell occupancy buffer (largest block's cells)
   uint64_t device_mem = 0;    ///< the limit all device memory stays under
+  CostModel cost;             ///< the terms the partition was chosen by
 };
 
 /// Derives the partition and slot pool for `src` on `dev` under `settings`.
@@ -53,13 +55,6 @@ ImageRGBA renderOpenCL(const std::vector<const BrickSource*>& levels, DeviceCont
 int chooseLevel(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& spacing,
                 int levels, const RenderSettings& settings);
 
-/// The pixels [x0, x0+w) x [y0, y0+h) whose rays may meet the world-space box
-/// [lo, hi]: those whose centres project into the box's bounding rectangle
-/// (within 0.01 pixel); everything when a corner is at or behind the eye;
-/// w = 0 when none do.
-struct Footprint {
-  int x0 = 0, y0 = 0, w = 0, h = 0;
-};
-Footprint blockFootprint(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi);
+
 
 }  // namespace clvr

@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "cl/residency.h"
+#include "partition/cost_model.h"
 #include "render/camera.h"
 #include "render/transfer_function.h"
 
@@ -45,8 +46,13 @@ struct RenderSettings {
   /// "uniform:EDGE" or "octree" (partition/alternatives.h).
   std::string partition = "semi";
   /// The cost model's per-block cost in seconds; 0 measures it on the device
-  /// (tests fix it, so that their partitions do not depend on machine load).
+  /// (tests fix it, so that their partitions do not depend on machine load):
+  /// a fixed block cost alone gives the view-independent model of blocks and
+  /// bytes.
   double block_cost_s = 0.0;
+  /// A fixed cost model (every term), instead of the one measured on the
+  /// device (render/cost_calibration.h); for tests and benchmarks.
+  std::optional<CostModel> cost;
   /// Pyramid level for every block, or -1 (auto): per block the coarsest
   /// level whose voxel projects to at most lod_pixels pixels.
   int lod = 0;

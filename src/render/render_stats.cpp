@@ -25,6 +25,16 @@ nlohmann::json RenderStats::toJson() const {
   j["storage"] = storage;
   j["slots"] = slots;
   j["warnings"] = warnings;
+  nlohmann::json times = nlohmann::json::array();
+  double measured = 0.0;
+  for (const BlockTiming& b : block_times) {
+    times.push_back({{"leaf", b.leaf}, {"predicted_s", b.predicted_s}, {"measured_s", b.measured_s},
+                     {"kernel_s", b.kernel_s}, {"io_s", b.io_s}, {"upload_s", b.upload_s}, {"rays", b.rays},
+                     {"samples", b.samples}, {"skipped", b.skipped}, {"bytes", b.bytes}});
+    measured += b.measured_s;
+  }
+  j["blocks"]["times"] = times;
+  j["cost"] = {{"model", cost_model}, {"predicted_s", predicted_s}, {"measured_s", measured}};
   return j;
 }
 

@@ -12,6 +12,16 @@
 
 namespace clvr {
 
+/// One rendered block: what the cost model predicted and what it measured.
+struct BlockTiming {
+  int leaf = 0;
+  double predicted_s = 0.0;  ///< the model's total (compute, read, upload)
+  double measured_s = 0.0;   ///< kernel + composite (device events) + io + upload of this block
+  double kernel_s = 0.0, io_s = 0.0, upload_s = 0.0;
+  double rays = 0.0, samples = 0.0, skipped = 0.0;  ///< predicted work
+  uint64_t bytes = 0;
+};
+
 struct RenderStats {
   double total_s = 0, io_s = 0, upload_s = 0, kernel_s = 0, composite_s = 0, partition_s = 0;
   uint64_t bytes_read = 0;
@@ -30,6 +40,9 @@ struct RenderStats {
   std::string storage;
   int slots = 0;
   std::vector<std::array<int64_t, 3>> block_sizes;  ///< data-box voxels of every leaf
+  std::vector<BlockTiming> block_times;             ///< every rendered block, in render order
+  nlohmann::json cost_model;                        ///< the terms the partition used
+  double predicted_s = 0.0;                         ///< sum of the rendered blocks' predictions
 
   nlohmann::json toJson() const;
 };

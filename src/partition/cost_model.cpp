@@ -1,0 +1,111 @@
+// The cost model's arithmetic and its per-view work estimates.
+#include "partition/cost_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/footprint.h"
+#include "store/brick_source.h"
+#include "util/error.h"
+
+namespace clvr {
+
+double predictSeconds(const CostModel& c, const BlockWork& w) {
+  return c.block_s + w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s +
+         double(w.bytes_read) * c.read_byte_s + double(w.bytes_cached) * c.cache_byte_s +
+         double(w.bytes_uploaded) * c.upload_byte_s;
+}
+
+void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi) {
+  const VolumeInfo& v = src.info();
+  const int64_t b = src.brickSize();
+  for (int a = 0; a < 3; ++a) {
+    // Owned samples: [lo, hi) in voxels, the volume's last sample closing the upper face.
+    const int64_t l = bricks.lo[a] * b, h = std::min(v.dims[a] - 1, bricks.hi[a] * b);
+    lo[a] = v.origin[a] + double(l) * v.spacing[a];
+    hi[a] = v.origin[a] + double(std::max(l, h)) * v.spacing[a];
+  }
+}
+
+namespace {
+
+/// The fraction of rectangle r (pixel extents, i.e. centres +-0.5) on screen.
+double onScreenFraction(const ProjectedRect& r, int W, int H) {
+  const double w = r.x1 - r.x0 + 1.0, h = r.y1 - r.y0 + 1.0;
+  const double cw = std::min(r.x1 + 0.5, W - 0.5) - std::max(r.x0 - 0.5, -0.5);
+  const double ch = std::min(r.y1 + 0.5, H - 0.5) - std::max(r.y0 - 0.5, -0.5);
+  if (cw <= 0.0 || ch <= 0.0) return 0.0;
+  return std::min(1.0, (cw * ch) / (w * h));
+}
+
+/// Samples a view takes in the world box [lo, hi] (see ViewWork).
+double boxSamples(const ResolvedCamera& cam, double step, const glm::dvec3& lo, const glm::dvec3& hi) {
+  const glm::dvec3 e = hi - lo;
+  const double volume = e.x * e.y * e.z;
+  if (!(volume > 0.0)) return 0.0;
+  const ProjectedRect r = projectBox(cam, lo, hi);
+  if (!r.visible) return 0.0;
+  double pixel = 2.0 * cam.ortho_half_height / cam.height;  // world edge of one pixel's ray tube
+  if (!cam.ortho()) {
+    // At the centre's depth; a box reaching behind the eye is taken at a
+    // quarter of its diagonal, where most of its visible part lies.
+    const double z = std::max(glm::dot(0.5 * (lo + hi) - cam.eye, cam.forward), 0.25 * glm::length(e));
+    pixel = 2.0 * z * cam.tan_half_fov / cam.height;
+  }
+  const double all = volume / (step * pixel * pixel);
+  return r.inside ? std::min(all, double(cam.width) * cam.height * glm::length(e) / step)
+                  : all * onScreenFraction(r, cam.width, cam.height);
+}
+
+}  // namespace
+
+ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double step, const std::vector<float>& occupied,
+                   const std::vector<float>& on_disk)
+    : src_(src), cam_(cam), grid_(src.brickGrid()) {
+  const Index3 g = grid_;
+  CLVR_CHECK(occupied.empty() || int64_t(occupied.size()) == g[0] * g[1] * g[2]);
+  CLVR_CHECK(on_disk.empty() || int64_t(on_disk.size()) == g[0] * g[1] * g[2]);
+  const size_t n = size_t((g[0] + 1) * (g[1] + 1) * (g[2] + 1));
+  for (auto* p : {&taken_, &skipped_, &disk_, &cached_}) p->assign(n, 0.0);
+  const auto at = [&](std::vector<double>& p, int64_t x, int64_t y, int64_t z) -> double& {
+    return p[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)];
+  };
+  for (int64_t z = 1; z <= g[2]; ++z)
+    for (int64_t y = 1; y <= g[1]; ++y)
+      for (int64_t x = 1; x <= g[0]; ++x) {
+        const Box3 b{{x - 1, y - 1, z - 1}, {x, y, z}};
+        glm::dvec3 lo, hi;
+        ownedWorldBox(src, b, lo, hi);
+        const double s = boxSamples(cam, step, lo, hi);
+        const size_t i = size_t(src.brickIndex(b.lo));
+        const double f = occupied.empty() ? 1.0 : double(occupied[i]);
+        const double bytes = double(src.brick(int64_t(i)).bytes), d = on_disk.empty() ? 0.0 : double(on_disk[i]);
+        const double own4[4] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d)};
+        int k = 0;
+        for (auto* p : {&taken_, &skipped_, &disk_, &cached_}) {
+          const double own = own4[k++];
+          at(*p, x, y, z) = own + at(*p, x - 1, y, z) + at(*p, x, y - 1, z) + at(*p, x, y, z - 1) -
+                            at(*p, x - 1, y - 1, z) - at(*p, x - 1, y, z - 1) - at(*p, x, y - 1, z - 1) +
+                            at(*p, x - 1, y - 1, z - 1);
+        }
+      }
+}
+
+double ViewWork::sum(const std::vector<double>& p, const Box3& b) const {
+  const auto at = [&](int64_t x, int64_t y, int64_t z) {
+    return p[size_t((z * (grid_[1] + 1) + y) * (grid_[0] + 1) + x)];
+  };
+  const auto& l = b.lo;
+  const auto& h = b.hi;
+  return at(h[0], h[1], h[2]) - at(l[0], h[1], h[2]) - at(h[0], l[1], h[2]) - at(h[0], h[1], l[2]) +
+         at(l[0], l[1], h[2]) + at(l[0], h[1], l[2]) + at(h[0], l[1], l[2]) - at(l[0], l[1], l[2]);
+}
+
+double ViewWork::rays(const Box3& bricks) const {
+  glm::dvec3 lo, hi;
+  ownedWorldBox(src_, bricks, lo, hi);
+  const Footprint f = blockFootprint(cam_, lo, hi);
+  return double(f.w) * double(f.h);
+}
+
+}  // namespace clvr

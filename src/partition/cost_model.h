@@ -1,0 +1,83 @@
+// The partition's cost model: what one block costs to render, in seconds, as
+// a sum of terms each measured on the device at hand (render/cost_calibration.h)
+//   block_s                        launches, compositing, queue latency
+// + rays      * ray_s              rays set up over the block's footprint rectangle
+// + samples   * sample_s           samples taken in occupied macro-cells
+// + skipped   * skip_s             samples jumped over in empty macro-cells
+// + bytes_read * read_byte_s       bytes read from disk
+// + bytes_cached * cache_byte_s    bytes read from the page cache
+// + bytes_uploaded * upload_byte_s bytes copied to the device
+// and the per-view estimate of a block's work that the terms multiply. The
+// BSP (bsp.h) chooses its planes and its number of blocks by this cost.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "io/volume_info.h"
+#include "render/camera.h"
+
+namespace clvr {
+
+class BrickSource;
+
+/// Seconds per unit of each kind of work (see the file comment).
+struct CostModel {
+  double block_s = 1e-4;
+  double ray_s = 0.0;
+  double sample_s = 0.0;
+  double skip_s = 0.0;
+  double read_byte_s = 1e-9;
+  double cache_byte_s = 1e-9;
+  double upload_byte_s = 0.0;
+};
+
+/// The work one block does for one view.
+struct BlockWork {
+  double rays = 0.0;
+  double samples = 0.0;  ///< in occupied macro-cells
+  double skipped = 0.0;  ///< in empty macro-cells
+  uint64_t bytes_read = 0;    ///< from disk
+  uint64_t bytes_cached = 0;  ///< from the page cache
+  uint64_t bytes_uploaded = 0;
+};
+
+/// The model's time for `w`.
+double predictSeconds(const CostModel& c, const BlockWork& w);
+
+/// Per-brick sample estimates for one view, summed over boxes of bricks in
+/// O(1) by 3D prefix sums. A brick's samples are its owned world volume over
+/// (step * the world area one pixel covers at the brick's centre depth),
+/// times the fraction of its footprint rectangle that lies on screen; that
+/// is exact for parallel projection in the continuum limit, and first-order
+/// in the depth variation across a brick for perspective. `occupied[i]`
+/// (0..1, the fraction of brick i's macro-cells the transfer function keeps)
+/// splits them into taken and skipped samples. `on_disk[i]` (0..1, empty:
+/// all 0) is the fraction of brick i's bytes not in the page cache.
+class ViewWork {
+ public:
+  ViewWork(const BrickSource& src, const ResolvedCamera& cam, double step, const std::vector<float>& occupied,
+           const std::vector<float>& on_disk = {});
+
+  /// Rays of a block owning the bricks in `bricks` (its footprint rectangle's pixels).
+  double rays(const Box3& bricks) const;
+  /// Samples taken / skipped by a block owning the bricks in `bricks`.
+  double samples(const Box3& bricks) const { return sum(taken_, bricks); }
+  double skipped(const Box3& bricks) const { return sum(skipped_, bricks); }
+  /// Bytes of the bricks in `bricks` (ghosts included) on disk, and in the page cache.
+  double diskBytes(const Box3& bricks) const { return sum(disk_, bricks); }
+  double cachedBytes(const Box3& bricks) const { return sum(cached_, bricks); }
+
+ private:
+  double sum(const std::vector<double>& prefix, const Box3& b) const;
+  const BrickSource& src_;
+  ResolvedCamera cam_;
+  Index3 grid_;
+  std::vector<double> taken_, skipped_, disk_, cached_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
+};
+
+/// The world box [lo, hi] of the samples a block of `bricks` owns (the upper
+/// volume face included, as the owning rule says).
+void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi);
+
+}  // namespace clvr

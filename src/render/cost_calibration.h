@@ -1,0 +1,32 @@
+// Measuring the partition's cost model (partition/cost_model.h) on the device
+// at hand: a few small renders of synthetic blocks whose rays, samples and
+// skipped samples are known, solved for the per-ray, per-sample and
+// per-skipped-sample terms; the per-block term from launches alone; upload
+// and page-cache read bandwidth from timed copies; disk bandwidth from
+// O_DIRECT reads of the store being rendered. Measured once per process and
+// device configuration (~0.1-0.3 s), then kept.
+#pragma once
+
+#include <string>
+
+#include "cl/device_context.h"
+#include "partition/cost_model.h"
+#include "render/render_settings.h"
+
+namespace clvr {
+
+/// The cost model of `dev` for renders with `s`'s storage, filter and
+/// classification, measured on first use and cached for the process.
+CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s);
+
+/// The compute terms alone (block, ray, sample, skip, upload), measured now.
+CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s);
+
+/// Seconds per byte of reading `path` from disk, bypassing the page cache
+/// (O_DIRECT, up to 64 MiB from its start); 0 when O_DIRECT is not possible
+/// there (e.g. tmpfs, whose "disk" is memory).
+double measureDiskByteSeconds(const std::string& path);
+/// Seconds per byte of copying from the page cache (pread of a resident file).
+double measureCacheByteSeconds();
+
+}  // namespace clvr

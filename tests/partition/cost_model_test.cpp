@@ -1,0 +1,144 @@
+// The view-dependent cost model with fixed costs: its work estimates match
+// closed forms, and on a scene built so that the answer is clear the BSP
+// picks the partition a hand computation picks, with the predicted costs of
+// its leaves equal to the hand-computed ones.
+#include <gtest/gtest.h>
+
+#include "partition/bsp.h"
+#include "partition/cost_model.h"
+#include "render/footprint.h"
+#include "store/memory_source.h"
+
+namespace clvr {
+namespace {
+
+/// A 129 x 33 x 33 uint8 volume in 32^3 bricks: 5 x 2 x 2 bricks, of which
+/// the last on each axis owns only the upper face (zero volume).
+std::unique_ptr<MemorySource> slabVolume() {
+  VolumeInfo v;
+  v.dims = {129, 33, 33};
+  v.dtype = DType::U8;
+  return std::make_unique<MemorySource>(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 32, 2);
+}
+
+/// Looks down -z at the volume's centre; parallel rays, one world unit per
+/// pixel on a 256 x 64 image: the whole volume is on screen.
+ResolvedCamera topView(const VolumeInfo& v) {
+  CameraSpec spec;
+  const glm::dvec3 c = 0.5 * (v.boxLo() + v.boxHi());
+  spec.eye = c + glm::dvec3(0, 0, 100);
+  spec.center = c;
+  spec.up = glm::dvec3(0, 1, 0);
+  spec.ortho_half_height = 32.0;
+  return resolveCamera(spec, v, 256, 64);
+}
+
+TEST(CostModel, PredictsTheWeightedSumOfTheWork) {
+  const CostModel c{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0};
+  BlockWork w;
+  w.rays = 10, w.samples = 100, w.skipped = 1000, w.bytes_read = 7, w.bytes_cached = 11, w.bytes_uploaded = 13;
+  EXPECT_DOUBLE_EQ(predictSeconds(c, w), 1 + 2 * 10 + 3 * 100 + 4 * 1000 + 5 * 7 + 6 * 11 + 7 * 13);
+}
+
+TEST(CostModel, ParallelSamplesAreTheVolumeOverStepTimesPixelArea) {
+  const auto src = slabVolume();
+  const ResolvedCamera cam = topView(src->info());
+  const double step = 0.5;
+  // Bricks 0 and 1 on x occupied, the rest empty (occupancy 0).
+  std::vector<float> occupied(size_t(src->brickCount()), 0.0f);
+  for (int64_t y = 0; y < 2; ++y)
+    for (int64_t z = 0; z < 2; ++z)
+      for (int64_t x = 0; x < 2; ++x) occupied[size_t(src->brickIndex({x, y, z}))] = 1.0f;
+  const ViewWork w(*src, cam, step, occupied);
+  const Box3 all{{0, 0, 0}, src->brickGrid()};
+  // Owned world volume 128 x 32 x 32, pixel area 1: samples = V / step.
+  EXPECT_NEAR(w.samples(all) + w.skipped(all), 128.0 * 32 * 32 / step, 1e-6);
+  EXPECT_NEAR(w.samples(all), 64.0 * 32 * 32 / step, 1e-6);
+  EXPECT_NEAR(w.skipped(Box3{{2, 0, 0}, {5, 2, 2}}), 64.0 * 32 * 32 / step, 1e-6);
+  // Rays: the footprint rectangle of the box's owned region.
+  glm::dvec3 lo, hi;
+  ownedWorldBox(*src, all, lo, hi);
+  const Footprint f = blockFootprint(cam, lo, hi);
+  EXPECT_EQ(w.rays(all), double(f.w) * double(f.h));
+  EXPECT_EQ(f.w, 128);  // x in [0, 128] world units at one unit per pixel, edges on pixel boundaries
+  EXPECT_EQ(f.h, 32);
+}
+
+/// Occupied x-bricks 0, 3 and 4 (the face), empty 1 and 2: the choice is
+/// one block over everything, or two blocks with the empty middle culled.
+struct TwoSlabs {
+  std::unique_ptr<MemorySource> src = slabVolume();
+  ResolvedCamera cam = topView(src->info());
+  std::vector<uint8_t> empty;
+  std::vector<float> occupied;
+  TwoSlabs() {
+    empty.assign(size_t(src->brickCount()), 0);
+    occupied.assign(size_t(src->brickCount()), 1.0f);
+    for (int64_t z = 0; z < 2; ++z)
+      for (int64_t y = 0; y < 2; ++y)
+        for (const int64_t x : {1, 2}) {
+          empty[size_t(src->brickIndex({x, y, z}))] = 1;
+          occupied[size_t(src->brickIndex({x, y, z}))] = 0.0f;
+        }
+  }
+};
+
+/// The hand computation of both candidates' costs.
+struct Hand {
+  double one_block, two_blocks;
+};
+
+Hand handCosts(const CostModel& c, const TwoSlabs& s, const ViewWork& w) {
+  // Brick data boxes: x extents 34, 36, 36, 35, 3 (ghost 2, clamped to
+  // 129), and 33 + 3 on y and on z (clamped to 33); a block reads its
+  // bricks and uploads its own data box.
+  const double yz = (33.0 + 3.0) * (33.0 + 3.0);
+  const double read_all = (34.0 + 36 + 36 + 35 + 3) * yz, read_ends = (34.0 + 35 + 3) * yz;
+  const double up_all = 129.0 * 33 * 33, up_left = 34.0 * 33 * 33, up_right = 35.0 * 33 * 33;
+  // Owned volume 32^3 in each occupied slab, 64 x 32 x 32 empty; step 0.5, pixel area 1.
+  const double taken = 2 * 32.0 * 32 * 32 / 0.5, skipped = 64.0 * 32 * 32 / 0.5;
+  const Box3 all{{0, 0, 0}, s.src->brickGrid()}, left{{0, 0, 0}, {1, 2, 2}}, right{{3, 0, 0}, {5, 2, 2}};
+  Hand h;
+  h.one_block = c.block_s + c.ray_s * w.rays(all) + c.sample_s * taken + c.skip_s * skipped +
+                c.cache_byte_s * read_all + c.upload_byte_s * up_all;
+  h.two_blocks = 2 * c.block_s + c.ray_s * (w.rays(left) + w.rays(right)) + c.sample_s * taken +
+                 c.cache_byte_s * read_ends + c.upload_byte_s * (up_left + up_right);
+  return h;
+}
+
+int renderedLeaves(const BspTree& t, double* predicted) {
+  int n = 0;
+  *predicted = 0.0;
+  for (const BspLeaf& l : t.leaves)
+    if (!l.empty) ++n, *predicted += l.predicted_s;
+  return n;
+}
+
+TEST(CostModel, TheBspPicksThePartitionAHandComputationPicks) {
+  const TwoSlabs s;
+  const ViewWork w(*s.src, s.cam, 0.5, s.occupied);
+  PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
+  lim.view = &w;
+  // Samples dear, blocks cheap: skipping 64 x 32 x 32 / 0.5 empty samples
+  // costs more than a second block, so the empty middle is cut out.
+  lim.cost = CostModel{1e-5, 1e-9, 1e-8, 1e-8, 0.0, 1e-10, 1e-10};
+  Hand h = handCosts(lim.cost, s, w);
+  std::cout << "skips dear: one block " << h.one_block << " s, two blocks " << h.two_blocks << " s\n";
+  ASSERT_LT(h.two_blocks, h.one_block);
+  double predicted = 0.0;
+  BspTree t = buildBsp(*s.src, lim, s.empty);
+  EXPECT_EQ(renderedLeaves(t, &predicted), 2);
+  EXPECT_NEAR(predicted, h.two_blocks, 1e-9 * h.two_blocks);
+
+  // Blocks dear, skips cheap: one block, at the hand-computed cost.
+  lim.cost = CostModel{1e-2, 1e-9, 1e-8, 1e-10, 0.0, 1e-10, 1e-10};
+  h = handCosts(lim.cost, s, w);
+  std::cout << "blocks dear: one block " << h.one_block << " s, two blocks " << h.two_blocks << " s\n";
+  ASSERT_LT(h.one_block, h.two_blocks);
+  t = buildBsp(*s.src, lim, s.empty);
+  EXPECT_EQ(renderedLeaves(t, &predicted), 1);
+  EXPECT_NEAR(predicted, h.one_block, 1e-9 * h.one_block);
+}
+
+}  // namespace
+}  // namespace clvr
