@@ -62,6 +62,24 @@ Scene makeScene(const std::string& name, int64_t n, double (*f)(double, double, 
 
 int culled(const RenderStats& st, const char* why) { return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0; }
 
+/// Median over the rendered blocks of |predicted - measured| / measured.
+double medianBlockError(const RenderStats& st) {
+  std::vector<double> e;
+  for (const BlockTiming& b : st.block_times)
+    if (b.measured_s > 0) e.push_back(std::abs(b.predicted_s - b.measured_s) / b.measured_s);
+  if (e.empty()) return 0.0;
+  std::sort(e.begin(), e.end());
+  return e[e.size() / 2];
+}
+
+/// The frame's measured block time: what the model predicts (blocks' kernel,
+/// compositing, reads and uploads), without the frame's fixed set-up.
+double measuredBlocks(const RenderStats& st) {
+  double m = 0;
+  for (const BlockTiming& b : st.block_times) m += b.measured_s;
+  return m;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,8 +101,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> partitions{"semi", "octree"};
   for (int64_t e = 32; e <= n; e *= 2) partitions.push_back("uniform:" + std::to_string(e));
-  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %9s\n", "scene", "partition", "blocks", "of", "bytes read", "ghost",
-              "samples", "time ms");
+  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "of",
+              "bytes read", "ghost", "samples", "time ms", "pred ms", "meas ms", "block err");
   for (const Scene& sc : scenes) {
     for (const std::string& p : partitions) {
       RenderSettings s;
@@ -108,9 +126,11 @@ int main(int argc, char** argv) {
           stored += double(l.bytes);
           owned += double(l.core.count());
         }
-      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %9.1f\n", sc.name.c_str(), p.c_str(), st.blocks_rendered,
-                  st.blocks_total, (unsigned long long)st.bytes_read, owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0,
-                  (unsigned long long)st.samples, times[times.size() / 2] * 1e3);
+      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %9.1f %9.1f %9.1f %8.1f%%\n", sc.name.c_str(), p.c_str(),
+                  st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
+                  owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples,
+                  times[times.size() / 2] * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
+                  100.0 * medianBlockError(st));
     }
     std::printf("\n");
   }

@@ -9,6 +9,36 @@
 #include "util/error.h"
 
 namespace clvr {
+
+BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks) {
+  BlockWork w;
+  Box3 core;
+  const int64_t b = src.brickSize();
+  for (int a = 0; a < 3; ++a) {
+    core.lo[a] = bricks.lo[a] * b;
+    core.hi[a] = std::min(src.info().dims[a], bricks.hi[a] * b);
+  }
+  w.bytes_uploaded =
+      uint64_t(growClamped(core, src.ghost(), src.info().dims).count()) * uint64_t(dtypeBytes(src.info().dtype));
+  w.bytes_read = w.bytes_uploaded;  // without a view: every byte counts as read at read_byte_s
+  if (limits.view) {
+    w.rays = limits.view->rays(bricks);
+    w.samples = limits.view->samples(bricks);
+    w.skipped = limits.view->skipped(bricks);
+    w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
+    w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
+  }
+  return w;
+}
+
+void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits) {
+  for (BspLeaf& l : tree.leaves) {
+    if (l.empty) continue;
+    l.work = blockWork(src, limits, l.bricks);
+    l.predicted_s = predictSeconds(limits.cost, l.work);
+  }
+}
+
 namespace {
 
 struct Builder {
@@ -51,20 +81,7 @@ struct Builder {
     return bytesOf(bricks) <= limits.max_block_bytes;
   }
 
-  // The model's work for `bricks` rendered as one block.
-  BlockWork workOf(const Box3& bricks) const {
-    BlockWork w;
-    w.bytes_uploaded = bytesOf(bricks);
-    w.bytes_read = w.bytes_uploaded;  // without a view: every byte counts as read at read_byte_s
-    if (limits.view) {
-      w.rays = limits.view->rays(bricks);
-      w.samples = limits.view->samples(bricks);
-      w.skipped = limits.view->skipped(bricks);
-      w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
-      w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
-    }
-    return w;
-  }
+  BlockWork workOf(const Box3& bricks) const { return blockWork(src, limits, bricks); }
 
   // The cost of rendering `bricks` as it is: max(1, bytes / max) blocks (a
   // fraction: ceil would favour lopsided cuts of boxes that must be cut

@@ -81,6 +81,12 @@ class BspTree {
   void visit(int node, const NearLow& near_low, std::vector<int>& out) const;
 };
 
+/// The cost model's work for a block of `bricks` (its bytes, and with
+/// limits.view its rays, samples and reads for that view).
+BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks);
+/// Fills every non-empty leaf's `work` and `predicted_s` (any partition).
+void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits);
+
 /// Builds the tree over `src`'s bricks. `brick_empty[i]` marks brick i as
 /// transparent under the transfer function (may be empty: none are).
 /// Leaves the limits force are always cut; with no empty bricks, a volume

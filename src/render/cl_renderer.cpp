@@ -149,6 +149,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       plan.tree = buildOctree(src, pl, empty);
     else
       plan.tree = buildUniform(src, std::stoll(s.partition.substr(8)), empty);
+    predictLeaves(plan.tree, src, pl);
     SlotShape shape;
     uint64_t cells = 1;
     for (const BspLeaf& leaf : plan.tree.leaves) {
