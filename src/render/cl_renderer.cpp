@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include <memory>
+
+#include "cache/page_residency.h"
 #include "cl/cl_error.h"
 #include "cl/residency.h"
 #include "partition/alternatives.h"
 #include "partition/empty_space.h"
+#include "render/cost_calibration.h"
 #include "render/macro_cells.h"
 #include "render/renderer.h"
 #include "util/error.h"
@@ -37,63 +41,6 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
     largest = std::max(largest, b.bytes + kBufferSlotPadding + macroCellCount(b.core));
   }
   return fixedDeviceBytes(src, s) + largest;
-}
-
-Footprint blockFootprint(const ResolvedCamera& cam, const glm::dvec3& lo, const glm::dvec3& hi) {
-  const int W = cam.width, H = cam.height;
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  const double half_h = cam.ortho() ? cam.ortho_half_height : cam.tan_half_fov;
-  const double half_w = half_h * cam.aspect();
-  const double scale = std::max(glm::length(hi - lo), 1e-30);
-  // Invert u = ((px+0.5)/W*2-1)*half_w and v = (1-(py+0.5)/H*2)*half_h for a
-  // point with camera coordinates (u, v) on the image plane.
-  const auto add = [&](double u, double w) {
-    const double px = (u / half_w + 1.0) * 0.5 * W - 0.5;
-    const double py = (1.0 - w / half_h) * 0.5 * H - 0.5;
-    xmin = std::min(xmin, px);
-    xmax = std::max(xmax, px);
-    ymin = std::min(ymin, py);
-    ymax = std::max(ymax, py);
-  };
-  glm::dvec3 corner[8];
-  double depth[8];
-  for (int k = 0; k < 8; ++k) {
-    corner[k] = glm::dvec3((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z) - cam.eye;
-    depth[k] = glm::dot(corner[k], cam.forward);
-  }
-  if (cam.ortho()) {
-    for (const auto& c : corner) add(glm::dot(c, cam.right), glm::dot(c, cam.up));
-  } else {
-    const glm::dvec3 rel_lo = lo - cam.eye, rel_hi = hi - cam.eye;
-    const double m = 1e-9 * scale;
-    if (rel_lo.x <= m && rel_lo.y <= m && rel_lo.z <= m && rel_hi.x >= -m && rel_hi.y >= -m && rel_hi.z >= -m)
-      return Footprint{0, 0, W, H};  // the eye is in the box: rays start inside it
-    // The box's part in front of the near plane z = near is convex; its
-    // vertices are the corners in front and the edges' crossings of the plane.
-    const double near = 1e-7 * scale;
-    const auto project = [&](const glm::dvec3& c, double z) { add(glm::dot(c, cam.right) / z, glm::dot(c, cam.up) / z); };
-    bool any = false;
-    for (int k = 0; k < 8; ++k) {
-      if (depth[k] >= near) {
-        project(corner[k], depth[k]);
-        any = true;
-      }
-      for (int bit = 1; bit < 8; bit <<= 1) {
-        const int j = k | bit;
-        if (j == k || (depth[k] >= near) == (depth[j] >= near)) continue;
-        const double f = (near - depth[k]) / (depth[j] - depth[k]);
-        project(corner[k] + f * (corner[j] - corner[k]), near);
-      }
-    }
-    if (!any) return Footprint{};  // wholly behind the eye
-  }
-  // Pixels whose centres fall inside the projected box, widened by a hundredth
-  // of a pixel for the rounding of float rays (much less than that here).
-  constexpr double eps = 0.01;
-  const double x0 = std::max(0.0, std::ceil(xmin - eps)), x1 = std::min(double(W - 1), std::floor(xmax + eps));
-  const double y0 = std::max(0.0, std::ceil(ymin - eps)), y1 = std::min(double(H - 1), std::floor(ymax + eps));
-  if (x0 > x1 || y0 > y1) return Footprint{};
-  return Footprint{int(x0), int(y0), int(x1 - x0) + 1, int(y1 - y0) + 1};
 }
 
 RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& s, const TfTable& table) {
@@ -130,7 +77,18 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   for (int64_t i = 0; i < src.brickCount(); ++i) largest_brick = std::max(largest_brick, src.brick(i).bytes);
   pl.max_block_bytes = std::min({block_budget, lim.max_alloc, std::max(s.host_mem / 4, largest_brick),
                                  maxBlockVoxels(plan.kernel) * uint64_t(dtypeBytes(v.dtype))});
-  pl.cost.block_s = s.block_cost_s > 0.0 ? s.block_cost_s : dev.blockOverheadSeconds();
+  // The cost model: fixed by the caller, the block term alone (tests: the
+  // view-independent model of blocks and bytes), or measured on the device
+  // with the view's work per brick.
+  const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
+  pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s);
+  std::unique_ptr<ViewWork> view;
+  if (!blocks_only) {
+    view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
+                                      brickOccupancy(src, empty), brickBytesOnDisk(src));
+    pl.view = view.get();
+  }
+  plan.cost = pl.cost;
   Index3 axis_max;
   for (int a = 0; a < 3; ++a)
     axis_max[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
@@ -153,6 +111,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       plan.tree = buildOctree(src, pl, empty);
     else
       plan.tree = buildUniform(src, std::stoll(s.partition.substr(8)), empty);
+    predictLeaves(plan.tree, src, pl);
     SlotShape shape;
     uint64_t cells = 1;
     for (const BspLeaf& leaf : plan.tree.leaves) {

@@ -12,6 +12,16 @@
 
 namespace clvr {
 
+/// One rendered block: what the cost model predicted and what it measured.
+struct BlockTiming {
+  int leaf = 0;
+  double predicted_s = 0.0;  ///< the model's total (compute, read, upload)
+  double measured_s = 0.0;   ///< kernel + composite (device events) + io + upload of this block
+  double kernel_s = 0.0, io_s = 0.0, upload_s = 0.0;
+  double rays = 0.0, samples = 0.0, skipped = 0.0;  ///< predicted work
+  uint64_t bytes = 0;
+};
+
 struct RenderStats {
   double total_s = 0, io_s = 0, upload_s = 0, kernel_s = 0, composite_s = 0, partition_s = 0;
   double assemble_s = 0, cells_s = 0;  ///< read-ahead threads: blocks assembled (reads included), macro-cells made
@@ -36,6 +46,9 @@ struct RenderStats {
   std::vector<std::array<int64_t, 3>> block_sizes;  ///< data-box voxels of every leaf
   std::string input_mode;            ///< input.mode: store, memory, cached-store or in-place (input_source.h)
   uint64_t input_bytes_decoded = 0;  ///< input.bytes_decoded: bytes read or decompressed from the input file
+  std::vector<BlockTiming> block_times;             ///< every rendered block, in render order
+  nlohmann::json cost_model;                        ///< the terms the partition used
+  double predicted_s = 0.0;                         ///< sum of the rendered blocks' predictions
 
   nlohmann::json toJson() const;
 };

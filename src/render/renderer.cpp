@@ -81,6 +81,14 @@ struct Renderer::Impl {
     std::vector<std::vector<size_t>> tests_after;  ///< per task: the tasks whose occlusion test follows it
     std::vector<cl_uint> visible;                  ///< host copies of the occlusion answers
     std::vector<cl::Event> kernels, composites, uploads;
+    /// Per rendered block: the model's prediction and the indices of its
+    /// kernel, composite and (if uploaded this frame, else -1) upload events.
+    struct Timed {
+      BlockTiming t;
+      size_t kernel = 0, composite = 0;
+      long upload = -1;
+    };
+    std::vector<Timed> timed;
     RenderStats st;
     std::chrono::steady_clock::time_point start;
     uint64_t read0 = 0, uploaded0 = 0;
@@ -118,6 +126,8 @@ struct Renderer::Impl {
   std::shared_ptr<const BlockCells> blockCells(const std::byte* data, const BlockTask& t) const;
   cl::Memory& uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done);
   void castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc);
+  /// Records the cost model's prediction and the events of a block just cast.
+  void timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const;
   void compositeBlock(Frame& f, const BlockTask& t);
   void testOcclusion(Frame& f, size_t k, Prefetcher& pf);
   ImageRGBA finishFrame(Frame& f, RenderStats* stats);
@@ -364,6 +374,24 @@ cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b,
   return m;
 }
 
+void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const {
+  // The model's prediction for this frame: a block already resident reads
+  // and uploads nothing.
+  const BspLeaf& leaf = plan.tree.leaves[size_t(t.leaf)];
+  BlockWork w = leaf.work;
+  if (!uploaded) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0;
+  Frame::Timed timed;
+  timed.t.leaf = t.leaf;
+  timed.t.predicted_s = predictSeconds(plan.cost, w);
+  timed.t.rays = w.rays, timed.t.samples = w.samples, timed.t.skipped = w.skipped;
+  timed.t.bytes = leaf.bytes;
+  timed.t.io_s = uploaded ? b.assemble_s : 0.0;
+  timed.kernel = f.kernels.size() - 1;
+  timed.composite = f.composites.size() - 1;
+  timed.upload = uploaded ? long(f.uploads.size()) - 1 : -1;
+  f.timed.push_back(timed);
+}
+
 void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc) {
   const VolumeInfo& v = src.info();
   if (!raycast()) {
@@ -457,6 +485,18 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
     }
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
+    for (auto& b : f.timed) {
+      b.t.kernel_s = eventSeconds(f.kernels[b.kernel]);
+      b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
+      b.t.measured_s = b.t.kernel_s + eventSeconds(f.composites[b.composite]) + b.t.io_s + b.t.upload_s;
+      st.predicted_s += b.t.predicted_s;
+      st.block_times.push_back(b.t);
+    }
+    const CostModel& c = plan.cost;
+    st.cost_model = {{"block_s", c.block_s},         {"ray_s", c.ray_s},
+                     {"sample_s", c.sample_s},       {"skip_s", c.skip_s},
+                     {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
+                     {"upload_byte_s", c.upload_byte_s}};
     for (const auto& e : f.kernels) st.kernel_s += eventSeconds(e);
     for (const auto& e : f.composites) st.composite_s += eventSeconds(e);
     for (const auto& e : f.uploads) st.upload_s += eventSeconds(e);
@@ -520,9 +560,11 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     } else {
       try {
         if (b.error) std::rethrow_exception(b.error);
+        const size_t uploads_before = f.uploads.size();
         cl::Memory& mem = r.uploadBlock(f, t, b, &upload);
         r.castBlock(f, t, mem, *r.cells.at(t.key));
         r.compositeBlock(f, t);
+        r.timeBlock(f, t, b, f.uploads.size() > uploads_before);
         f.st.blocks_by_lod[t.level]++;
         f.st.blocks_rendered++;
       } catch (const CorruptDataError& e) {
