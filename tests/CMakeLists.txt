@@ -33,3 +33,16 @@ if(CLVR_BUILD_TOOLS)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(AccuracySweep.QuickRunWritesItsCsv PROPERTIES LABELS opencl)
 endif()
+
+# The peer benchmark against VTK (tools/peer_bench.py) in its quick mode:
+# Marschner-Lobb 32^3 at 64x64 through clvr and both VTK mappers, each image
+# scored against the converged reference; a mismatched camera, transfer
+# function or lattice scores below 30 dB. Skipped (exit 77) where
+# python3-vtk9 or Xvfb is not installed: the test never installs anything.
+if(CLVR_BUILD_TOOLS)
+  add_test(NAME PeerBench.QuickRunMatchesVtk
+    COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/peer_bench.py --quick --no-install --min-psnr 30
+            --clvr $<TARGET_FILE:clvr> --helper $<TARGET_FILE:converged_frame> --out peer_quick --work peer_quick/work
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(PeerBench.QuickRunMatchesVtk PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -8,7 +8,8 @@ time-against-PSNR chart per frame, and prints the goal ratio: clvr's fastest
 frame at >= 50 dB over VTK fixed-point's frame time at the same frame.
 
     tools/peer_bench.py [--clvr PATH] [--helper PATH] [--out DIR] [--work DIR]
-                        [--quick] [--repeats N] [--no-install] [--only NAME]
+                        [--quick] [--repeats N] [--no-install] [--only NAME] [--min-psnr DB]
+                        [--clvr-args '...'] [--keep-images]
 
 Scenes: Marschner-Lobb 256^3 (uint8) at 256x256, and two real volumes that
 Debian's mricron-data ships (the Colin27 "ch2better" MRI head, 301x370x316
@@ -29,6 +30,7 @@ import csv
 import json
 import os
 import shutil
+import signal
 import statistics
 import subprocess
 import sys
@@ -289,9 +291,11 @@ def goal_lines(frames):
             continue
         best = min(good, key=lambda r: r["frame_s"])
         ratio = best["frame_s"] / f["frame_s"]
+        ratio_min = min(r["frame_min_s"] for r in good) / f["frame_min_s"]  # fastest runs: less of the load
         lines.append(f"{fr.name}: clvr {best['method']} step {best['step_voxels']:g} {best['frame_s']:.4f} s at "
                      f"{best['psnr_db']:.1f} dB vs VTK fixed-point {f['frame_s']:.4f} s at {f['psnr_db']:.1f} dB: "
-                     f"ratio {ratio:.2f} (goal <= 0.5: {'met' if ratio <= 0.5 else 'not met'})")
+                     f"ratio {ratio:.2f} (of the fastest runs {ratio_min:.2f}; goal <= 0.5: "
+                     f"{'met' if ratio <= 0.5 else 'not met'})")
     return lines
 
 
@@ -316,6 +320,8 @@ def parse_args():
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--no-install", action="store_true", help="never apt-get install (skip, exit 77, instead)")
     p.add_argument("--only", default="", help="run only the frames whose name contains this")
+    p.add_argument("--min-psnr", type=float, default=0.0, help="fail when an image scores below this (dB): "
+                   "the sign of a camera, transfer function or lattice that does not match")
     p.add_argument("--keep-images", action="store_true", help="write each image, the reference and 8x their "
                    "difference side by side as a PNG in the work folder")
     a = p.parse_args()
@@ -349,6 +355,8 @@ def run_scenes(a, scenes, has_frames):
 
 
 def main():
+    # A terminated run still stops its Xvfb (the context manager's exit).
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit("peer_bench: terminated"))
     a = parse_args()
     scenes = peer_scenes.quick_scenes() if a.quick else peer_scenes.full_scenes()
     ensure_tools(not a.no_install, any(s["source"][0] == "debian" for s in scenes))
@@ -366,7 +374,12 @@ def main():
     for line in goal_lines(frames):
         print(line)
     log(f"peer_bench: wrote {csv_path} and {len(frames)} charts")
+    low = [r for r in rows if r["psnr_db"] < a.min_psnr]
+    for r in low:
+        log(f"peer_bench: {r['frame']} {r['renderer']} {r['method']} step {r['step_voxels']:g}: "
+            f"{r['psnr_db']:.2f} dB, below --min-psnr {a.min_psnr:g}")
+    return 1 if low else 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -107,7 +107,21 @@ def grab(win, width, height):
     return a.astype(np.float32) / np.float32(255.0)
 
 
-def render_config(job, img, prop, kind, step_voxels):
+def window(job):
+    """One off-screen window and renderer for every config: opening a second X
+    connection in one process sometimes fails under Xvfb ("bad X server connection")."""
+    width, height = job["size"]
+    ren = vtk.vtkRenderer()
+    ren.SetBackground(0, 0, 0)
+    win = vtk.vtkRenderWindow()
+    win.SetOffScreenRendering(True)
+    win.SetMultiSamples(0)
+    win.SetSize(width, height)
+    win.AddRenderer(ren)
+    return win, ren
+
+
+def render_config(job, img, prop, win, ren, kind, step_voxels):
     step = step_voxels * min(job["spacing"])
     width, height = job["size"]
     mapper = mapper_for(kind, step)
@@ -115,14 +129,8 @@ def render_config(job, img, prop, kind, step_voxels):
     vol = vtk.vtkVolume()
     vol.SetMapper(mapper)
     vol.SetProperty(prop)
-    ren = vtk.vtkRenderer()
-    ren.SetBackground(0, 0, 0)
+    ren.RemoveAllViewProps()
     ren.AddVolume(vol)
-    win = vtk.vtkRenderWindow()
-    win.SetOffScreenRendering(True)
-    win.SetMultiSamples(0)
-    win.SetSize(width, height)
-    win.AddRenderer(ren)
     camera(job, ren)
     times = []
     for _ in range(job["repeats"] + 1):
@@ -131,10 +139,11 @@ def render_config(job, img, prop, kind, step_voxels):
         win.Render()
         times.append(time.perf_counter() - t0)
     rgb = grab(win, width, height)
+    timed = times[1:] or times  # the first render also uploads the volume and builds tables
     name = f"vtk-{kind}-{step_voxels:g}"
     rgb.tofile(os.path.join(job["out_dir"], name + ".raw"))
     res = {"renderer": f"vtk {kind}", "step_voxels": step_voxels, "first_s": times[0],
-           "median_s": statistics.median(times[1:]), "min_s": min(times[1:]), "image": name + ".raw",
+           "median_s": statistics.median(timed), "min_s": min(timed), "image": name + ".raw",
            "gl_renderer": "", "threads": 0}
     if kind == "fixed-point":
         res["threads"] = mapper.GetNumberOfThreads()
@@ -142,7 +151,8 @@ def render_config(job, img, prop, kind, step_voxels):
         info = win.ReportCapabilities() or ""
         res["gl_renderer"] = next((ln.split(":", 1)[1].strip() for ln in info.splitlines()
                                    if ln.startswith("OpenGL renderer string")), "")
-    win.Finalize()
+    ren.RemoveAllViewProps()
+    mapper.ReleaseGraphicsResources(win)
     return res
 
 
@@ -151,7 +161,9 @@ def main():
         job = json.load(f)
     img = image_data(job)
     prop = volume_property(job["tf"])
-    results = [render_config(job, img, prop, kind, st) for kind, st in job["configs"]]
+    win, ren = window(job)
+    results = [render_config(job, img, prop, win, ren, kind, st) for kind, st in job["configs"]]
+    win.Finalize()
     with open(os.path.join(job["out_dir"], "results.json"), "w") as f:
         json.dump({"vtk_version": vtk.vtkVersion.GetVTKVersion(), "results": results}, f, indent=1)
 
