@@ -15,7 +15,7 @@ Scenes: Marschner-Lobb 256^3 (uint8) at 256x256, and two real volumes that
 Debian's mricron-data ships (the Colin27 "ch2better" MRI head, 301x370x316
 uint8, at 256x256 and 512x512; the INIA19 macaque brain template,
 168x206x128 float32, at 256x256). --quick: Marschner-Lobb 32^3 at 64x64, one
-repeat, for the ctest. Installs python3-vtk9, xvfb, xauth and mricron-data
+repeat, for the ctest. Installs python3-vtk9, xvfb and mricron-data
 with apt-get when missing (as root or through sudo) unless --no-install; exits
 77 (ctest's skip) when VTK or Xvfb cannot be had.
 
@@ -57,7 +57,7 @@ if __name__ == "__main__" and need_system_python():
 import numpy as np  # noqa: E402
 
 import peer_scenes  # noqa: E402
-from plot_peer import plot_frame  # noqa: E402
+from plot_peer import goal_lines, plot_frame  # noqa: E402
 
 SKIP = 77  # ctest SKIP_RETURN_CODE: VTK or Xvfb is not there
 
@@ -99,7 +99,7 @@ def have_vtk():
 
 
 def ensure_tools(install, need_data):
-    """VTK, Xvfb (xvfb-run) and, for the real volumes, mricron-data."""
+    """VTK, Xvfb and, for the real volumes, mricron-data."""
     missing = []
     if not have_vtk():
         missing.append("python3-vtk9")
@@ -276,29 +276,6 @@ def save_png(path, img, ref):
     matplotlib.image.imsave(path, np.clip(np.concatenate([img, ref, diff], axis=1), 0.0, 1.0))
 
 
-def goal_lines(frames):
-    """Per frame: clvr's fastest frame at >= 50 dB against VTK fixed-point at step 0.5."""
-    lines = []
-    for fr in frames:
-        fixed = [r for r in fr.rows if r["renderer"] == "vtk fixed-point" and r["step_voxels"] == 0.5]
-        good = [r for r in fr.rows if r["renderer"] == "clvr" and r["psnr_db"] >= 50.0]
-        if not fixed:
-            continue
-        f = fixed[0]
-        if not good:
-            lines.append(f"{fr.name}: no clvr frame reaches 50 dB; VTK fixed-point {f['frame_s']:.4f} s at "
-                         f"{f['psnr_db']:.1f} dB")
-            continue
-        best = min(good, key=lambda r: r["frame_s"])
-        ratio = best["frame_s"] / f["frame_s"]
-        ratio_min = min(r["frame_min_s"] for r in good) / f["frame_min_s"]  # fastest runs: less of the load
-        lines.append(f"{fr.name}: clvr {best['method']} step {best['step_voxels']:g} {best['frame_s']:.4f} s at "
-                     f"{best['psnr_db']:.1f} dB vs VTK fixed-point {f['frame_s']:.4f} s at {f['psnr_db']:.1f} dB: "
-                     f"ratio {ratio:.2f} (of the fastest runs {ratio_min:.2f}; goal <= 0.5: "
-                     f"{'met' if ratio <= 0.5 else 'not met'})")
-    return lines
-
-
 def write_csv(path, rows):
     keys = list(rows[0].keys())
     with open(path, "w", newline="") as f:
@@ -371,7 +348,7 @@ def main():
         raise SystemExit("peer_bench: no frame matches --only")
     csv_path = os.path.join(a.out, "peer_bench_quick.csv" if a.quick else "peer_bench.csv")
     write_csv(csv_path, rows)
-    for line in goal_lines(frames):
+    for line in goal_lines(rows):
         print(line)
     log(f"peer_bench: wrote {csv_path} and {len(frames)} charts")
     low = [r for r in rows if r["psnr_db"] < a.min_psnr]

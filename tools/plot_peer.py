@@ -4,7 +4,7 @@ against PSNR (against clvr's converged reference), clvr's curves over its
 steps for both classifications and VTK's mappers as points, with the 50 dB
 line of the goal.
 
-    tools/plot_peer.py docs/peer_bench.csv docs/    (redraws every frame's chart from the CSV)
+    tools/plot_peer.py docs/peer_bench.csv docs/    (redraws every frame's chart from the CSV, prints the goal)
 
 Needs python3-matplotlib (Debian package), hence /usr/bin/python3."""
 import csv
@@ -46,7 +46,7 @@ def plot_frame(rows, path):
         for r in rs:
             ax.annotate(f"{num(r, 'step_voxels'):g}", (num(r, "frame_s"), num(r, "psnr_db")), fontsize=7,
                         xytext=(4, -9), textcoords="offset points", color=color)
-    ax.axhline(50.0, color="grey", lw=0.8, ls=":")
+    ax.axhline(50.0, color="grey", lw=0.8, ls=":", label="50 dB (the goal)")
     ax.set_xscale("log")
     ax.set_xlabel("time per frame (s, log)")
     ax.set_ylabel("PSNR against the converged reference (dB)")
@@ -56,6 +56,32 @@ def plot_frame(rows, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def goal_lines(rows):
+    """Per frame: clvr's fastest frame at >= 50 dB over VTK fixed-point's at step 0.5 voxel (the goal: <= 0.5),
+    from the medians and from the fastest runs (less of a shared machine's load)."""
+    num = lambda r, k: float(r[k])  # noqa: E731
+    lines = []
+    for name in dict.fromkeys(r["frame"] for r in rows):
+        rs = [r for r in rows if r["frame"] == name]
+        fixed = [r for r in rs if r["renderer"] == "vtk fixed-point" and num(r, "step_voxels") == 0.5]
+        good = [r for r in rs if r["renderer"] == "clvr" and num(r, "psnr_db") >= 50.0]
+        if not fixed:
+            continue
+        f = fixed[0]
+        if not good:
+            lines.append(f"{name}: no clvr frame reaches 50 dB; VTK fixed-point {num(f, 'frame_s'):.4f} s at "
+                         f"{num(f, 'psnr_db'):.1f} dB")
+            continue
+        best = min(good, key=lambda r: num(r, "frame_s"))
+        ratio = num(best, "frame_s") / num(f, "frame_s")
+        ratio_min = min(num(r, "frame_min_s") for r in good) / num(f, "frame_min_s")
+        lines.append(f"{name}: clvr {best['method']} step {num(best, 'step_voxels'):g} {num(best, 'frame_s'):.4f} s "
+                     f"at {num(best, 'psnr_db'):.1f} dB vs VTK fixed-point {num(f, 'frame_s'):.4f} s at "
+                     f"{num(f, 'psnr_db'):.1f} dB: ratio {ratio:.2f} (fastest runs {ratio_min:.2f}; goal <= 0.5: "
+                     f"{'met' if ratio <= 0.5 else 'not met'})")
+    return lines
 
 
 def main():
@@ -68,6 +94,8 @@ def main():
         by_frame[r["frame"]].append(r)
     for name, rs in by_frame.items():
         plot_frame(rs, os.path.join(sys.argv[2], f"peer_{name}.png"))
+    for line in goal_lines(rows):
+        print(line)
 
 
 if __name__ == "__main__":
