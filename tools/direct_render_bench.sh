@@ -17,7 +17,7 @@ reps=3
 build=build
 while (($#)); do
   case "$1" in
-    --quick) dims=64,64,64; size=48x48; reps=1; shift ;;
+    --quick) dims=128,64,64; size=48x48; reps=1; shift ;;
     --dims) dims=$2; shift 2 ;;
     --size) size=$2; shift 2 ;;
     --reps) reps=$2; shift 2 ;;
@@ -95,15 +95,17 @@ for f in v.raw v.nii v.nrrd v.nii.gz v.mha; do
   done
   td=$(median <<<"$d_all") tc=$(median <<<"$c_all") ts=$(median <<<"$s_all")
   row "$f" "$dir/d.json" "$td" "$tc" "$ts"
-  # Too big for memory (half of --host-mem is below the volume): uncompressed
-  # files are read in place; compressed ones go through the store cache,
-  # where the first render converts and the second reuses.
+  # Too big for memory (half of --host-mem, 2 * bytes - 1, is below the
+  # volume): uncompressed files are read in place; compressed ones go through
+  # the store cache, where the first render converts and the second reuses.
+  # (The budget must still hold a brick and a block's staging buffer.)
+  small=$((2 * bytes - 1))
   f_all="" u_all=""
   for ((r = 0; r < reps; ++r)); do
     rm -rf "$CLVR_CACHE_DIR/stores"
-    run_timed tf "$clvr" render "$dir/$f" -o "$dir/c.png" "${view[@]}" "${flags[@]}" --host-mem "$bytes" \
+    run_timed tf "$clvr" render "$dir/$f" -o "$dir/c.png" "${view[@]}" "${flags[@]}" --host-mem "$small" \
       --stats "$dir/c.json"
-    run_timed tu "$clvr" render "$dir/$f" -o "$dir/u.png" "${view[@]}" "${flags[@]}" --host-mem "$bytes" \
+    run_timed tu "$clvr" render "$dir/$f" -o "$dir/u.png" "${view[@]}" "${flags[@]}" --host-mem "$small" \
       --stats "$dir/u.json"
     f_all+="$tf " u_all+="$tu "
   done

@@ -5,19 +5,36 @@
 // samples, and the median render time of repeated runs, all measured side by
 // side in one run. Also prints bytes read by culling reason on a sparse and
 // an occluded scene, and the ratio of bytes read to contributing blocks.
-//   partition_compare [--size N] [--repeats R]
+// With --ooc DIR it instead writes each scene (and --real FILE, a real volume
+// converted once) as a store under DIR and renders an 8-frame turntable per
+// partition from disk with a cold page cache (caches dropped before each
+// partition when /proc/sys/vm/drop_caches is writable), --host-mem a quarter
+// of the store: first-frame and turntable time, bytes read and uploaded.
+//   partition_compare [--size N] [--repeats R] [--quick]
+//                     [--ooc DIR [--real FILE] [--frames F] [--csv FILE]]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "cl/device_context.h"
+#include "io/memory_region_reader.h"
+#include "io/open_volume.h"
 #include "io/procedural.h"
+#include "render/camera_path.h"
 #include "render/cl_renderer.h"
+#include "render/renderer.h"
 #include "store/memory_source.h"
+#include "store/store_source.h"
+#include "store/store_writer.h"
+#include "util/error.h"
 
 using namespace clvr;
 
@@ -80,15 +97,120 @@ double measuredBlocks(const RenderStats& st) {
   return m;
 }
 
+/// Drops the page cache (root only); says whether it could.
+bool dropCaches() {
+  ::sync();
+  std::ofstream f("/proc/sys/vm/drop_caches");
+  f << "3\n";
+  return bool(f);
+}
+
+/// A store at `dir` for `volume` (kept between runs: written once).
+std::unique_ptr<StoreSource> storeOf(const std::string& dir, const RegionReader& volume) {
+  if (!isStore(dir)) {
+    ConvertOptions opt;
+    opt.brick_size = 32;
+    writeStore(volume, dir, opt, -1);
+  }
+  return std::make_unique<StoreSource>(dir);
+}
+
+/// The out-of-core comparison: each scene from disk, every partition, an
+/// F-frame turntable, cold page cache per partition.
+int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int frames, const std::string& csv_path) {
+  DeviceContext dev;
+  std::filesystem::create_directories(dir);
+  struct OocScene {
+    std::string name;
+    std::unique_ptr<StoreSource> store;
+    TransferFunction tf;
+  };
+  std::vector<OocScene> scenes;
+  const auto procedural = [&](const std::string& name, double (*f)(double, double, double), TransferFunction tf) {
+    VolumeInfo v;
+    v.dims = {n, n, n};
+    const MemoryRegionReader reader(sampleField(v, f), v);
+    scenes.push_back({name, storeOf(fmt(dir, "/", name, "-", n, ".clvr"), reader), tf});
+  };
+  procedural("sparse-blobs", blobs, windowTf());
+  procedural("shell-core", shell, windowTf());
+  procedural("marschner-lobb", marschnerLobb, loadTransferFunction("fire", 0, 255));
+  if (!real.empty()) {
+    const auto reader = openVolume(real, RawFlags{});
+    TransferFunction tf;
+    tf.points = {{0, 0, 0, 0, 0}, {40, 0.9, 0.6, 0.5, 0.0}, {90, 1.0, 0.8, 0.7, 0.15}, {255, 1, 1, 1, 0.9}};
+    scenes.push_back({std::filesystem::path(real).stem().stem().string(),
+                      storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
+  }
+  std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,predicted_s,measured_s\n");
+  const bool cold = dropCaches();
+  std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
+              "quarter of the store, --device-mem half\n\n", cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames);
+  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s\n", "scene", "partition", "blocks", "first s", "turntable s",
+              "bytes read", "uploaded", "pred s", "meas s");
+  std::vector<std::string> partitions{"semi", "octree"};
+  for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
+  for (const OocScene& sc : scenes) {
+    const uint64_t bytes = sc.store->info().bytes();
+    for (const std::string& p : partitions) {
+      RenderSettings s;
+      s.width = s.height = 256;
+      s.tf = sc.tf;
+      s.partition = p;
+      s.camera.azimuth = 35;
+      s.camera.elevation = 25;
+      s.host_mem = std::max<uint64_t>(bytes / 4, 4u << 20);
+      s.device_mem = std::max<uint64_t>(bytes / 2, 8u << 20);
+      const std::vector<CameraSpec> cams = turntable(s.camera, frames);
+      if (cold) dropCaches();
+      StoreSource store(sc.store->path());  // a fresh source: no ranges kept from the last run
+      try {
+        Renderer r({&store}, dev, s);
+        double first = 0, all = 0, pred = 0, meas = 0;
+        uint64_t read = 0, uploaded = 0;
+        int blocks = 0;
+        for (size_t k = 0; k < cams.size(); ++k) {
+          RenderStats st;
+          r.render(cams[k], &st);
+          if (k == 0) first = st.total_s, blocks = st.blocks_rendered, pred = st.predicted_s, meas = measuredBlocks(st);
+          all += st.total_s;
+          read += st.bytes_read;
+          uploaded += st.bytes_uploaded;
+        }
+        std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f\n", sc.name.c_str(), p.c_str(), blocks, first,
+                    all, (unsigned long long)read, (unsigned long long)uploaded, pred, meas);
+        if (csv)
+          std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f\n", sc.name.c_str(), p.c_str(), blocks, first, all,
+                       (unsigned long long)read, (unsigned long long)uploaded, pred, meas);
+      } catch (const std::exception& e) {
+        std::printf("%-16s %-12s %s\n", sc.name.c_str(), p.c_str(), e.what());
+      }
+      std::fflush(stdout);
+    }
+    std::printf("\n");
+  }
+  if (csv) std::fclose(csv);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int64_t n = 256;
-  int repeats = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--size")) n = std::atoll(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
+  int repeats = 3, frames = 8;
+  std::string ooc, real, csv;
+  for (int i = 1; i < argc; ++i) {
+    const bool has = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--quick")) n = 64, repeats = 1, frames = 2;
+    else if (has && !std::strcmp(argv[i], "--size")) n = std::atoll(argv[++i]);
+    else if (has && !std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[++i]);
+    else if (has && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
+    else if (has && !std::strcmp(argv[i], "--ooc")) ooc = argv[++i];
+    else if (has && !std::strcmp(argv[i], "--real")) real = argv[++i];
+    else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
   }
+  if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, csv);
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
               dev.limits().name.c_str(), (long long)n, repeats);

@@ -90,7 +90,9 @@ def test_a_store_renders_from_a_path_with_progress(tmp_path):
 
     blocks = []
     view = dict(size=(48, 40), orbit=(200, -30), tf="bone", device_mem="300K")
-    from_store = clvr.render(tmp_path / "v.clvr", progress=lambda p: blocks.append((p.done, p.total)), **view)
+    # Uniform 16^3 blocks: several blocks to report, whatever the cost model picks.
+    from_store = clvr.render(tmp_path / "v.clvr", progress=lambda p: blocks.append((p.done, p.total)),
+                             partition="uniform:16", **view)
     from_array = clvr.render(vol, **view)
     assert from_store[..., 3].max() > 0.1
     assert np.abs(from_store - from_array).max() <= TOL

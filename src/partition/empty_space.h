@@ -22,7 +22,10 @@ bool brickTransparent(const BrickInfo& b, const TfTable& table);
 std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& table);
 
 /// For the cost model, the fraction of each brick's samples the renderer
-/// takes rather than skips: 0 for a transparent brick (`empty[i]`), else 1.
-std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty);
+/// takes rather than skips: 0 for a transparent brick (`empty[i]`), else the
+/// fraction of its macro-cells `table` keeps when the source has the cells'
+/// ranges without reading a brick (a store of format 2, ranges already kept,
+/// or data in memory), else 1.
+std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table);
 
 }  // namespace clvr

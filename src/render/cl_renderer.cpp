@@ -85,7 +85,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   std::unique_ptr<ViewWork> view;
   if (!blocks_only) {
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
-                                      brickOccupancy(src, empty), brickBytesOnDisk(src));
+                                      brickOccupancy(src, empty, table), brickBytesOnDisk(src));
     pl.view = view.get();
   }
   plan.cost = pl.cost;

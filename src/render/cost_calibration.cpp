@@ -11,7 +11,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <xxhash.h>
+
+#include "cl/kernel_sources.h"
 #include "render/cl_renderer.h"
+#include "store/manifest.h"
+#include "util/cache_dir.h"
 #include "store/memory_source.h"
 #include "util/error.h"
 
@@ -146,15 +155,66 @@ double measureDiskByteSeconds(const std::string& path) {
   return got >= (size_t(1) << 20) ? t / double(got) : 0.0;
 }
 
+namespace {
+
+/// The on-disk copy of a calibration: keyed by the device, the settings that
+/// pick the kernel and the kernels' source, so a new clvr or driver measures
+/// again. Empty when there is no cache root.
+std::filesystem::path cachedModelPath(DeviceContext& dev, const RenderSettings& s, const std::string& key) {
+  const std::filesystem::path root = cacheRoot();
+  if (root.empty()) return {};
+  std::string text = key;
+  for (const char* k : {"raycast", "raycast_cpu", "composite"}) text += kernelSource(k);
+  text += fmt("|", dev.device().getInfo<CL_DRIVER_VERSION>(), "|", int(s.kernel));
+  return root / "costs" / (hashHex(XXH3_64bits(text.data(), text.size())) + ".json");
+}
+
+bool readCachedModel(const std::filesystem::path& path, CostModel& c) {
+  if (path.empty()) return false;
+  std::ifstream in(path);
+  if (!in) return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    c = CostModel{j.at("block_s"), j.at("ray_s"), j.at("sample_s"), j.at("skip_s"),
+                  j.at("read_byte_s"), j.at("cache_byte_s"), j.at("upload_byte_s")};
+    return true;
+  } catch (const std::exception&) {
+    return false;  // a damaged cache entry: measure again
+  }
+}
+
+void writeCachedModel(const std::filesystem::path& path, const CostModel& c) {
+  if (path.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(path.parent_path(), ec);
+  const std::filesystem::path tmp = path.string() + fmt(".tmp", ::getpid());
+  {
+    std::ofstream out(tmp);
+    out << nlohmann::json{{"block_s", c.block_s},         {"ray_s", c.ray_s},
+                          {"sample_s", c.sample_s},       {"skip_s", c.skip_s},
+                          {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
+                          {"upload_byte_s", c.upload_byte_s}}.dump();
+  }
+  std::filesystem::rename(tmp, path, ec);  // atomic: a reader sees all of it or none
+  if (ec) std::filesystem::remove(tmp, ec);
+}
+
+}  // namespace
+
 CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s) {
   static std::mutex mutex;
   static std::map<std::string, CostModel> cache;
   const std::string key = fmt(dev.limits().name, "|", dev.limits().platform, "|", int(s.storage), "|", int(s.filter),
-                              "|", int(s.classify));
+                              "|", int(s.classify), "|", int(s.kernel));
   std::lock_guard<std::mutex> lock(mutex);
   const auto it = cache.find(key);
   if (it != cache.end()) return it->second;
-  const CostModel c = measureComputeCosts(dev, s);
+  const std::filesystem::path path = cachedModelPath(dev, s, key);
+  CostModel c;
+  if (!readCachedModel(path, c)) {
+    c = measureComputeCosts(dev, s);
+    writeCachedModel(path, c);
+  }
   cache[key] = c;
   return c;
 }

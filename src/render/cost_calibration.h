@@ -3,8 +3,10 @@
 // skipped samples are known, solved for the per-ray, per-sample and
 // per-skipped-sample terms; the per-block term from launches alone; upload
 // and page-cache read bandwidth from timed copies; disk bandwidth from
-// O_DIRECT reads of the store being rendered. Measured once per process and
-// device configuration (~0.1-0.3 s), then kept.
+// O_DIRECT reads of the store being rendered. Measured once per device,
+// kernel and configuration (~0.1-0.3 s) and kept, in the process and on disk
+// in the cache root (util/cache_dir.h) under costs/, as the program binaries
+// are; delete that folder to measure again.
 #pragma once
 
 #include <string>
@@ -15,8 +17,8 @@
 
 namespace clvr {
 
-/// The cost model of `dev` for renders with `s`'s storage, filter and
-/// classification, measured on first use and cached for the process.
+/// The cost model of `dev` for renders with `s`'s storage, filter,
+/// classification and kernel, measured on first use and cached.
 CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s);
 
 /// The compute terms alone (block, ray, sample, skip, upload), measured now.

@@ -1,6 +1,8 @@
 // Cache keys, LRU eviction by marker times, and atomic creation.
 #include "store/store_cache.h"
 
+#include "store/cell_ranges.h"
+
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <signal.h>
@@ -58,7 +60,8 @@ uint64_t expectedStoreBytes(const VolumeInfo& v, const ConvertOptions& opt) {
   const int levels = autoLevels(v, opt.brick_size);
   for (int l = 0; l <= levels; ++l) {
     const std::vector<BrickInfo> bricks = layoutBricks(l == 0 ? v : levelInfo(v, l), opt.brick_size, opt.ghost);
-    for (const BrickInfo& b : bricks) total += b.bytes + kManifestBytesPerBrick;
+    for (const BrickInfo& b : bricks)
+      total += b.bytes + kManifestBytesPerBrick + (opt.store_version >= 2 ? cellRecordBytes(b.core) : 0);
   }
   return total;
 }

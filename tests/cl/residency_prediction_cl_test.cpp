@@ -15,7 +15,7 @@ namespace {
 TEST(ResidencyPrediction, MatchesWhatAcquiringFindsAndOnlyGainsHitsWhenUsesAreSkipped) {
   DeviceContext& dev = test::testDevice();
   const SlotShape shape{{4, 4, 4}, 64};
-  DeviceMemoryLedger ledger(3 * 64);
+  DeviceMemoryLedger ledger(3 * slotBytes(Storage::Buffer, DType::U8, shape));  // room for exactly three slots
   ResidencyManager rm(dev, ledger, Storage::Buffer, DType::U8, shape, 3);
   std::vector<std::byte> data(64, std::byte(7));
   std::mt19937 rng(5);
@@ -45,7 +45,7 @@ TEST(ResidencyPrediction, MatchesWhatAcquiringFindsAndOnlyGainsHitsWhenUsesAreSk
 TEST(ResidencyPrediction, NonBlockingUploadHoldsTheBytes) {
   DeviceContext& dev = test::testDevice();
   const SlotShape shape{{4, 4, 4}, 64};
-  DeviceMemoryLedger ledger(64);
+  DeviceMemoryLedger ledger(slotBytes(Storage::Buffer, DType::U8, shape));  // one slot
   ResidencyManager rm(dev, ledger, Storage::Buffer, DType::U8, shape, 1);
   std::vector<std::byte> data(64);
   for (size_t i = 0; i < data.size(); ++i) data[i] = std::byte(i * 3);
