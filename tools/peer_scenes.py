@@ -18,7 +18,7 @@ INIA_TF = {"points": [[0, 0, 0, 0, 0], [45, 0, 0, 0, 0], [70, 0.55, 0.35, 0.8, 0
                       [120, 1, 0.95, 0.85, 0.25], [383, 1, 1, 1, 1]], "unit_distance": 2.0}
 
 
-def scene(name, source, tf, sizes, orbit=(30, 20, 3), clvr_steps=(2, 1, 0.5, 0.25), vtk_steps=(0.5, 0.25),
+def scene(name, source, tf, sizes, orbit=(30, 20, 3), clvr_steps=(4, 3, 2, 1, 0.5, 0.25), vtk_steps=(0.5, 0.25),
           tolerance=2e-4, halvings=6):
     return {"name": name, "source": source, "tf": tf, "sizes": list(sizes), "orbit": list(orbit), "fov": 30.0,
             "clvr_steps": list(clvr_steps), "vtk_steps": list(vtk_steps), "tolerance": tolerance,

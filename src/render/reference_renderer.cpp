@@ -104,7 +104,7 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
             }
             clvr_under(acc, rgba);
             ++taken;
-            if (acc[3] >= s.ert) break;
+            if (acc[3] >= s.terminationOpacity()) break;
           }
         }
         std::copy(acc, acc + 4, img.at(px, py));

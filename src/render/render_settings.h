@@ -71,6 +71,14 @@ struct RenderSettings {
   /// visited (culled ones count too); empty: no reports.
   ProgressFn progress;
 
+  /// The opacity at which a ray stops: --ert, but at most 1 - 2^-20. A float
+  /// accumulation that is opaque to the eye often never reaches exactly 1
+  /// (1 - 6e-8 plus a sample's share rounds back to itself), so with
+  /// --ert 1 such rays went on taking samples that add nothing; the light a
+  /// ray stopped at 1 - 2^-20 leaves out is below 1e-6 of a channel, far
+  /// under 1/255 (README, Conventions).
+  float terminationOpacity() const { return std::min(ert, 1.0f - 1.0f / 1048576.0f); }
+
   /// The step this render uses for a volume of `spacing`.
   double stepFor(const glm::dvec3& spacing) const {
     return step > 0.0 ? step : 0.5 * std::min(spacing.x, std::min(spacing.y, spacing.z));

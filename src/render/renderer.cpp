@@ -220,7 +220,7 @@ void Renderer::Impl::findSaturating() {
     const glm::dvec3 ext(leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2));
     const double n = glm::length(ext * v.spacing) / step + 2.0;
     const double transmitted = std::pow(1.0 - std::min(a_max, 1.0), n);
-    saturating[i] = transmitted < 1e-4 || 1.0 - transmitted >= double(s.ert) - 1e-4;
+    saturating[i] = transmitted < 1e-4 || 1.0 - transmitted >= double(s.terminationOpacity()) - 1e-4;
   }
 }
 
@@ -417,7 +417,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.tf_scale = table.scale;
   blk.tf_size = table.size;
   blk.counter_mask = kCounters - 1;
-  blk.ert = s.ert;
+  blk.ert = s.terminationOpacity();
   blk.leaf = t.leaf;
   blk.macro_full = std::all_of(bc.occupancy.begin(), bc.occupancy.end(), [](uint8_t c) { return c != 0; });
   const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
@@ -456,7 +456,7 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
   const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
   occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
   occlusion.setArg(1, cl_int(s.width));
-  occlusion.setArg(2, cl_float(s.ert));
+  occlusion.setArg(2, cl_float(s.terminationOpacity()));
   occlusion.setArg(3, frame.get());
   occlusion.setArg(4, visible.get());
   occlusion.setArg(5, cl_int(k));
