@@ -4,6 +4,8 @@
 // message and kind.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <algorithm>
 
 #include "clvr/clvr.h"
@@ -47,15 +49,22 @@ TEST(Api, FramesEqualSingleRendersWithProgressPerFrame) {
   const std::vector<Image> images = renderFrames(demo, frames, &stats, [&](const Progress& p) { seen.push_back(p); });
   ASSERT_EQ(images.size(), 2u);
   ASSERT_EQ(stats.size(), 2u);
-  EXPECT_EQ(maxDiff(images[0], render(demo, frames[0])), 0.0f);
-  EXPECT_EQ(maxDiff(images[1], render(demo, frames[1])), 0.0f);
+  // The frames of a sequence share the first frame's partition; a single
+  // render plans its own for its view (the cost model depends on the view),
+  // so the images agree to float rounding, not always to the bit.
+  const float d0 = maxDiff(images[0], render(demo, frames[0])), d1 = maxDiff(images[1], render(demo, frames[1]));
+  std::cout << "renderFrames against single renders: max |diff| " << d0 << ", " << d1 << "\n";
+  EXPECT_LE(d0, 1e-6f);
+  EXPECT_LE(d1, 1e-6f);
   EXPECT_GT(maxDiff(images[0], images[1]), 0.05f);  // two different views
   ASSERT_FALSE(seen.empty());
   for (const Progress& p : seen) EXPECT_EQ(p.frames, 2);
   EXPECT_EQ(seen.front().frame, 1);
   EXPECT_EQ(seen.back().frame, 2);
   EXPECT_EQ(seen.back().done, seen.back().total);
-  EXPECT_EQ(uint64_t(stats[1].blocks_total), seen.back().total);
+  // Progress counts the blocks left after frustum and empty-space culling.
+  EXPECT_LE(seen.back().total, uint64_t(stats[1].blocks_total));
+  EXPECT_GE(seen.back().total, uint64_t(stats[1].blocks_rendered));
 }
 
 TEST(Api, ErrorsCarryTheCliMessageAndKind) {

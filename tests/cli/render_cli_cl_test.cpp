@@ -5,6 +5,10 @@
 // store of the older format version renders the same image, with a note.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+
 #include <OpenImageIO/imageio.h>
 
 #include <filesystem>
@@ -221,7 +225,14 @@ TEST(RenderCli, AVersion1StoreRendersTheSameImageWithANote) {
       << err[0];
   EXPECT_EQ(err[0].find("clvr: note:"), err[0].rfind("clvr: note:")) << "one note: " << err[0];
   EXPECT_EQ(err[1].find("clvr: note:"), std::string::npos) << err[1];
-  EXPECT_EQ(px[0], px[1]) << "the version 1 and version 2 stores render different images";
+  // The same samples either way; the partitions may differ (the cost model
+  // sees stored cell ranges only in version 2), so pixels agree within the
+  // 8-bit rounding of float noise.
+  ASSERT_EQ(px[0].size(), px[1].size());
+  int worst = 0;
+  for (size_t i = 0; i < px[0].size(); ++i) worst = std::max(worst, std::abs(int(px[0][i]) - int(px[1][i])));
+  std::cout << "version 1 against version 2 store: max |diff| " << worst << " of 255\n";
+  EXPECT_LE(worst, 1) << "the version 1 and version 2 stores render different images";
   int lit = 0;
   for (uint8_t c : px[1]) lit += c > 20;
   EXPECT_GT(lit, int(px[1].size() / 20)) << "nearly black";
