@@ -16,6 +16,17 @@ double predictSeconds(const CostModel& c, const BlockWork& w) {
          double(w.bytes_uploaded) * c.upload_byte_s;
 }
 
+nlohmann::json costModelJson(const CostModel& c) {
+  return {{"block_s", c.block_s},         {"ray_s", c.ray_s},           {"sample_s", c.sample_s},
+          {"skip_s", c.skip_s},           {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
+          {"upload_byte_s", c.upload_byte_s}};
+}
+
+CostModel costModelFromJson(const nlohmann::json& j) {
+  return CostModel{j.at("block_s"),     j.at("ray_s"),        j.at("sample_s"),     j.at("skip_s"),
+                   j.at("read_byte_s"), j.at("cache_byte_s"), j.at("upload_byte_s")};
+}
+
 void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi) {
   const VolumeInfo& v = src.info();
   const int64_t b = src.brickSize();

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "io/volume_info.h"
 #include "render/camera.h"
 
@@ -41,6 +43,11 @@ struct BlockWork {
   uint64_t bytes_cached = 0;  ///< from the page cache
   uint64_t bytes_uploaded = 0;
 };
+
+/// The model as JSON (--stats' cost.model, the calibration cache) and back;
+/// costModelFromJson throws nlohmann::json's exceptions on a missing term.
+nlohmann::json costModelJson(const CostModel& c);
+CostModel costModelFromJson(const nlohmann::json& j);
 
 /// The model's time for `w`.
 double predictSeconds(const CostModel& c, const BlockWork& w);

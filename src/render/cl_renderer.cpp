@@ -84,8 +84,12 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s);
   std::unique_ptr<ViewWork> view;
   if (!blocks_only) {
+    const std::vector<float> on_disk = brickBytesOnDisk(src);
+    // The disk is timed only when some brick must come from it.
+    if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
+      pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
-                                      brickOccupancy(src, empty, table), brickBytesOnDisk(src));
+                                      brickOccupancy(src, empty, table), on_disk);
     pl.view = view.get();
   }
   plan.cost = pl.cost;

@@ -22,6 +22,7 @@
 #include "store/manifest.h"
 #include "util/cache_dir.h"
 #include "store/memory_source.h"
+#include "store/store_source.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -174,9 +175,7 @@ bool readCachedModel(const std::filesystem::path& path, CostModel& c) {
   std::ifstream in(path);
   if (!in) return false;
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    c = CostModel{j.at("block_s"), j.at("ray_s"), j.at("sample_s"), j.at("skip_s"),
-                  j.at("read_byte_s"), j.at("cache_byte_s"), j.at("upload_byte_s")};
+    c = costModelFromJson(nlohmann::json::parse(in));
     return true;
   } catch (const std::exception&) {
     return false;  // a damaged cache entry: measure again
@@ -190,16 +189,25 @@ void writeCachedModel(const std::filesystem::path& path, const CostModel& c) {
   const std::filesystem::path tmp = path.string() + fmt(".tmp", ::getpid());
   {
     std::ofstream out(tmp);
-    out << nlohmann::json{{"block_s", c.block_s},         {"ray_s", c.ray_s},
-                          {"sample_s", c.sample_s},       {"skip_s", c.skip_s},
-                          {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
-                          {"upload_byte_s", c.upload_byte_s}}.dump();
+    out << costModelJson(c).dump();
   }
   std::filesystem::rename(tmp, path, ec);  // atomic: a reader sees all of it or none
   if (ec) std::filesystem::remove(tmp, ec);
 }
 
 }  // namespace
+
+double sourceDiskByteSeconds(const BrickSource& src, double fallback) {
+  const auto* store = dynamic_cast<const StoreSource*>(&src);
+  if (!store) return fallback;
+  static std::mutex mutex;
+  static std::map<std::string, double> measured;  // by bricks.bin path
+  const std::string path = (std::filesystem::path(store->path()) / kBricksFile).string();
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = measured.find(path);
+  if (it == measured.end()) it = measured.emplace(path, measureDiskByteSeconds(path)).first;
+  return it->second > 0.0 ? it->second : fallback;
+}
 
 CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s) {
   static std::mutex mutex;

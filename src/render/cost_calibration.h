@@ -28,6 +28,10 @@ CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s);
 /// (O_DIRECT, up to 64 MiB from its start); 0 when O_DIRECT is not possible
 /// there (e.g. tmpfs, whose "disk" is memory).
 double measureDiskByteSeconds(const std::string& path);
+/// measureDiskByteSeconds of `src`'s bricks.bin when it is a store, once per
+/// store and process; `fallback` for other sources or where it cannot be
+/// measured.
+double sourceDiskByteSeconds(const BrickSource& src, double fallback);
 /// Seconds per byte of copying from the page cache (pread of a resident file).
 double measureCacheByteSeconds();
 

@@ -492,11 +492,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
       st.predicted_s += b.t.predicted_s;
       st.block_times.push_back(b.t);
     }
-    const CostModel& c = plan.cost;
-    st.cost_model = {{"block_s", c.block_s},         {"ray_s", c.ray_s},
-                     {"sample_s", c.sample_s},       {"skip_s", c.skip_s},
-                     {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
-                     {"upload_byte_s", c.upload_byte_s}};
+    st.cost_model = costModelJson(plan.cost);
     for (const auto& e : f.kernels) st.kernel_s += eventSeconds(e);
     for (const auto& e : f.composites) st.composite_s += eventSeconds(e);
     for (const auto& e : f.uploads) st.upload_s += eventSeconds(e);
