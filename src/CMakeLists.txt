@@ -5,7 +5,8 @@ file(GLOB core_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/util/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/partition/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cache/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cl/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/*/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
 add_library(clvr_core STATIC ${core_sources})
 clvr_embed_kernels(clvr_core)
 # Position-independent: the core is linked into libclvr.so and the Python module.

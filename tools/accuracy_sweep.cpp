@@ -21,11 +21,11 @@
 #include <vector>
 
 #include "io/procedural.h"
-#include "render/cl_renderer.h"
-#include "render/converged_reference.h"
-#include "render/image_metrics.h"
-#include "render/preintegration.h"
-#include "render/reference_renderer.h"
+#include "render/opencl/cl_renderer.h"
+#include "render/check/converged_reference.h"
+#include "render/check/image_metrics.h"
+#include "render/scene/preintegration.h"
+#include "render/check/reference_renderer.h"
 #include "store/memory_source.h"
 #include "util/error.h"
 

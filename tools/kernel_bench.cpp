@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "io/procedural.h"
-#include "render/cl_renderer.h"
-#include "render/reference_renderer.h"
+#include "render/opencl/cl_renderer.h"
+#include "render/check/reference_renderer.h"
 #include "store/memory_source.h"
 #include "util/error.h"
 

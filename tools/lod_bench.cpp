@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cl/device_context.h"
-#include "render/cl_renderer.h"
+#include "render/opencl/cl_renderer.h"
 #include "store/pyramid.h"
 #include "store/volume_divider.h"
 

@@ -22,8 +22,8 @@
 #include "io/procedural.h"
 #include "partition/alternatives.h"
 #include "partition/empty_space.h"
-#include "render/macro_cells.h"
-#include "render/preintegration.h"
+#include "render/opencl/macro_cells.h"
+#include "render/scene/preintegration.h"
 #include "store/store_source.h"
 #include "store/volume_divider.h"
 

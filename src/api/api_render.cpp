@@ -8,8 +8,8 @@
 #include "api/volume_impl.h"
 #include "cl/device_context.h"
 #include "image/image_writer.h"
-#include "render/reference_renderer.h"
-#include "render/renderer.h"
+#include "render/check/reference_renderer.h"
+#include "render/opencl/renderer.h"
 #include "util/error.h"
 
 namespace clvr {

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "render/camera_path.h"
-#include "render/kernel_variant.h"
+#include "render/scene/camera_path.h"
+#include "render/opencl/kernel_variant.h"
 #include "util/byte_size.h"
 #include "io/header_text.h"
 #include "util/error.h"
@@ -82,7 +82,36 @@ void parseChoice(const std::string& name, const std::string& v, RenderSettings& 
     if (v == "preintegrated") s.classify = Classify::Preintegrated;
     else if (v == "post") s.classify = Classify::Post;
     else throw InputError(fmt("--classify '", v, "': expected post or preintegrated"));
+  } else if (name == "mode") {
+    if (v == "composite") s.mode = RenderMode::Composite;
+    else if (v == "mip") s.mode = RenderMode::Mip;
+    else if (v == "minip") s.mode = RenderMode::Minip;
+    else if (v == "average") s.mode = RenderMode::Average;
+    else if (v == "iso") s.mode = RenderMode::Iso;
+    else throw InputError(fmt("--mode '", v, "': expected composite, mip, minip, average or iso"));
   }
+}
+
+/// --material KA,KD,KS,P: each coefficient >= 0, the exponent > 0.
+Material parseMaterial(const std::string& v) {
+  const auto bad = [&] { return InputError(fmt("--material '", v, "': expected KA,KD,KS,P with KA,KD,KS >= 0 and P > 0")); };
+  if (std::count(v.begin(), v.end(), ',') != 3) throw bad();
+  double c[4];
+  size_t at = 0;
+  for (int i = 0; i < 4; ++i) {
+    const size_t end = i < 3 ? v.find(',', at) : v.size();
+    try {
+      size_t used = 0;
+      const std::string part = v.substr(at, end - at);
+      c[i] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(c[i])) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      throw bad();
+    }
+    at = end + 1;
+  }
+  if (c[0] < 0 || c[1] < 0 || c[2] < 0 || !(c[3] > 0)) throw bad();
+  return Material{float(c[0]), float(c[1]), float(c[2]), float(c[3])};
 }
 
 }  // namespace
@@ -98,7 +127,7 @@ const std::vector<std::string>& renderFlagList() {
       "size",   "eye",    "center", "up",         "orbit",     "fov",       "ortho",        "tf",
       "step",   "ert",    "device-mem", "host-mem", "storage", "filter",    "classify",     "background",
       "device", "reference", "lod", "lod-pixels", "partition", "skip-corrupt", "no-cull", "kernel",
-      "frames", "camera-path"};
+      "frames", "camera-path", "mode", "iso", "iso-color", "shading", "material", "tf-name", "window"};
   return names;
 }
 
@@ -154,7 +183,13 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
     else if (name == "ert") s.ert = float(parseNumber(v, flag));
     else if (name == "device-mem") s.device_mem = parseBytes(v, flag);
     else if (name == "host-mem") s.host_mem = parseBytes(v, flag);
-    else if (name == "storage" || name == "filter" || name == "classify") parseChoice(name, v, s);
+    else if (name == "storage" || name == "filter" || name == "classify" || name == "mode") parseChoice(name, v, s);
+    else if (name == "iso") s.iso = v.empty() ? std::numeric_limits<double>::quiet_NaN() : parseNumber(v, flag);
+    else if (name == "iso-color") s.iso_color = parseVec3(v, flag);
+    else if (name == "shading") s.shading = parseSwitch(v, flag);
+    else if (name == "material") s.material = parseMaterial(v);
+    else if (name == "tf-name") r.tf_name = v;
+    else if (name == "window") r.window = v;
     else if (name == "background") s.background = parseVec3(v, flag);
     else if (name == "device") r.device = int(parseInteger(v, flag));
     else if (name == "reference") r.reference = parseSwitch(v, flag);
@@ -171,6 +206,8 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
   if (s.step < 0.0 || !std::isfinite(s.step)) throw InputError(fmt("--step ", s.step, ": expected a positive number"));
   if (!(s.ert > 0.0f && s.ert <= 1.0f)) throw InputError(fmt("--ert ", s.ert, ": expected a value in (0, 1]"));
   if (!(s.lod_pixels > 0.0)) throw InputError("--lod-pixels: expected a positive number of pixels");
+  if (s.mode == RenderMode::Iso && std::isnan(s.iso)) throw InputError("--mode iso needs --iso VALUE");
+  if (s.mode != RenderMode::Iso && !std::isnan(s.iso)) throw InputError("--iso needs --mode iso");
   return r;
 }
 

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "render/render_settings.h"
+#include "render/scene/render_settings.h"
 #include "store/brick_source.h"
 
 namespace clvr {
@@ -28,6 +28,8 @@ const std::vector<std::string>& renderFlagList();
 struct RenderRequest {
   RenderSettings settings;
   std::string tf;          ///< --tf as given (file, preset or inline JSON); empty: the default
+  std::string tf_name;     ///< --tf-name: the entry of a ParaView colour-map file
+  std::string window;      ///< --window LO,HI or auto: the value range a preset or file is rescaled to
   int device = -1;         ///< --device; -1: the default device
   bool reference = false;  ///< --reference: the C++ in-core renderer
   int frames = -1;          ///< --frames N: a turntable of N frames; -1: none

@@ -16,7 +16,7 @@
 #include "cl/cl_error.h"
 #include "clvr/clvr.h"
 #include "io/open_volume.h"
-#include "render/camera_path.h"
+#include "render/scene/camera_path.h"
 #include "store/store_verify.h"
 #include "store/volume_summary.h"
 #include "util/error.h"
@@ -237,6 +237,13 @@ int run(int argc, char** argv) {
   rf.text(render, "classify",
           "post (the transfer function at each sample, default) or preintegrated (each segment "
           "between samples integrated, Engel et al. 2001)");
+  rf.text(render, "mode", "composite (default), mip, minip, average or iso (with --iso)");
+  rf.text(render, "iso", "isosurface value, in the data's units (--mode iso)");
+  rf.text(render, "iso-color", "isosurface colour R,G,B in [0,1] (default: the transfer function's at --iso)");
+  rf.flag(render, "shading", "gradient-shaded Blinn-Phong with a headlight");
+  rf.text(render, "material", "shading KA,KD,KS,P (default 0.1,0.7,0.2,10, as VTK)");
+  rf.text(render, "tf-name", "the entry of a ParaView colour-map file given to --tf");
+  rf.text(render, "window", "LO,HI or auto (1st to 99th percentile of the store's histogram): rescale the transfer function to this value range");
   rf.text(render, "background", "background colour R,G,B in [0,1] (default 0,0,0)");
   render->add_option("--stats", rc.stats, "write render statistics as JSON to this file");
   rf.text(render, "device", "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");

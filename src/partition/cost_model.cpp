@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/footprint.h"
+#include "render/opencl/footprint.h"
 #include "store/brick_source.h"
 #include "util/error.h"
 

@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/volume_info.h"
-#include "render/camera.h"
+#include "render/scene/camera.h"
 
 namespace clvr {
 

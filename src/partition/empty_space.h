@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/transfer_function.h"
+#include "render/scene/transfer_function.h"
 #include "store/brick_source.h"
 
 namespace clvr {

@@ -6,7 +6,7 @@
 
 #include "partition/bsp.h"
 #include "partition/cost_model.h"
-#include "render/footprint.h"
+#include "render/opencl/footprint.h"
 #include "store/memory_source.h"
 
 namespace clvr {

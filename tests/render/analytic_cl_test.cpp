@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "render/reference_renderer.h"
+#include "render/check/reference_renderer.h"
 #include "support/scenes.h"
 #include "support/test_device.h"
 

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "render/converged_reference.h"
-#include "render/image_metrics.h"
-#include "render/reference_renderer.h"
+#include "render/check/converged_reference.h"
+#include "render/check/image_metrics.h"
+#include "render/check/reference_renderer.h"
 #include "support/scenes.h"
 
 namespace clvr {

@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-#include "render/camera_path.h"
+#include "render/scene/camera_path.h"
 #include "render/render_stats.h"
 #include "support/temp_dir.h"
 #include "util/error.h"

@@ -7,7 +7,7 @@
 #include <cstring>
 
 #include "io/procedural.h"
-#include "render/reference_renderer.h"
+#include "render/check/reference_renderer.h"
 #include "support/scenes.h"
 #include "support/test_device.h"
 

@@ -1,5 +1,5 @@
 // The ray-caster choice rule, its --kernel parsing and the launch shapes.
-#include "render/kernel_variant.h"
+#include "render/opencl/kernel_variant.h"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include <functional>
 #include <limits>
 
-#include "render/reference_renderer.h"
+#include "render/check/reference_renderer.h"
 #include "support/scenes.h"
 #include "support/test_device.h"
 

@@ -8,7 +8,7 @@
 
 #include "io/memory_region_reader.h"
 #include "io/procedural.h"
-#include "render/reference_renderer.h"
+#include "render/check/reference_renderer.h"
 #include "store/pyramid.h"
 #include "support/scenes.h"
 #include "support/temp_dir.h"

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "io/memory_region_reader.h"
-#include "render/macro_cells.h"
+#include "render/opencl/macro_cells.h"
 #include "shared/sampling.h"
 #include "store/memory_source.h"
 #include "store/store_source.h"

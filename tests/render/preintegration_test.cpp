@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "render/preintegration.h"
+#include "render/scene/preintegration.h"
 
 namespace clvr {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <cstdio>
 
-#include "render/camera_path.h"
-#include "render/reference_renderer.h"
-#include "render/renderer.h"
+#include "render/scene/camera_path.h"
+#include "render/check/reference_renderer.h"
+#include "render/opencl/renderer.h"
 #include "support/scenes.h"
 #include "support/test_device.h"
 #include "util/error.h"

@@ -11,8 +11,8 @@
 #include <limits>
 
 #include "io/procedural.h"
-#include "render/image_metrics.h"
-#include "render/reference_renderer.h"
+#include "render/check/image_metrics.h"
+#include "render/check/reference_renderer.h"
 #include "support/scenes.h"
 #include "support/test_device.h"
 

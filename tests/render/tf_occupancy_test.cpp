@@ -9,8 +9,8 @@
 #include <limits>
 #include <random>
 
-#include "render/preintegration.h"
-#include "render/transfer_function.h"
+#include "render/scene/preintegration.h"
+#include "render/scene/transfer_function.h"
 
 namespace clvr {
 namespace {

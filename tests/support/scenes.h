@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cl/device_context.h"
-#include "render/cl_renderer.h"
+#include "render/opencl/cl_renderer.h"
 #include "store/memory_source.h"
 
 namespace clvr::test {

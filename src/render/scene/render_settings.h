@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -11,9 +12,9 @@
 
 #include "cl/residency.h"
 #include "partition/cost_model.h"
-#include "render/camera.h"
-#include "render/kernel_variant.h"
-#include "render/transfer_function.h"
+#include "render/scene/camera.h"
+#include "render/opencl/kernel_variant.h"
+#include "render/scene/transfer_function.h"
 #include "util/progress.h"
 
 namespace clvr {
@@ -27,6 +28,14 @@ enum class Filter { Hardware, Manual };
 /// (post-classification), or pre-integrated over the segment to the next
 /// sample (src/render/preintegration.h).
 enum class Classify { Post, Preintegrated };
+/// What a ray computes (../shared/CONVENTIONS.md, "Shading and render
+/// modes"): emission-absorption compositing, the maximum, minimum or mean
+/// sample value, or the first isosurface hit.
+enum class RenderMode { Composite, Mip, Minip, Average, Iso };
+/// Blinn-Phong coefficients; the defaults are VTK's vtkVolumeProperty.
+struct Material {
+  float ka = 0.1f, kd = 0.7f, ks = 0.2f, p = 10.0f;
+};
 
 struct RenderSettings {
   int width = 512, height = 512;
@@ -66,6 +75,14 @@ struct RenderSettings {
   bool skip_corrupt = false;
   double lod_pixels = 1.0;
   Classify classify = Classify::Post;
+  RenderMode mode = RenderMode::Composite;
+  /// Gradient-shaded Blinn-Phong with a headlight (--shading, --material).
+  bool shading = false;
+  Material material;
+  /// --iso V for RenderMode::Iso (NaN when not given).
+  double iso = std::numeric_limits<double>::quiet_NaN();
+  /// --iso-color R,G,B; unset: the transfer function's colour at `iso`.
+  std::optional<glm::dvec3> iso_color;
   int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
   /// Called with (BSP leaves visited, leaves) as the frame's blocks are
   /// visited (culled ones count too); empty: no reports.

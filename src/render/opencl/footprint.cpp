@@ -1,6 +1,6 @@
 // Projecting world boxes to pixel rectangles (perspective with near-plane
 // clipping, or parallel).
-#include "render/footprint.h"
+#include "render/opencl/footprint.h"
 
 #include <algorithm>
 #include <cmath>

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/transfer_function.h"
+#include "render/scene/transfer_function.h"
 #include "store/brick_source.h"
 #include "store/cell_ranges.h"
 

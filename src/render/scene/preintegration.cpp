@@ -1,5 +1,5 @@
 // Pre-integrated transfer-function tables, integrated segment by segment.
-#include "render/preintegration.h"
+#include "render/scene/preintegration.h"
 
 #include <cmath>
 #include <mutex>

@@ -8,9 +8,9 @@
 
 #include "cl/device_context.h"
 #include "partition/bsp.h"
-#include "render/footprint.h"
+#include "render/opencl/footprint.h"
 #include "render/image.h"
-#include "render/render_settings.h"
+#include "render/scene/render_settings.h"
 #include "render/render_stats.h"
 #include "store/brick_source.h"
 

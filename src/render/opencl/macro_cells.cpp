@@ -1,5 +1,5 @@
 // A block's macro-cell ranges from its bricks' ranges, and occupancy.
-#include "render/macro_cells.h"
+#include "render/opencl/macro_cells.h"
 
 #include <algorithm>
 #include <map>

@@ -4,8 +4,8 @@
 // through.
 #pragma once
 
-#include "render/render_settings.h"
-#include "render/transfer_function.h"
+#include "render/scene/render_settings.h"
+#include "render/scene/transfer_function.h"
 
 namespace clvr {
 

@@ -1,5 +1,5 @@
 // The read-ahead threads and the staging pool.
-#include "render/prefetcher.h"
+#include "render/opencl/prefetcher.h"
 
 #include "util/error.h"
 

@@ -1,5 +1,5 @@
 // Double-precision midpoint-rule ray integration and the step-halving loop.
-#include "render/converged_reference.h"
+#include "render/check/converged_reference.h"
 
 #include <algorithm>
 #include <atomic>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <thread>
 
-#include "render/camera.h"
+#include "render/scene/camera.h"
 #include "util/error.h"
 
 namespace clvr {

@@ -1,5 +1,5 @@
 // Calibration renders and timed copies for the cost model.
-#include "render/cost_calibration.h"
+#include "render/opencl/cost_calibration.h"
 
 #include <algorithm>
 #include <chrono>
@@ -18,7 +18,7 @@
 #include <xxhash.h>
 
 #include "cl/kernel_sources.h"
-#include "render/cl_renderer.h"
+#include "render/opencl/cl_renderer.h"
 #include "store/manifest.h"
 #include "util/cache_dir.h"
 #include "store/memory_source.h"

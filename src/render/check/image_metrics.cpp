@@ -1,5 +1,5 @@
 // Error metrics of an image against a reference.
-#include "render/image_metrics.h"
+#include "render/check/image_metrics.h"
 
 #include <algorithm>
 #include <cmath>

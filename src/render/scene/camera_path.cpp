@@ -1,5 +1,5 @@
 // Turntables, keyframe paths and sequence frame names.
-#include "render/camera_path.h"
+#include "render/scene/camera_path.h"
 
 #include <cmath>
 #include <cstdio>

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "cl/device_context.h"
-#include "render/cl_renderer.h"
+#include "render/opencl/cl_renderer.h"
 #include "render/image.h"
-#include "render/render_settings.h"
+#include "render/scene/render_settings.h"
 #include "render/render_stats.h"
 #include "store/brick_source.h"
 

@@ -5,7 +5,7 @@
 
 #include <glm/glm.hpp>
 
-#include "render/camera.h"
+#include "render/scene/camera.h"
 
 namespace clvr {
 

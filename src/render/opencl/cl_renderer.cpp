@@ -1,6 +1,6 @@
 // Planning a render (partition and slot pool for the device and budgets),
 // footprints and level choice; one frame through a Renderer.
-#include "render/cl_renderer.h"
+#include "render/opencl/cl_renderer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include "cl/residency.h"
 #include "partition/alternatives.h"
 #include "partition/empty_space.h"
-#include "render/cost_calibration.h"
-#include "render/macro_cells.h"
-#include "render/renderer.h"
+#include "render/opencl/cost_calibration.h"
+#include "render/opencl/macro_cells.h"
+#include "render/opencl/renderer.h"
 #include "util/error.h"
 
 namespace clvr {

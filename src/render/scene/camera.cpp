@@ -1,5 +1,5 @@
 // Camera resolution: orbit and look-at, perspective and orthographic.
-#include "render/camera.h"
+#include "render/scene/camera.h"
 
 #include <cmath>
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "render/image.h"
-#include "render/render_settings.h"
+#include "render/scene/render_settings.h"
 #include "render/render_stats.h"
 #include "store/brick_source.h"
 

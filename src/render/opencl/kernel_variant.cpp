@@ -1,5 +1,5 @@
 // The choice rule, build defines and launch shape of the two ray casters.
-#include "render/kernel_variant.h"
+#include "render/opencl/kernel_variant.h"
 
 #include "cl/device_context.h"
 #include "util/error.h"

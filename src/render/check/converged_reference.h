@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "render/image.h"
-#include "render/render_settings.h"
+#include "render/scene/render_settings.h"
 
 namespace clvr {
 

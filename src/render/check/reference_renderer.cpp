@@ -1,5 +1,5 @@
 // Reference ray casting on the host, one thread per core over image rows.
-#include "render/reference_renderer.h"
+#include "render/check/reference_renderer.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,7 +9,7 @@
 
 #include "cache/block_assembly.h"
 #include "cache/brick_cache.h"
-#include "render/preintegration.h"
+#include "render/scene/preintegration.h"
 #include "shared/sampling.h"
 #include "util/error.h"
 

@@ -1,5 +1,5 @@
 // Transfer function parsing, presets and the classification table.
-#include "render/transfer_function.h"
+#include "render/scene/transfer_function.h"
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,7 @@
 
 #include "cl/device_context.h"
 #include "partition/cost_model.h"
-#include "render/render_settings.h"
+#include "render/scene/render_settings.h"
 
 namespace clvr {
 

@@ -3,7 +3,7 @@
 // upload, cast, composite, finish. One in-order queue carries every command;
 // the host never waits for the device inside a frame except for the answer
 // to an occlusion test, and that wait happens on a read-ahead thread.
-#include "render/renderer.h"
+#include "render/opencl/renderer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,9 +14,9 @@
 #include "cache/brick_cache.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
-#include "render/macro_cells.h"
-#include "render/preintegration.h"
-#include "render/prefetcher.h"
+#include "render/opencl/macro_cells.h"
+#include "render/scene/preintegration.h"
+#include "render/opencl/prefetcher.h"
 #include "util/error.h"
 
 namespace clvr {

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "render/camera.h"
+#include "render/scene/camera.h"
 
 namespace clvr {
 
