@@ -18,10 +18,13 @@
  * Build options: -DVOXEL_T=uchar|ushort|short|float, -DSTORAGE_IMAGE or
  * -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only: the sampler interpolates),
  * -DCLASSIFY_PREINTEGRATED (pre-integrated segments instead of samples),
- * -DMACRO_SHIFT=log2 of the macro-cell edge. */
+ * -DMACRO_SHIFT=log2 of the macro-cell edge, -DCLVR_SHADING (composite
+ * samples with opacity are gradient-shaded, shared/shading.h), -DCLVR_MODE_ISO
+ * (the first isosurface hit instead of compositing; see iso_ray). */
 #pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "shared/sampling.h"
+#include "shared/shading.h"
 
 #if defined(STORAGE_IMAGE)
 #define VOLUME_PARAM __read_only image3d_t vol
@@ -74,10 +77,87 @@ CLVR_INLINE float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* 
 #endif
 }
 
+#if defined(CLVR_SHADING) || defined(CLVR_MODE_ISO)
+/* The world-space gradient at x (shared/shading.h's stencil), each point's
+ * value fetched from the block's data. The 2 ghost voxels hold every point
+ * for a position x in the owned region (or, in iso mode, a hit in it). */
+CLVR_INLINE void gradient_at(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh, const float* x, float* g) {
+  float fp[3], fm[3], p[3];
+  for (int a = 0; a < 3; ++a) {
+    clvr_stencil_point(x, a, 1.0f, sh, p);
+    fp[a] = sample_value(vol, blk, p);
+    clvr_stencil_point(x, a, -1.0f, sh, p);
+    fm[a] = sample_value(vol, blk, p);
+  }
+  clvr_gradient(fp, fm, sh, g);
+}
+#endif
+
+#if defined(CLVR_MODE_ISO)
+/* Iso mode for one ray: the first segment [n, n+1] (both samples in the
+ * volume's box) whose values bracket the iso value, refined by bisection,
+ * if its hit lies in the block's owned region. Owning segments by their hit
+ * gives the same first hit as the reference: the segment is the ray's first
+ * bracketing one wherever it is found, hits come in ray order, and a hit in
+ * the owned region has both samples within 0.99 voxel of it, so the samples,
+ * the bisection and the gradient's stencil all read the 2 ghost voxels and
+ * nothing beyond (the back sample's owner would need a third ghost on its
+ * upper faces for the stencil). The block therefore scans the samples within
+ * one voxel of its region; values there beyond its data are clamped garbage,
+ * but a segment reading them cannot have its hit in the region.
+ * Writes the shaded opaque colour to rgba and returns 1 on a hit; *taken
+ * counts the samples looked at. */
+CLVR_INLINE int iso_ray(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh, const float* o, const float* d,
+                        const float* lo, const float* hi, const int* closed, float* rgba, uint* taken) {
+  const float box_lo[3] = {0.0f, 0.0f, 0.0f};
+  const float box_hi[3] = {sh->box_hi.x, sh->box_hi.y, sh->box_hi.z};
+  const int box_closed[3] = {1, 1, 1};
+  float slo[3], shi[3];
+  for (int a = 0; a < 3; ++a) {
+    slo[a] = fmax(lo[a] - 1.0f, 0.0f);
+    shi[a] = fmin(hi[a] + 1.0f, box_hi[a]);
+  }
+  int n0, n1;
+  if (!clvr_sample_range(o, d, slo, shi, blk->step, 0x7fffff00, &n0, &n1)) return 0;
+  int prev = n0 - 2;
+  float fprev = 0.0f;
+  for (int n = n0; n <= n1; ++n) {
+    float x[3];
+    clvr_sample_position(o, d, n, blk->step, x);
+    if (!clvr_owns(x, box_lo, box_hi, box_closed)) continue;
+    const float f = sample_value(vol, blk, x);
+    ++*taken;
+    if (prev == n - 1 && clvr_iso_brackets(fprev, f, sh->iso)) {
+      float ta = (float)(n - 1) * blk->step, tb = (float)n * blk->step, fa = fprev, xm[3];
+      for (int k = 0; k < CLVR_ISO_STEPS; ++k) {
+        const float tm = 0.5f * (ta + tb);
+        for (int a = 0; a < 3; ++a) xm[a] = o[a] + tm * d[a];
+        clvr_iso_bisect(&ta, &tb, &fa, tm, sample_value(vol, blk, xm), sh->iso);
+      }
+      const float th = 0.5f * (ta + tb);
+      for (int a = 0; a < 3; ++a) xm[a] = o[a] + th * d[a];
+      if (clvr_owns(xm, lo, hi, closed)) {
+        float g[3];
+        gradient_at(vol, blk, sh, xm, g);
+        rgba[0] = sh->iso_rgb.x;
+        rgba[1] = sh->iso_rgb.y;
+        rgba[2] = sh->iso_rgb.z;
+        rgba[3] = 1.0f;
+        clvr_shade(rgba, g, d, sh);
+        return 1;
+      }
+    }
+    prev = n;
+    fprev = f;
+  }
+  return 0;
+}
+#endif
+
 __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PARAM,
                             __global const float4* tf, __global const float4* frame,
                             __global const uchar* macro, __global float4* block_image,
-                            __global uint* counters, __global uint* contributed) {
+                            __global uint* counters, __global uint* contributed, const ClvrShade sh) {
   const int gx = get_global_id(0), gy = get_global_id(1);
   if (gx >= blk.footprint.z || gy >= blk.footprint.w) return;
   const int px = blk.footprint.x + gx, py = blk.footprint.y + gy;
@@ -96,6 +176,9 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
   float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   uint taken = 0;
   int n0, n1;
+#if defined(CLVR_MODE_ISO)
+  if (front < blk.ert) iso_ray(vol, &blk, &sh, o, d, lo, hi, closed, acc, &taken);
+#else
   if (front < blk.ert && clvr_sample_range(o, d, lo, hi, blk.step, 0x7fffff00, &n0, &n1)) {
 #if defined(CLASSIFY_PREINTEGRATED)
     int carried = -1;
@@ -138,11 +221,21 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
 #else
       clvr_classify(tf, blk.tf_size, blk.tf_lo, blk.tf_scale, sample_value(vol, &blk, x), rgba);
 #endif
+#if defined(CLVR_SHADING)
+      // Only samples with opacity are shaded: the gradient's neighbours are
+      // never read for the rest, so empty-space skipping stays exact.
+      if (rgba[3] > 0.0f) {
+        float g[3];
+        gradient_at(vol, &blk, &sh, x, g);
+        clvr_shade(rgba, g, d, &sh);
+      }
+#endif
       clvr_under(acc, rgba);
       ++taken;
       if (front + (1.0f - front) * acc[3] >= blk.ert) break;
     }
   }
+#endif
   block_image[pixel] = (float4)(acc[0], acc[1], acc[2], acc[3]);
   if (acc[3] > 0.0f) contributed[blk.leaf] = 1u;  /* a benign race: every writer writes 1 */
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);

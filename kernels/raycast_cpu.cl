@@ -16,11 +16,15 @@
  *   before its ray leaves the cell, by raycast.cl's formula. A block whose
  *   cells are all occupied (blk.macro_full) skips the lookup.
  * - Everything is inlined: PoCL does not inline plain functions by itself.
+ * - Shading (-DCLVR_SHADING) and iso mode (-DCLVR_MODE_ISO) are
+ *   shared/shading.h lane by lane; iso mode scans as raycast.cl's iso_ray.
  * Build options: -DVOXEL_T=uchar|ushort|short|float, -DCLASSIFY_PREINTEGRATED,
- * -DMACRO_SHIFT=log2 of the macro-cell edge. Buffers only. */
+ * -DMACRO_SHIFT=log2 of the macro-cell edge, -DCLVR_SHADING, -DCLVR_MODE_ISO.
+ * Buffers only. */
 #pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "shared/sampling.h"
+#include "shared/shading.h"
 
 #define INL inline __attribute__((always_inline))
 #define LANES 16
@@ -325,10 +329,126 @@ INL float16 cell_exit(float16 t_exit, float16 o, float16 d, float lo, int16 c) {
   return select(t_exit, fmin(t_exit, (cell_lo - o) / d), d < 0.0f);
 }
 
+#if defined(CLVR_SHADING) || defined(CLVR_MODE_ISO)
+/* clvr_stencil_point on one axis for 16 positions. */
+INL float16 stencil16(float16 v, float hi) {
+  return select(select(v, (float16)hi, v > hi), (float16)0.0f, v < 0.0f);
+}
+
+/* The world-space gradient at 16 positions (gradient_at of raycast.cl). */
+INL vec3x16 gradient16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* x,
+                       int16 live) {
+  vec3x16 p = *x, g;
+  p.x = stencil16(x->x + 1.0f, sh->box_hi.x);
+  float16 fp = sample16(vol, b, &p, live, 0);
+  p.x = stencil16(x->x - 1.0f, sh->box_hi.x);
+  g.x = (fp - sample16(vol, b, &p, live, 0)) / (2.0f * sh->spacing.x);
+  p.x = x->x;
+  p.y = stencil16(x->y + 1.0f, sh->box_hi.y);
+  fp = sample16(vol, b, &p, live, 0);
+  p.y = stencil16(x->y - 1.0f, sh->box_hi.y);
+  g.y = (fp - sample16(vol, b, &p, live, 0)) / (2.0f * sh->spacing.y);
+  p.y = x->y;
+  p.z = stencil16(x->z + 1.0f, sh->box_hi.z);
+  fp = sample16(vol, b, &p, live, 0);
+  p.z = stencil16(x->z - 1.0f, sh->box_hi.z);
+  g.z = (fp - sample16(vol, b, &p, live, 0)) / (2.0f * sh->spacing.z);
+  return g;
+}
+
+/* clvr_shade for the lanes in `mask`, the gradient taken at x. */
+INL void shade16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* x,
+                 const vec3x16* d, int16 mask, rgba16* c) {
+  const vec3x16 g = gradient16(vol, b, sh, x, mask);
+  const float16 wx = d->x * sh->spacing.x, wy = d->y * sh->spacing.y, wz = d->z * sh->spacing.z;
+  const float16 len = sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+  const float16 wlen = sqrt(wx * wx + wy * wy + wz * wz);
+  const float ka = sh->material.x, kd = sh->material.y, ks = sh->material.z;
+  float16 cs = (g.x * wx + g.y * wy + g.z * wz) / (len * wlen);
+  cs = fmin(fabs(cs), 1.0f);
+  const int16 flat = ~(len > 0.0f) | ~(len < 3.0e38f);
+  const float16 diffuse = select(ka + kd * cs, (float16)(ka + kd), flat);
+  const float16 specular = select(ks * pow(cs, (float16)sh->material.w), (float16)0.0f, flat);
+  c->r = select(c->r, c->r * diffuse + c->a * specular, mask);
+  c->g = select(c->g, c->g * diffuse + c->a * specular, mask);
+  c->b = select(c->b, c->b * diffuse + c->a * specular, mask);
+}
+#endif
+
+#if defined(CLVR_MODE_ISO)
+/* raycast.cl's iso_ray for 16 rays: the segments are owned by their hit, so
+ * each ray scans the samples within one voxel of the owned region (in the
+ * volume's box) and stops at the first bracketing segment whose bisected hit
+ * the block owns. */
+INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* o,
+                 const vec3x16* d, int16 live, int16* taken) {
+  float16 tmin = 0.0f, tmax = 3.0e38f;
+  int16 hit = live;
+  slab(o->x, d->x, fmax(b->own_lo.x - 1.0f, 0.0f), fmin(b->own_hi.x + 1.0f, sh->box_hi.x), &tmin, &tmax, &hit);
+  slab(o->y, d->y, fmax(b->own_lo.y - 1.0f, 0.0f), fmin(b->own_hi.y + 1.0f, sh->box_hi.y), &tmin, &tmax, &hit);
+  slab(o->z, d->z, fmax(b->own_lo.z - 1.0f, 0.0f), fmin(b->own_hi.z + 1.0f, sh->box_hi.z), &tmin, &tmax, &hit);
+  hit &= tmin <= tmax;
+  const float16 f0 = fmax(ceil(tmin / b->step) - 2.0f, 0.0f);
+  const float16 l0 = fmin(floor(tmax / b->step) + 2.0f, (float)0x7fffff00);
+  hit &= f0 <= l0;
+  int16 n = convert_int16(select((float16)0.0f, f0, hit));
+  const int16 last = convert_int16(select((float16)0.0f, l0, hit));
+  int16 active = hit;
+  int16 prev_in = 0;
+  float16 fprev = 0.0f;
+  const float v = sh->iso;
+  rgba16 acc = {0.0f, 0.0f, 0.0f, 0.0f};
+  while (any16(active)) {
+    const vec3x16 x = position(o, d, n, b->step);
+    const int16 in = active & (x.x >= 0.0f) & (x.y >= 0.0f) & (x.z >= 0.0f) & (x.x <= sh->box_hi.x) &
+                     (x.y <= sh->box_hi.y) & (x.z <= sh->box_hi.z);
+    const float16 f = sample16(vol, b, &x, in, 0);
+    *taken -= in;
+    /* clvr_iso_brackets lane by lane. */
+    const int16 br = in & prev_in &
+                     ((fprev == v) | ((fprev != f) & (((fprev <= v) & (f >= v)) | ((fprev >= v) & (f <= v)))));
+    if (any16(br)) {
+      float16 ta = convert_float16(n - 1) * b->step, tb = convert_float16(n) * b->step, fa = fprev;
+      vec3x16 xm;
+      for (int k = 0; k < CLVR_ISO_STEPS; ++k) {
+        const float16 tm = 0.5f * (ta + tb);
+        xm.x = o->x + tm * d->x;
+        xm.y = o->y + tm * d->y;
+        xm.z = o->z + tm * d->z;
+        const float16 fm = sample16(vol, b, &xm, br, 0);
+        const int16 front = ((fa <= v) & (fm >= v)) | ((fa >= v) & (fm <= v));
+        tb = select(tb, tm, front);
+        ta = select(tm, ta, front);
+        fa = select(fm, fa, front);
+      }
+      const float16 th = 0.5f * (ta + tb);
+      xm.x = o->x + th * d->x;
+      xm.y = o->y + th * d->y;
+      xm.z = o->z + th * d->z;
+      const int16 own = br & owns(&xm, b);
+      if (any16(own)) {
+        rgba16 c = {(float16)sh->iso_rgb.x, (float16)sh->iso_rgb.y, (float16)sh->iso_rgb.z, (float16)1.0f};
+        shade16(vol, b, sh, &xm, d, own, &c);
+        acc.r = select(acc.r, c.r, own);
+        acc.g = select(acc.g, c.g, own);
+        acc.b = select(acc.b, c.b, own);
+        acc.a = select(acc.a, c.a, own);
+        active &= ~own;
+      }
+    }
+    prev_in = in;
+    fprev = f;
+    n += 1;
+    active &= n <= last;
+  }
+  return acc;
+}
+#endif
+
 __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global const VOXEL_T* vol,
                             __global const float4* tf4, __global const float4* frame,
                             __global const uchar* macro, __global float4* block_image,
-                            __global uint* counters, __global uint* contributed) {
+                            __global uint* counters, __global uint* contributed, const ClvrShade sh) {
   __global const float* tf = (__global const float*)tf4;
   const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
@@ -342,11 +462,14 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   /* Early ray termination across blocks, as in raycast.cl. */
   __global const float* frame_f = (__global const float*)frame;
   const float16 front = GATHERF16(frame_f, pixel * 4 + 3);
+  int16 taken = 0;
+#if defined(CLVR_MODE_ISO)
+  const rgba16 acc = iso16(vol, &blk, &sh, &o, &d, inside & (front < blk.ert), &taken);
+#else
   int16 n, last;
   owned_interval(&o, &d, &blk, inside & (front < blk.ert), &n, &last);
   int16 active = n <= last;
   rgba16 acc = {0.0f, 0.0f, 0.0f, 0.0f};
-  int16 taken = 0;
 #if defined(CLASSIFY_PREINTEGRATED)
   /* clvr_segment_end: whether segment n ends at sample n+1 (then its back
    * value is the next front value), per ray. */
@@ -370,7 +493,13 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     const float16 sb = sample16(vol, &blk, &xb, active, 0);
     carried = exact_next;
     carried_value = sb;
-    composite16(&acc, &taken, &active, classify_preint16(tf, &blk, sf, sb), active, front, blk.ert);
+    rgba16 c = classify_preint16(tf, &blk, sf, sb);
+#if defined(CLVR_SHADING)
+    /* A segment is shaded by the gradient at its front sample. */
+    const int16 lit = active & (c.a > 0.0f);
+    if (any16(lit)) shade16(vol, &blk, &sh, &x, &d, lit, &c);
+#endif
+    composite16(&acc, &taken, &active, c, active, front, blk.ert);
     n += 1;
     active &= n <= last;
   }
@@ -400,13 +529,22 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     const vec3x16 xn = position(&o, &d, next, blk.step);
     const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
     /* Where every lane is in an empty cell, there is nothing to classify. */
-    if (any16(take)) composite16(&acc, &taken, &active, classify16(tf, &blk, value), take, front, blk.ert);
+    if (any16(take)) {
+      rgba16 c = classify16(tf, &blk, value);
+#if defined(CLVR_SHADING)
+      /* Only samples with opacity are shaded (raycast.cl's rule). */
+      const int16 lit = take & (c.a > 0.0f);
+      if (any16(lit)) shade16(vol, &blk, &sh, &x, &d, lit, &c);
+#endif
+      composite16(&acc, &taken, &active, c, take, front, blk.ert);
+    }
     active &= ahead;
     n = next;
     x = xn;
     value = vn;
   }
 #endif
+#endif /* CLVR_MODE_ISO */
 #define STORE(k) \
   if (inside.s##k) block_image[pixel.s##k] = (float4)(acc.r.s##k, acc.g.s##k, acc.b.s##k, acc.a.s##k);
   STORE(0) STORE(1) STORE(2) STORE(3) STORE(4) STORE(5) STORE(6) STORE(7)

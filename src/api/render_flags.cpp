@@ -8,6 +8,7 @@
 
 #include "render/scene/camera_path.h"
 #include "render/opencl/kernel_variant.h"
+#include "render/scene/shading.h"
 #include "util/byte_size.h"
 #include "io/header_text.h"
 #include "util/error.h"
@@ -216,6 +217,7 @@ void resolveForVolume(RenderRequest& r, const BrickSource& src, bool demo) {
   const VolumeInfo& v = src.info();
   if (s.step > 0.0 && s.step < 1e-4 * std::min({v.spacing.x, v.spacing.y, v.spacing.z}))
     throw InputError(fmt("--step ", s.step, ": below 1e-4 of the spacing; that many samples is not a render"));
+  checkIsoStep(s, v.spacing);  // the default step depends on the spacing, so this waits for the volume
   // Presets span the data's value range: the dtype's range for integers, the
   // bricks' recorded range (else 0..1) for floats.
   double vlo = 0.0, vhi = 255.0;

@@ -2,9 +2,12 @@
 // each rendered out of core over many blocks (buffers by both ray casters,
 // images with manual filtering; pre-integrated scenes also with the image
 // sampler's filter) and compared with the C++ reference, every measured
-// error printed.
+// error printed. Every scene is also rendered gradient-shaded, and (where
+// its step allows) in iso mode, whose gradient stencil and segments reach
+// furthest across block faces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -29,6 +32,7 @@ struct SceneSetup {
   int min_blocks = 8;
   bool empty_image = false;  ///< the image must be exactly transparent
   double ert_free_bound = -1;  ///< > 0: also compare with the ert = 1 reference under this (stated) bound
+  double iso = std::numeric_limits<double>::quiet_NaN();  ///< iso mode's value; NaN: the middle of the tf's range
 };
 
 struct Scene {
@@ -144,6 +148,7 @@ std::vector<Scene> scenes() {
        [] {
          SceneSetup k = basic(test::indexVolume({32, 32, 32}, DType::U8, 8, [](int64_t, int64_t, int64_t) { return 150.0; }));
          k.block_bytes = 3 * 12 * 12 * 12;
+         k.iso = 150.0;  // f(n) = V everywhere: every segment brackets, the first one hits
          return k;
        }},
       {"float_with_nan_and_inf",
@@ -288,12 +293,34 @@ std::vector<Scene> scenes() {
   };
 }
 
+/// What the rays compute: the scene as given, gradient-shaded, or its
+/// isosurface.
+enum class Look { Plain, Shaded, Iso };
+
 struct Param {
   size_t scene;
   StorageChoice storage;
   Filter filter = Filter::Manual;
   KernelChoice kernel = KernelChoice::Gpu;  ///< buffers run both variants; images the GPU one
+  Look look = Look::Plain;
 };
+
+/// Applies `look` to a scene's settings (an iso value inside the data).
+void applyLook(Look look, SceneSetup& k) {
+  if (look == Look::Shaded) k.s.shading = true;
+  if (look != Look::Iso) return;
+  k.s.mode = RenderMode::Iso;
+  k.s.iso = std::isnan(k.iso) ? 0.5 * (k.s.tf.lo() + k.s.tf.hi()) : k.iso;
+  k.empty_image = false;  // a transparent transfer function hides no isosurface
+  k.ert_free_bound = -1;  // a hit is opaque: no ert makes it lossy
+}
+
+/// Iso mode needs a step of at most 0.99 voxel (checked by IsoStepTooLarge).
+bool isoAllowed(const Scene& scene) {
+  SceneSetup k = scene.build();
+  return k.s.stepFor(k.src->info().spacing) <= 0.99 * std::min({k.src->info().spacing.x, k.src->info().spacing.y,
+                                                                  k.src->info().spacing.z});
+}
 
 class Stability : public testing::TestWithParam<Param> {};
 
@@ -304,6 +331,7 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   k.s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
   k.s.filter = GetParam().filter;
   k.s.kernel = GetParam().kernel;
+  applyLook(GetParam().look, k);
   k.s.device_mem = test::budgetForBlocks(*k.src, k.s, k.block_bytes ? k.block_bytes : brickBytes(*k.src));
 
   const std::vector<float> volume = readWholeVolume(*k.src, 1ull << 30);
@@ -311,8 +339,10 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   RenderStats stats;
   const ImageRGBA img = renderOpenCL(*k.src, test::testDevice(), k.s, &stats);
   const ErrorMetrics m = computeErrorMetrics(img, ref);
-  std::printf("  %-40s %-3s %-7s %3d blocks (%3d rendered)  %s  mean alpha %.3f\n", scene.name,
-              stats.kernel.c_str(), GetParam().storage == StorageChoice::Buffer ? "buffer"
+  const Look look = GetParam().look;
+  std::printf("  %-40s %-6s %-3s %-7s %3d blocks (%3d rendered)  %s  mean alpha %.3f\n", scene.name,
+              look == Look::Plain ? "plain" : look == Look::Shaded ? "shaded" : "iso", stats.kernel.c_str(),
+              GetParam().storage == StorageChoice::Buffer ? "buffer"
               : GetParam().filter == Filter::Manual       ? "image"
                                                           : "imageHW", stats.blocks_total,
               stats.blocks_rendered, m.summary().c_str(), test::meanAlpha(ref));
@@ -320,10 +350,15 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   // Buffers and manual filtering do the reference's float operations, so
   // anything above rounding (measured <= 5.2e-6) is a regression long before
   // it reaches 1/255. The image sampler's filter is only held to 1/255.
-  if (k.s.storage == StorageChoice::Buffer || k.s.filter == Filter::Manual) {
+  // In iso mode an image's normalized fetch (v / 255 * 255) may move a hit
+  // by a bisection interval: those are held to 1/255 only (measured 8.3e-5).
+  if (k.s.storage == StorageChoice::Buffer || (k.s.filter == Filter::Manual && look != Look::Iso)) {
     EXPECT_LE(m.maxAbs(), 1e-4);
   }
-  EXPECT_GE(stats.blocks_total, k.min_blocks);
+  // Iso culling merges the bricks it culls into larger leaves, so an iso
+  // partition has fewer blocks (still at least 7 in every scene).
+  EXPECT_GE(stats.blocks_total, look == Look::Iso ? std::min(k.min_blocks, 7) : k.min_blocks);
+  if (look == Look::Iso) EXPECT_GE(stats.blocks_rendered, 4);
   EXPECT_LE(stats.device_mem_peak, k.s.device_mem);
   if (k.empty_image) {
     EXPECT_EQ(test::meanAlpha(ref), 0.0);
@@ -370,11 +405,23 @@ std::vector<Param> params() {
     if (std::string(scenes()[i].name).rfind("preintegrated", 0) == 0 ||
         std::string(scenes()[i].name).find("_preintegrated") != std::string::npos)
       p.push_back({i, StorageChoice::Image, Filter::Hardware});
+  // Shaded and iso: buffers by both variants and images with manual
+  // filtering (the 4096x4096 image costs seconds and adds no face).
+  for (size_t i = 0; i < scenes().size(); ++i) {
+    if (std::string(scenes()[i].name) == "image_4096x4096") continue;
+    for (const Look look : {Look::Shaded, Look::Iso}) {
+      if (look == Look::Iso && !isoAllowed(scenes()[i])) continue;
+      p.push_back({i, StorageChoice::Buffer, Filter::Manual, KernelChoice::Cpu, look});
+      p.push_back({i, StorageChoice::Buffer, Filter::Manual, KernelChoice::Gpu, look});
+      p.push_back({i, StorageChoice::Image, Filter::Manual, KernelChoice::Gpu, look});
+    }
+  }
   return p;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Stability, testing::ValuesIn(params()), [](const testing::TestParamInfo<Param>& p) {
   return std::string(scenes()[p.param.scene].name) +
+         (p.param.look == Look::Shaded ? "_shaded" : p.param.look == Look::Iso ? "_iso" : "") +
          (p.param.storage == StorageChoice::Buffer ? (p.param.kernel == KernelChoice::Cpu ? "_buffer_cpu" : "_buffer_gpu")
           : p.param.filter == Filter::Manual       ? "_image_manual"
                                                    : "_image_hardware");

@@ -10,7 +10,9 @@
 #include "cache/block_assembly.h"
 #include "cache/brick_cache.h"
 #include "render/scene/preintegration.h"
+#include "render/scene/shading.h"
 #include "shared/sampling.h"
+#include "shared/shading.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -54,6 +56,7 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
                           RenderStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   CLVR_CHECK(int64_t(volume.size()) == info.voxelCount());
+  checkIsoStep(s, info.spacing);
   const ResolvedCamera rc = resolveCamera(s.camera, info, s.width, s.height);
   const ClvrCamera cam = toDevice(rc, info);
   const float step = float(s.stepFor(info.spacing));
@@ -76,6 +79,72 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
     return clvr_trilinear(c, f);
   };
 
+  const ClvrShade sh = shadeParams(s, info);
+  const float iso = sh.iso;
+  // The world-space gradient at x: central differences of the interpolant
+  // one voxel either side, stencil points clamped to the box.
+  const auto gradient = [&](const float* x, float* g) {
+    float fp[3], fm[3], p[3];
+    for (int a = 0; a < 3; ++a) {
+      clvr_stencil_point(x, a, 1.0f, &sh, p);
+      fp[a] = value(p);
+      clvr_stencil_point(x, a, -1.0f, &sh, p);
+      fm[a] = value(p);
+    }
+    clvr_gradient(fp, fm, &sh, g);
+  };
+  // Composite mode: a sample's (or segment's) premultiplied colour, shaded
+  // at x when asked; only samples with opacity are shaded.
+  const auto classifyAt = [&](const float* o, const float* d, int n, const float* x, float* rgba) {
+    if (table.preintegrated) {
+      // Segment n runs to sample n+1 (or 0.99 voxel along the ray for long
+      // steps), exactly as the kernel takes it.
+      float xb[3];
+      clvr_segment_end(o, d, n, step, x, xb);
+      clvr_classify_preint(table.entries.data(), table.size, table.lo, table.scale, value(x), value(xb), rgba);
+    } else {
+      clvr_classify(table.entries.data(), table.size, table.lo, table.scale, value(x), rgba);
+    }
+    if (s.shading && rgba[3] > 0.0f) {
+      float g[3];
+      gradient(x, g);
+      clvr_shade(rgba, g, d, &sh);
+    }
+  };
+  // Iso mode: the first segment with both samples in the box that brackets
+  // the iso value, refined by bisection; the pixel is the shaded iso colour,
+  // opaque. Returns the samples looked at.
+  const auto isoRay = [&](const float* o, const float* d, int n0, int n1, float* acc) {
+    uint64_t looked = 0;
+    int prev = -2;
+    float fprev = 0.0f;
+    for (int n = n0; n <= n1; ++n) {
+      float x[3];
+      clvr_sample_position(o, d, n, step, x);
+      if (!clvr_owns(x, lo, hi, closed)) continue;
+      const float f = value(x);
+      ++looked;
+      if (prev == n - 1 && clvr_iso_brackets(fprev, f, iso)) {
+        float ta = float(n - 1) * step, tb = float(n) * step, fa = fprev, xm[3];
+        for (int k = 0; k < CLVR_ISO_STEPS; ++k) {
+          const float tm = 0.5f * (ta + tb);
+          for (int a = 0; a < 3; ++a) xm[a] = o[a] + tm * d[a];
+          clvr_iso_bisect(&ta, &tb, &fa, tm, value(xm), iso);
+        }
+        const float th = 0.5f * (ta + tb);
+        for (int a = 0; a < 3; ++a) xm[a] = o[a] + th * d[a];
+        float g[3];
+        gradient(xm, g);
+        acc[0] = sh.iso_rgb.x, acc[1] = sh.iso_rgb.y, acc[2] = sh.iso_rgb.z, acc[3] = 1.0f;
+        clvr_shade(acc, g, d, &sh);
+        break;
+      }
+      prev = n;
+      fprev = f;
+    }
+    return looked;
+  };
+
   ImageRGBA img(s.width, s.height);
   std::atomic<uint64_t> samples{0};
   std::atomic<int> next_row{0};
@@ -87,24 +156,19 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
         clvr_pixel_ray(&cam, px, py, o, d);
         int n0, n1;
         if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1)) {
-          for (int n = n0; n <= n1; ++n) {
-            float x[3];
-            clvr_sample_position(o, d, n, step, x);
-            if (!clvr_owns(x, lo, hi, closed)) continue;
-            float rgba[4];
-            if (table.preintegrated) {
-              // Segment n runs to sample n+1 (or 0.99 voxel along the ray
-              // for long steps), exactly as the kernel takes it.
-              float xb[3];
-              clvr_segment_end(o, d, n, step, x, xb);
-              clvr_classify_preint(table.entries.data(), table.size, table.lo, table.scale, value(x), value(xb),
-                                   rgba);
-            } else {
-              clvr_classify(table.entries.data(), table.size, table.lo, table.scale, value(x), rgba);
+          if (s.mode == RenderMode::Iso) {
+            taken += isoRay(o, d, n0, n1, acc);
+          } else {
+            for (int n = n0; n <= n1; ++n) {
+              float x[3];
+              clvr_sample_position(o, d, n, step, x);
+              if (!clvr_owns(x, lo, hi, closed)) continue;
+              float rgba[4];
+              classifyAt(o, d, n, x, rgba);
+              clvr_under(acc, rgba);
+              ++taken;
+              if (acc[3] >= s.terminationOpacity()) break;
             }
-            clvr_under(acc, rgba);
-            ++taken;
-            if (acc[3] >= s.terminationOpacity()) break;
           }
         }
         std::copy(acc, acc + 4, img.at(px, py));

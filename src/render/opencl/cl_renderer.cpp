@@ -15,6 +15,7 @@
 #include "render/opencl/cost_calibration.h"
 #include "render/opencl/macro_cells.h"
 #include "render/opencl/renderer.h"
+#include "render/scene/shading.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -66,8 +67,14 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
                           minimum - plan.fixed_bytes, "; use at least ", minimum));
   const uint64_t block_budget = plan.device_mem - plan.fixed_bytes;
 
-  const std::vector<uint8_t> empty =
-      s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
+  // Bricks culled unread: those the transfer function makes transparent, or
+  // in iso mode those whose range excludes the iso value (a transparent
+  // table says nothing about an isosurface).
+  std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
+  if (s.cull && s.mode == RenderMode::Iso)
+    for (int64_t i = 0; i < src.brickCount(); ++i) empty[size_t(i)] = brickExcludesIso(src.brick(i), s.iso);
+  else if (s.cull)
+    empty = transparentBricks(src, table);
 
   PartitionLimits pl;
   // A block is staged in host memory on its way to the device, and the

@@ -17,6 +17,7 @@
 #include "render/opencl/macro_cells.h"
 #include "render/scene/preintegration.h"
 #include "render/opencl/prefetcher.h"
+#include "render/scene/shading.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -141,6 +142,8 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
       step(s.stepFor(src.info().spacing)),
       table(classificationTable(s, step)),
       ledger(0) {
+  checkIsoStep(s, src.info().spacing);
+  checkGhostsForGradient(s, s.lod == 0 ? std::vector<const BrickSource*>{&src} : levels);
   const auto t0 = std::chrono::steady_clock::now();
   plan = planRender(src, dev, s, table);
   plan_s = seconds(t0);
@@ -208,7 +211,8 @@ void Renderer::Impl::findSaturating() {
           vlo = std::min(vlo, b.vmin);
           vhi = std::max(vhi, b.vmax);
         }
-    if (!ranged || table.preintegrated || !(vlo <= vhi)) {
+    // An isosurface hit is opaque: any block may hide what lies behind it.
+    if (!ranged || table.preintegrated || !(vlo <= vhi) || s.mode == RenderMode::Iso) {
       saturating[i] = 1;
       continue;
     }
@@ -253,7 +257,7 @@ void Renderer::Impl::cull(Frame& f) {
     f.st.block_sizes.push_back({leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)});
     BlockTask t;
     if (leaf.empty) {
-      f.st.blocks_culled["empty"]++;
+      f.st.blocks_culled[s.mode == RenderMode::Iso ? "iso_range" : "empty"]++;
     } else if (!placeBlock(f, leaf, id, t)) {
       f.st.blocks_culled["frustum"]++;
     } else {
@@ -341,7 +345,10 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
   // occupancy under the table (which holds for the renderer's life).
   auto bc = std::make_shared<BlockCells>();
   bc->ranges = blockMacroRanges(*levels[size_t(t.level)], data, t.data, t.bases);
-  bc->occupancy = s.cull ? macroOccupancy(bc->ranges, table) : std::vector<uint8_t>(bc->ranges.lo.size(), 1);
+  // Iso mode skips no macro-cells: a segment owned by its hit reads samples
+  // up to a voxel outside the cell that holds the hit.
+  bc->occupancy = s.cull && s.mode != RenderMode::Iso ? macroOccupancy(bc->ranges, table)
+                                                      : std::vector<uint8_t>(bc->ranges.lo.size(), 1);
   return bc;
 }
 
@@ -397,7 +404,8 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   if (!raycast()) {
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
     const std::string defines =
-        kernelDefines(plan.kernel, v.dtype, plan.storage, linear, table.preintegrated, kMacroShift);
+        kernelDefines(plan.kernel, v.dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
+        shadingDefines(s);
     raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
   }
   cl::CommandQueue& q = dev.queue();
@@ -430,6 +438,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   raycast.setArg(6, block_image.get());
   raycast.setArg(7, counters.get());
   raycast.setArg(8, contributed.get());
+  raycast.setArg(9, shadeParams(s, levels[size_t(t.level)]->info()));
   const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
   const KernelLaunch launch = kernelLaunch(plan.kernel, t.fp.w, t.fp.h, local);
   f.kernels.emplace_back();
