@@ -144,6 +144,9 @@ CLVR_INLINE int iso_ray(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh,
         rgba[2] = sh->iso_rgb.z;
         rgba[3] = 1.0f;
         clvr_shade(rgba, g, d, sh);
+#if defined(CLVR_ISO_OUT)
+        clvr_iso_out(CLVR_ISO_OUT, th, g, rgba);
+#endif
         return 1;
       }
     }

@@ -356,15 +356,13 @@ INL vec3x16 gradient16(__global const VOXEL_T* vol, const ClvrBlock* b, const Cl
   return g;
 }
 
-/* clvr_shade for the lanes in `mask`, the gradient taken at x. */
-INL void shade16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* x,
-                 const vec3x16* d, int16 mask, rgba16* c) {
-  const vec3x16 g = gradient16(vol, b, sh, x, mask);
+/* clvr_shade for the lanes in `mask`, with gradient g. */
+INL void phong16(const vec3x16* g, const ClvrShade* sh, const vec3x16* d, int16 mask, rgba16* c) {
   const float16 wx = d->x * sh->spacing.x, wy = d->y * sh->spacing.y, wz = d->z * sh->spacing.z;
-  const float16 len = sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+  const float16 len = sqrt(g->x * g->x + g->y * g->y + g->z * g->z);
   const float16 wlen = sqrt(wx * wx + wy * wy + wz * wz);
   const float ka = sh->material.x, kd = sh->material.y, ks = sh->material.z;
-  float16 cs = (g.x * wx + g.y * wy + g.z * wz) / (len * wlen);
+  float16 cs = (g->x * wx + g->y * wy + g->z * wz) / (len * wlen);
   cs = fmin(fabs(cs), 1.0f);
   const int16 flat = ~(len > 0.0f) | ~(len < 3.0e38f);
   const float16 diffuse = select(ka + kd * cs, (float16)(ka + kd), flat);
@@ -372,6 +370,13 @@ INL void shade16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
   c->r = select(c->r, c->r * diffuse + c->a * specular, mask);
   c->g = select(c->g, c->g * diffuse + c->a * specular, mask);
   c->b = select(c->b, c->b * diffuse + c->a * specular, mask);
+}
+
+/* clvr_shade for the lanes in `mask`, the gradient taken at x. */
+INL void shade16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* x,
+                 const vec3x16* d, int16 mask, rgba16* c) {
+  const vec3x16 g = gradient16(vol, b, sh, x, mask);
+  phong16(&g, sh, d, mask, c);
 }
 #endif
 
@@ -428,7 +433,16 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
       const int16 own = br & owns(&xm, b);
       if (any16(own)) {
         rgba16 c = {(float16)sh->iso_rgb.x, (float16)sh->iso_rgb.y, (float16)sh->iso_rgb.z, (float16)1.0f};
-        shade16(vol, b, sh, &xm, d, own, &c);
+        const vec3x16 g = gradient16(vol, b, sh, &xm, own);
+        phong16(&g, sh, d, own, &c);
+#if CLVR_ISO_OUT == 1
+        c.r = c.g = c.b = th;
+#elif CLVR_ISO_OUT == 2
+        const float16 len = sqrt(g.x * g.x + g.y * g.y + g.z * g.z);
+        c.r = g.x / len;
+        c.g = g.y / len;
+        c.b = g.z / len;
+#endif
         acc.r = select(acc.r, c.r, own);
         acc.g = select(acc.g, c.g, own);
         acc.b = select(acc.b, c.b, own);

@@ -106,6 +106,23 @@ CLVR_INLINE void clvr_iso_bisect(float* ta, float* tb, float* fa, float tm, floa
   }
 }
 
+/* Test hook (RenderSettings::iso_out; kernels built with -DCLVR_ISO_OUT=1 or
+ * 2): what an iso pixel holds instead of its shaded colour, so that tests can
+ * check the hit itself: 1: the hit's distance t along the ray (world units)
+ * in r, g and b; 2: the unit gradient g / |g| at the hit. Opacity stays 1, so
+ * blocks merge exactly as they do for colour. */
+CLVR_INLINE void clvr_iso_out(int what, float t, const float* g, float* rgba) {
+  if (what == 1) {
+    rgba[0] = rgba[1] = rgba[2] = t;
+  } else {
+    const float len = CLVR_SQRT(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    rgba[0] = g[0] / len;
+    rgba[1] = g[1] / len;
+    rgba[2] = g[2] / len;
+  }
+  rgba[3] = 1.0f;
+}
+
 /* Bisection steps of an isosurface hit (CONVENTIONS.md: 8). */
 #define CLVR_ISO_STEPS 8
 

@@ -137,6 +137,7 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
         gradient(xm, g);
         acc[0] = sh.iso_rgb.x, acc[1] = sh.iso_rgb.y, acc[2] = sh.iso_rgb.z, acc[3] = 1.0f;
         clvr_shade(acc, g, d, &sh);
+        if (s.iso_out) clvr_iso_out(s.iso_out, th, g, acc);
         break;
       }
       prev = n;

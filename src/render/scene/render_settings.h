@@ -83,6 +83,10 @@ struct RenderSettings {
   double iso = std::numeric_limits<double>::quiet_NaN();
   /// --iso-color R,G,B; unset: the transfer function's colour at `iso`.
   std::optional<glm::dvec3> iso_color;
+  /// Test hook for iso mode: 0 colour; 1 each hit pixel holds the hit's
+  /// distance along the ray (world units) in r, g, b; 2 the unit gradient
+  /// there (kernels/shared/shading.h, clvr_iso_out). Opacity stays 1.
+  int iso_out = 0;
   int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
   /// Called with (BSP leaves visited, leaves) as the frame's blocks are
   /// visited (culled ones count too); empty: no reports.

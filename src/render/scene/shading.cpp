@@ -30,6 +30,7 @@ bool readsGradient(const RenderSettings& s) { return s.shading || s.mode == Rend
 std::string shadingDefines(const RenderSettings& s) {
   std::string d;
   if (s.mode == RenderMode::Iso) d += " -DCLVR_MODE_ISO";
+  if (s.mode == RenderMode::Iso && s.iso_out) d += fmt(" -DCLVR_ISO_OUT=", s.iso_out);
   else if (s.shading) d += " -DCLVR_SHADING";
   return d;
 }
