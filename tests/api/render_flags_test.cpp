@@ -76,6 +76,9 @@ TEST(RenderFlags, BadTextFailsWithTheCliMessage) {
   EXPECT_THROW_MSG(parseRenderFlags({{"no-cull", "maybe"}}), InputError, "--no-cull 'maybe': expected true or false");
   EXPECT_THROW_MSG(parseRenderFlags({{"device", "1.5"}}), InputError, "--device '1.5': expected an integer");
   EXPECT_THROW_MSG(parseRenderFlags({{"zoom", "2"}}), InputError, "--zoom: not a render option");
+  EXPECT_THROW_MSG(parseRenderFlags({{"mode", "iso"}}), InputError, "--mode iso needs --iso VALUE");
+  EXPECT_THROW_MSG(parseRenderFlags({{"iso", "5"}}), InputError, "--iso needs --mode iso");
+  EXPECT_THROW_MSG(parseRenderFlags({{"material", "0.1,0.7,0.2"}}), InputError, "--material '0.1,0.7,0.2'");
 }
 
 TEST(ConvertFlags, ParseAsTheCliDid) {
