@@ -46,28 +46,36 @@ std::unique_ptr<Pyramid> makePyramid(int64_t n, int64_t brick) {
 }
 
 TEST(Lod, ABlockAtLevelOneSamplesLikeLevelOneAlone) {
+  // Plain, shaded and iso: a level-1 block is assembled with 2 ghost voxels
+  // of level 1 on every inner face, which the gradient's stencil reads.
   auto p = makePyramid(129, 16);  // (dims - 1) even: level 1 spans the same box
   ASSERT_GE(p->levels.size(), 2u);
-  RenderSettings s = test::baseSettings(96, 72);
-  s.camera.azimuth = 20;
-  s.camera.elevation = 30;
-  s.step = 0.7;
-  s.lod = 1;
-  s.device_mem = test::budgetForBlocks(*p->levels[0], s, 40 * 40 * 40);
-  const ImageRGBA ref = renderReference(*p->levels[1], s);  // the same rays and steps over level 1 alone
-  for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
-    s.kernel = k;
-    RenderStats st;
-    const ImageRGBA img = renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
-    const float diff = maxAbsDifference(img, ref);
-    std::printf("  %s: %d blocks, all at level %d; max |diff| vs the level-1 reference = %.3g\n", st.kernel.c_str(),
-                st.blocks_rendered, st.blocks_by_lod.begin()->first, diff);
-    EXPECT_EQ(st.blocks_by_lod.size(), 1u);
-    EXPECT_EQ(st.blocks_by_lod.begin()->first, 1);
-    EXPECT_GE(st.blocks_rendered, 8);
-    EXPECT_LE(diff, 1.0f / 255.0f);
+  for (const int look : {0, 1, 2}) {
+    RenderSettings s = test::baseSettings(96, 72);
+    s.camera.azimuth = 20;
+    s.camera.elevation = 30;
+    s.step = 0.7;
+    s.lod = 1;
+    s.shading = look == 1;
+    if (look == 2) s.mode = RenderMode::Iso, s.iso = 80.0;
+    s.device_mem = test::budgetForBlocks(*p->levels[0], s, 40 * 40 * 40);
+    const ImageRGBA ref = renderReference(*p->levels[1], s);  // the same rays and steps over level 1 alone
+    for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+      s.kernel = k;
+      RenderStats st;
+      const ImageRGBA img = renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
+      const float diff = maxAbsDifference(img, ref);
+      std::printf("  %s %-6s: %d blocks, all at level %d; max |diff| vs the level-1 reference = %.3g\n",
+                  st.kernel.c_str(), look == 0 ? "plain" : look == 1 ? "shaded" : "iso", st.blocks_rendered,
+                  st.blocks_by_lod.begin()->first, diff);
+      EXPECT_EQ(st.blocks_by_lod.size(), 1u);
+      EXPECT_EQ(st.blocks_by_lod.begin()->first, 1);
+      EXPECT_GE(st.blocks_rendered, 8);
+      EXPECT_LE(diff, 1.0f / 255.0f);
+    }
+    std::printf("  mean alpha %.3f\n", test::meanAlpha(ref));
+    EXPECT_GT(test::meanAlpha(ref), 0.05);
   }
-  EXPECT_GT(test::meanAlpha(ref), 0.05);
 }
 
 TEST(Lod, AutoReadsFarFewerBytesForASmallImage) {

@@ -70,10 +70,13 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   // Bricks culled unread: those the transfer function makes transparent, or
   // in iso mode those whose range excludes the iso value (a transparent
   // table says nothing about an isosurface).
+  // Iso ranges are level 0's: with levels in use (--lod other than 0) a
+  // coarser level's tent-filtered values may reach past them, so nothing is
+  // culled by range then.
   std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
-  if (s.cull && s.mode == RenderMode::Iso)
+  if (s.cull && s.mode == RenderMode::Iso && s.lod == 0)
     for (int64_t i = 0; i < src.brickCount(); ++i) empty[size_t(i)] = brickExcludesIso(src.brick(i), s.iso);
-  else if (s.cull)
+  else if (s.cull && s.mode != RenderMode::Iso)
     empty = transparentBricks(src, table);
 
   PartitionLimits pl;
