@@ -2,7 +2,9 @@
 // the CPU and GPU kernel variants and of the C++ reference renderer on all
 // cores, measured side by side in one run (rounds interleave the three; the
 // best round counts), then the rate with culling on for the demo volume and a
-// partly empty scene (macro-cell skipping in both variants).
+// partly empty scene (macro-cell skipping in both variants), and the dense
+// rates of each variant shaded (--shading: every sample has opacity, so every
+// sample is shaded, the worst case) and in iso mode beside unshaded.
 //
 //   kernel_bench [--quick] [--repeats N] [--image N] [--sizes 256,512] [--device N] [--profile cpu|gpu]
 //
@@ -176,6 +178,43 @@ bool culled(DeviceContext& dev, const char* name, int64_t n, int image, int repe
   return ok;
 }
 
+/// Unshaded, shaded and iso rates of both variants on the dense volume,
+/// rounds interleaved; shading's cost is its kernel time per sample over the
+/// unshaded one's on the same variant.
+bool looks(DeviceContext& dev, int64_t n, int image, int repeats) {
+  const auto src = volume(n, denseField);
+  std::printf("dense %lld^3 uint8 into %dx%d: unshaded, shaded (every sample) and iso 128 (best of %d)\n",
+              (long long)n, image, image, repeats);
+  RenderSettings plain = settingsFor(image, faint(), false), shaded = plain, iso = plain;
+  shaded.shading = true;
+  iso.mode = RenderMode::Iso;
+  iso.iso = 128.0;
+  const RenderSettings* all[3] = {&plain, &shaded, &iso};
+  const char* names[3] = {"unshaded", "shaded", "iso"};
+  Run runs[2][3];
+  for (int v = 0; v < 2; ++v)
+    for (int l = 0; l < 3; ++l)  // builds (or loads) each kernel
+      renderVariant(*src, dev, *all[l], v == 0 ? KernelChoice::Cpu : KernelChoice::Gpu, Run{});
+  for (int r = 0; r < repeats; ++r)
+    for (int v = 0; v < 2; ++v)
+      for (int l = 0; l < 3; ++l)
+        runs[v][l] = renderVariant(*src, dev, *all[l], v == 0 ? KernelChoice::Cpu : KernelChoice::Gpu,
+                                   std::move(runs[v][l]));
+  std::printf("  %-8s %-9s %12s %9s %11s %11s %14s\n", "variant", "look", "samples", "kernel s", "Ms/s kernel",
+              "Ms/cpu-s", "cost/unshaded");
+  for (int v = 0; v < 2; ++v)
+    for (int l = 0; l < 3; ++l) {
+      const Run& r = runs[v][l];
+      const double per = r.kernel_s / double(std::max<uint64_t>(r.samples, 1));
+      const double base = runs[v][0].kernel_s / double(std::max<uint64_t>(runs[v][0].samples, 1));
+      std::printf("  %-8s %-9s %12llu %9.4f %11.1f %11.1f %13.2fx\n", v == 0 ? "cpu" : "gpu", names[l],
+                  (unsigned long long)r.samples, r.kernel_s, rate(r, r.kernel_s), rate(r, r.cpu_s), per / base);
+    }
+  bool ok = true;
+  for (int l = 1; l < 3; ++l) ok = agree(names[l], runs[0][l], runs[1][l]) && ok;
+  return ok;
+}
+
 int profileVariant(DeviceContext& dev, KernelChoice k, int64_t n, int image, int repeats) {
   const auto src = volume(n, denseField);
   const RenderSettings s = settingsFor(image, faint(), false);
@@ -233,6 +272,7 @@ int main(int argc, char** argv) {
     TransferFunction demo_tf = loadTransferFunction("demo", 0, 255);
     ok = culled(dev, "demo", sizes.front(), image, repeats, demoField, demo_tf) && ok;
     ok = culled(dev, "sparse", sizes.front(), image, repeats, sparseField, loadTransferFunction("fire", 0, 255)) && ok;
+    ok = looks(dev, sizes.front(), image, repeats) && ok;
     if (!ok) std::printf("FAIL: the kernel variants disagree\n");
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
