@@ -356,17 +356,125 @@ INL vec3x16 gradient16(__global const VOXEL_T* vol, const ClvrBlock* b, const Cl
   return g;
 }
 
+/* Voxels idx..idx+1 (pair) or idx..idx+3 (quad) of 16 lanes as floats:
+ * 32-bit word gathers as sample16 does (one word holds 4 uchar or 2 16-bit
+ * voxels), or one gather per voxel for float data. */
+INL void pair16(__global const VOXEL_T* vol, int16 idx, float16* a, float16* b) {
+#if defined(VOXEL_IS_FLOAT)
+  *a = GATHER16(VOXEL_T, vol, idx);
+  *b = GATHER16(VOXEL_T, vol, idx + 1);
+#else
+  unpack16(words16((__global const uchar*)vol, idx), a, b);
+#endif
+}
+INL void quad16(__global const VOXEL_T* vol, int16 idx, float16* a, float16* b, float16* c, float16* d) {
+#if defined(VOXEL_IS_FLOAT)
+  pair16(vol, idx, a, b);
+  pair16(vol, idx + 2, c, d);
+#else
+  if (sizeof(VOXEL_T) == 1) {
+    const uint16 w = words16((__global const uchar*)vol, idx);
+    *a = convert_float16(w & 0xffu);
+    *b = convert_float16((w >> 8) & 0xffu);
+    *c = convert_float16((w >> 16) & 0xffu);
+    *d = convert_float16(w >> 24);
+  } else {
+    pair16(vol, idx, a, b);
+    pair16(vol, idx + 2, c, d);
+  }
+#endif
+}
+
+INL float16 lerp16(float16 a, float16 b, float16 f) { return a + (b - a) * f; }
+
+/* gradient16 where every lane's stencil lies inside the block's data by a
+ * voxel (no clamping, no volume face): the 6 stencil points share one 4x4x4
+ * neighbourhood, read as 12 rows of voxels instead of 6 trilinear fetches of
+ * 8 corners. Each point's interpolant is clvr_lerp8's order (x, then y, then
+ * z) with the sample's own fractions, which differ from those of x +- e_a by
+ * float rounding of the position only. Returns 0 (and nothing) when some
+ * lane's stencil is not interior. */
+INL int gradient16_interior(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* x,
+                            int16 live, vec3x16* g) {
+  const float16 flx = floor(x->x), fly = floor(x->y), flz = floor(x->z);
+  const float16 fx = x->x - flx, fy = x->y - fly, fz = x->z - flz;
+  const int16 lx = select((int16)1, convert_int16(flx) - b->data_lo.x, live);
+  const int16 ly = select((int16)1, convert_int16(fly) - b->data_lo.y, live);
+  const int16 lz = select((int16)1, convert_int16(flz) - b->data_lo.z, live);
+  const int16 ok = (lx >= 1) & (ly >= 1) & (lz >= 1) & (lx + 2 < b->data_dims.x) & (ly + 2 < b->data_dims.y) &
+                   (lz + 2 < b->data_dims.z);
+  if (any16(~ok)) return 0;
+  const int nx = b->data_dims.x, nxy = b->data_dims.x * b->data_dims.y;
+  const int16 row = lz * nxy + ly * nx + lx; /* voxel (lx, ly, lz) */
+  /* The 4 rows through the sample's own cell, x from lx-1 to lx+2: each
+   * lerped in x at x-1, x and x+1. */
+  float16 xm[2][2], x0[2][2], xp[2][2];
+  for (int k = 0; k < 4; ++k) {
+    const int yy = k & 1, zz = k >> 1;
+    float16 a, c0, c1, d;
+    quad16(vol, row + yy * nx + zz * nxy - 1, &a, &c0, &c1, &d);
+    xm[yy][zz] = lerp16(a, c0, fx);
+    x0[yy][zz] = lerp16(c0, c1, fx);
+    xp[yy][zz] = lerp16(c1, d, fx);
+  }
+  /* Rows just outside the cell in y (ly-1, ly+2) and z (lz-1, lz+2). */
+  float16 ym[2], yp[2], zm[2], zp[2];
+  for (int k = 0; k < 2; ++k) {
+    float16 a, c;
+    pair16(vol, row - nx + k * nxy, &a, &c);
+    ym[k] = lerp16(a, c, fx);
+    pair16(vol, row + 2 * nx + k * nxy, &a, &c);
+    yp[k] = lerp16(a, c, fx);
+    pair16(vol, row + k * nx - nxy, &a, &c);
+    zm[k] = lerp16(a, c, fx);
+    pair16(vol, row + k * nx + 2 * nxy, &a, &c);
+    zp[k] = lerp16(a, c, fx);
+  }
+  /* clvr_lerp8's y then z for each stencil point. */
+#define YZ(c00, c10, c01, c11) lerp16(lerp16(c00, c10, fy), lerp16(c01, c11, fy), fz)
+  const float16 fxp = YZ(xp[0][0], xp[1][0], xp[0][1], xp[1][1]);
+  const float16 fxm = YZ(xm[0][0], xm[1][0], xm[0][1], xm[1][1]);
+  const float16 fyp = YZ(x0[1][0], yp[0], x0[1][1], yp[1]);
+  const float16 fym = YZ(ym[0], x0[0][0], ym[1], x0[0][1]);
+  const float16 fzp = YZ(x0[0][1], x0[1][1], zp[0], zp[1]);
+  const float16 fzm = YZ(zm[0], zm[1], x0[0][0], x0[1][0]);
+#undef YZ
+#if defined(VOXEL_IS_FLOAT)
+  /* A non-finite corner needs clvr_trilinear's rule: the general path. */
+  if (any16(live & ~isfinite(fxp + fxm + fyp + fym + fzp + fzm))) return 0;
+#endif
+  g->x = (fxp - fxm) / (2.0f * sh->spacing.x);
+  g->y = (fyp - fym) / (2.0f * sh->spacing.y);
+  g->z = (fzp - fzm) / (2.0f * sh->spacing.z);
+  return 1;
+}
+
 /* clvr_shade for the lanes in `mask`, with gradient g. */
 INL void phong16(const vec3x16* g, const ClvrShade* sh, const vec3x16* d, int16 mask, rgba16* c) {
   const float16 wx = d->x * sh->spacing.x, wy = d->y * sh->spacing.y, wz = d->z * sh->spacing.z;
-  const float16 len = sqrt(g->x * g->x + g->y * g->y + g->z * g->z);
-  const float16 wlen = sqrt(wx * wx + wy * wy + wz * wz);
+  const float16 g2 = g->x * g->x + g->y * g->y + g->z * g->z;
+  const float16 w2 = wx * wx + wy * wy + wz * wz;
   const float ka = sh->material.x, kd = sh->material.y, ks = sh->material.z;
-  float16 cs = (g->x * wx + g->y * wy + g->z * wz) / (len * wlen);
+  float16 cs = (g->x * wx + g->y * wy + g->z * wz) / sqrt(g2 * w2);
   cs = fmin(fabs(cs), 1.0f);
-  const int16 flat = ~(len > 0.0f) | ~(len < 3.0e38f);
+  const int16 flat = ~(g2 > 0.0f) | ~(g2 < 3.0e38f);
   const float16 diffuse = select(ka + kd * cs, (float16)(ka + kd), flat);
-  const float16 specular = select(ks * pow(cs, (float16)sh->material.w), (float16)0.0f, flat);
+  /* clvr_spec_pow lane by lane (the exponent is the same for every lane). */
+  const float p = sh->material.w;
+  float16 power;
+  if (p == floor(p) && p >= 1.0f && p <= 64.0f) {
+    int e = (int)p;
+    float16 b = cs;
+    power = 1.0f;
+    while (e > 0) {
+      if (e & 1) power = power * b;
+      b = b * b;
+      e >>= 1;
+    }
+  } else {
+    power = exp2(p * log2(cs));
+  }
+  const float16 specular = select(ks * power, (float16)0.0f, flat);
   c->r = select(c->r, c->r * diffuse + c->a * specular, mask);
   c->g = select(c->g, c->g * diffuse + c->a * specular, mask);
   c->b = select(c->b, c->b * diffuse + c->a * specular, mask);
@@ -375,7 +483,8 @@ INL void phong16(const vec3x16* g, const ClvrShade* sh, const vec3x16* d, int16 
 /* clvr_shade for the lanes in `mask`, the gradient taken at x. */
 INL void shade16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* x,
                  const vec3x16* d, int16 mask, rgba16* c) {
-  const vec3x16 g = gradient16(vol, b, sh, x, mask);
+  vec3x16 g;
+  if (!gradient16_interior(vol, b, sh, x, mask, &g)) g = gradient16(vol, b, sh, x, mask);
   phong16(&g, sh, d, mask, c);
 }
 #endif
@@ -433,7 +542,8 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
       const int16 own = br & owns(&xm, b);
       if (any16(own)) {
         rgba16 c = {(float16)sh->iso_rgb.x, (float16)sh->iso_rgb.y, (float16)sh->iso_rgb.z, (float16)1.0f};
-        const vec3x16 g = gradient16(vol, b, sh, &xm, own);
+        vec3x16 g;
+        if (!gradient16_interior(vol, b, sh, &xm, own, &g)) g = gradient16(vol, b, sh, &xm, own);
         phong16(&g, sh, d, own, &c);
 #if CLVR_ISO_OUT == 1
         c.r = c.g = c.b = th;

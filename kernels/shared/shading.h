@@ -12,9 +12,11 @@
 
 #ifndef __OPENCL_VERSION__
 #include <cmath>
-#define CLVR_POW std::pow
+#define CLVR_EXP2 std::exp2
+#define CLVR_LOG2 std::log2
 #else
-#define CLVR_POW pow
+#define CLVR_EXP2 exp2
+#define CLVR_LOG2 log2
 #endif
 
 /* What shading and iso mode need besides the block: the lattice's spacing
@@ -50,28 +52,47 @@ CLVR_INLINE void clvr_gradient(const float* fp, const float* fm, const ClvrShade
   g[2] = (fp[2] - fm[2]) / (2.0f * sh->spacing.z);
 }
 
+/* c^p for c in [0, 1] and p > 0: by squaring and multiplying while p is a
+ * whole number up to 64 (the default 10 costs 5 multiplications, where a
+ * general power costs a logarithm and an exponential), else as
+ * exp2(p * log2(c)). Every path calls this, so all take the same route. */
+CLVR_INLINE float clvr_spec_pow(float c, float p) {
+  if (p == CLVR_FLOOR(p) && p >= 1.0f && p <= 64.0f) {
+    int e = (int)p;
+    float r = 1.0f, b = c;
+    while (e > 0) {
+      if (e & 1) r = r * b;
+      b = b * b;
+      e >>= 1;
+    }
+    return r;
+  }
+  return CLVR_EXP2(p * CLVR_LOG2(c));
+}
+
 /* The factors Blinn-Phong applies to a sample: premultiplied rgb becomes
  * rgb * (*diffuse) + alpha * (*specular). `d` is the ray's direction in voxel
  * coordinates (sampling.h's clvr_pixel_ray); d * spacing is the world
  * direction, and the headlight's l = -that, so the half vector is l too.
- * Two-sided: |n . l|. A zero gradient gives ka + kd and no highlight; a
- * non-finite one (NaN or infinite data in the stencil) is taken as zero. */
+ * Two-sided: |n . l|. A zero gradient gives ka + kd and no highlight; so
+ * does one whose squared length is not a finite float (NaN or infinite data
+ * in the stencil, or |g| above 1.7e19). */
 CLVR_INLINE void clvr_phong_factors(const float* g, const float* d, const ClvrShade* sh, float* diffuse,
                                     float* specular) {
   const float wx = d[0] * sh->spacing.x, wy = d[1] * sh->spacing.y, wz = d[2] * sh->spacing.z;
-  const float len = CLVR_SQRT(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-  const float wlen = CLVR_SQRT(wx * wx + wy * wy + wz * wz);
-  const float ka = sh->material.x, kd = sh->material.y, ks = sh->material.z, p = sh->material.w;
-  if (!(len > 0.0f) || !(len < 3.0e38f)) {
+  const float g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  const float w2 = wx * wx + wy * wy + wz * wz;
+  const float ka = sh->material.x, kd = sh->material.y, ks = sh->material.z;
+  if (!(g2 > 0.0f) || !(g2 < 3.0e38f)) {
     *diffuse = ka + kd;
     *specular = 0.0f;
     return;
   }
-  float c = (g[0] * wx + g[1] * wy + g[2] * wz) / (len * wlen);
+  float c = (g[0] * wx + g[1] * wy + g[2] * wz) / CLVR_SQRT(g2 * w2);
   c = c < 0.0f ? -c : c;
   c = c > 1.0f ? 1.0f : c;
   *diffuse = ka + kd * c;
-  *specular = ks * CLVR_POW(c, p);
+  *specular = ks * clvr_spec_pow(c, sh->material.w);
 }
 
 /* Shades premultiplied rgba in place; opacity is unchanged. */
