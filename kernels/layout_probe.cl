@@ -3,6 +3,7 @@
  * Launch: one work-item. Output: out[0..] = sizes and offsets, in the order
  * listed below. */
 #include "shared/types.h"
+#include "shared/shading.h"
 
 #define OFFSET(T, m) ((uint)((size_t) & (((T*)0)->m)))
 
@@ -18,4 +19,7 @@ __kernel void layout_probe(__global uint* out) {
   out[8] = OFFSET(ClvrBlock, ert);
   out[9] = OFFSET(ClvrBlock, macro_dims);
   out[10] = OFFSET(ClvrBlock, leaf);
+  out[11] = sizeof(ClvrShade);
+  out[12] = OFFSET(ClvrShade, iso_rgb);
+  out[13] = OFFSET(ClvrShade, iso);
 }

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 
+#include "shared/shading.h"
 #include "shared/types.h"
 
 namespace clvr {
@@ -15,6 +16,8 @@ static_assert(sizeof(ClvrCamera) == 112, "ClvrCamera layout changed: update the 
 static_assert(offsetof(ClvrCamera, width) == 96, "ClvrCamera.width offset");
 static_assert(sizeof(ClvrBlock) == 176, "ClvrBlock layout changed: update the kernels and layout_probe");
 static_assert(offsetof(ClvrBlock, step) == 128, "ClvrBlock.step offset");
+static_assert(sizeof(ClvrShade) == 80, "ClvrShade layout changed: update the kernels and layout_probe");
+static_assert(offsetof(ClvrShade, iso) == 64, "ClvrShade.iso offset");
 
 /// The layout the host compiled, in layout_probe.cl's order.
 inline constexpr unsigned kHostLayout[] = {
@@ -24,6 +27,8 @@ inline constexpr unsigned kHostLayout[] = {
     unsigned(offsetof(ClvrBlock, step)),   unsigned(offsetof(ClvrBlock, tf_size)),
     unsigned(offsetof(ClvrBlock, ert)),        unsigned(offsetof(ClvrBlock, macro_dims)),
     unsigned(offsetof(ClvrBlock, leaf)),
+    unsigned(sizeof(ClvrShade)),           unsigned(offsetof(ClvrShade, iso_rgb)),
+    unsigned(offsetof(ClvrShade, iso)),
 };
 
 }  // namespace clvr
