@@ -180,3 +180,24 @@ def test_readme_python_example_runs(tmp_path):
     assert r.returncode == 0, r.stderr
     png = matplotlib.image.imread(tmp_path / "demo.png")
     assert png[..., :3].max() > 0.3
+
+
+def test_shading_and_iso_keywords_render_as_the_cli_flags(tmp_path):
+    # shading=True, material=(...), mode="iso", iso=..., iso_color=(...) go
+    # through the CLI's parser: the same image as --shading / --mode iso.
+    vol = ramp_volume(np.uint8)
+    vol.tofile(tmp_path / "v.raw")
+    raw = [tmp_path / "v.raw", "--dims", "64,48,40", "--dtype", "uint8"]
+    view = {"size": (48, 40), "orbit": (30, 20), "device_mem": "4M"}
+    cli_view = ["--size", "48x40", "--orbit", "30,20", "--device-mem", "4M"]
+    shaded = clvr.render(vol, shading=True, material=(0.2, 0.6, 0.3, 8), tf="fire", **view)
+    cli = cli_png(tmp_path, raw, [*cli_view, "--shading", "--material", "0.2,0.6,0.3,8", "--tf", "fire"], "s.png")
+    assert shaded[..., 3].max() > 0.2
+    assert np.abs(np.clip(shaded[..., :3], 0, 1) - cli).max() <= TOL
+    assert np.abs(shaded - clvr.render(vol, tf="fire", **view)).max() > 0.05  # the keyword took effect
+    iso = clvr.render(vol, mode="iso", iso=120, iso_color=(1.0, 0.5, 0.2), **view)
+    cli = cli_png(tmp_path, raw, [*cli_view, "--mode", "iso", "--iso", "120", "--iso-color", "1,0.5,0.2"], "i.png")
+    assert set(np.unique(iso[..., 3])) <= {0.0, 1.0} and iso[..., 3].max() == 1.0
+    assert np.abs(np.clip(iso[..., :3], 0, 1) - cli).max() <= TOL
+    with pytest.raises(clvr.Error, match="--mode iso needs --iso VALUE"):
+        clvr.render(vol, mode="iso", **view)
