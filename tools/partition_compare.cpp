@@ -10,7 +10,9 @@
 // partition from disk with a cold page cache (caches dropped before each
 // partition when /proc/sys/vm/drop_caches is writable), --host-mem a quarter
 // of the store: first-frame and turntable time, bytes read and uploaded.
-//   partition_compare [--size N] [--repeats R] [--quick]
+// With --blocks it also prints every rendered block's predicted and measured
+// terms for the semi-adaptive partition (where the model errs).
+//   partition_compare [--size N] [--repeats R] [--quick] [--blocks]
 //                     [--ooc DIR [--real FILE] [--frames F] [--csv FILE]]
 #include <algorithm>
 #include <chrono>
@@ -95,6 +97,23 @@ double measuredBlocks(const RenderStats& st) {
   double m = 0;
   for (const BlockTiming& b : st.block_times) m += b.measured_s;
   return m;
+}
+
+/// The samples the model predicted for the rendered blocks (taken, not skipped).
+double predictedSamples(const RenderStats& st) {
+  double n = 0;
+  for (const BlockTiming& b : st.block_times) n += b.samples;
+  return n;
+}
+
+/// Each rendered block's prediction against its measured parts.
+void printBlocks(const RenderStats& st) {
+  std::printf("    %5s %9s %9s %9s %9s %9s %9s %11s %11s %11s\n", "leaf", "pred us", "meas us", "kernel us", "io us",
+              "upload us", "rays", "samples", "skipped", "bytes");
+  for (const BlockTiming& b : st.block_times)
+    std::printf("    %5d %9.0f %9.0f %9.0f %9.0f %9.0f %9.0f %11.0f %11.0f %11llu\n", b.leaf, b.predicted_s * 1e6,
+                b.measured_s * 1e6, b.kernel_s * 1e6, b.io_s * 1e6, b.upload_s * 1e6, b.rays, b.samples, b.skipped,
+                (unsigned long long)b.bytes);
 }
 
 /// Drops the page cache (root only); says whether it could.
@@ -199,10 +218,12 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
 int main(int argc, char** argv) {
   int64_t n = 256;
   int repeats = 3, frames = 8;
+  bool print_blocks = false;
   std::string ooc, real, csv;
   for (int i = 1; i < argc; ++i) {
     const bool has = i + 1 < argc;
     if (!std::strcmp(argv[i], "--quick")) n = 64, repeats = 1, frames = 2;
+    else if (!std::strcmp(argv[i], "--blocks")) print_blocks = true;
     else if (has && !std::strcmp(argv[i], "--size")) n = std::atoll(argv[++i]);
     else if (has && !std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[++i]);
     else if (has && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
@@ -223,9 +244,20 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> partitions{"semi", "octree"};
   for (int64_t e = 32; e <= n; e *= 2) partitions.push_back("uniform:" + std::to_string(e));
-  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "of",
-              "bytes read", "ghost", "samples", "time ms", "pred ms", "meas ms", "block err");
+  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "of",
+              "bytes read", "ghost", "samples", "pred samples", "time ms", "pred ms", "meas ms", "block err");
   for (const Scene& sc : scenes) {
+    {
+      // One untimed render first: the scene's first render computes and keeps
+      // the in-memory bricks' macro-cell ranges, which would otherwise be
+      // charged to whichever partition runs first.
+      RenderSettings warm;
+      warm.width = warm.height = 256;
+      warm.tf = sc.tf;
+      warm.camera = sc.camera;
+      warm.device_mem = 256ull << 20;
+      renderOpenCL(*sc.src, dev, warm, nullptr);
+    }
     for (const std::string& p : partitions) {
       RenderSettings s;
       s.width = s.height = 256;
@@ -248,11 +280,12 @@ int main(int argc, char** argv) {
           stored += double(l.bytes);
           owned += double(l.core.count());
         }
-      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %9.1f %9.1f %9.1f %8.1f%%\n", sc.name.c_str(), p.c_str(),
-                  st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
-                  owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples,
+      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %8.1f%%\n", sc.name.c_str(),
+                  p.c_str(), st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
+                  owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples, predictedSamples(st),
                   times[times.size() / 2] * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
                   100.0 * medianBlockError(st));
+      if (print_blocks && p == "semi") printBlocks(st);
     }
     std::printf("\n");
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "render/opencl/footprint.h"
 #include "store/brick_source.h"
@@ -68,13 +69,50 @@ double boxSamples(const ResolvedCamera& cam, double step, const glm::dvec3& lo, 
                   : all * onScreenFraction(r, cam.width, cam.height);
 }
 
+/// The share of brick `i`'s samples that rays take before they stop (see
+/// ViewWork): 1 without attenuation.
+double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const Attenuation& att, const Index3& bi) {
+  const Index3 g = src.brickGrid();
+  const VolumeInfo& v = src.info();
+  const int64_t i = src.brickIndex(bi);
+  glm::dvec3 lo, hi;
+  ownedWorldBox(src, Box3{bi, {bi[0] + 1, bi[1] + 1, bi[2] + 1}}, lo, hi);
+  const glm::dvec3 e = glm::max(hi - lo, glm::dvec3(1e-12));
+  const double own_sigma = att.extinction[size_t(i)];
+  // Mean chord of a box, 4 V / S (Cauchy): the depth a random ray travels in it.
+  const double chord = 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x));
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  glm::dvec3 to_eye = cam.ortho() ? -cam.forward : cam.eye - centre;
+  const double eye_distance = cam.ortho() ? std::numeric_limits<double>::infinity() : glm::length(to_eye);
+  if (!(eye_distance > 0.0)) return 1.0;
+  to_eye = glm::normalize(to_eye);
+  const double brick_world = double(src.brickSize()) * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+  const double h = 0.5 * brick_world;
+  glm::dvec3 vlo = v.origin, vhi;
+  for (int a = 0; a < 3; ++a) vhi[a] = v.origin[a] + double(v.dims[a] - 1) * v.spacing[a];
+  double depth = 0.0;
+  for (double t = 0.5 * h; t < eye_distance; t += h) {
+    const glm::dvec3 p = centre + t * to_eye;
+    if (glm::any(glm::lessThan(p, vlo)) || glm::any(glm::greaterThan(p, vhi))) break;  // left the box: nothing more in front
+    Index3 c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
+    if (c == bi) continue;
+    depth += double(att.extinction[size_t(src.brickIndex(c))]) * h;
+    if (depth >= att.stop_depth) return 0.0;
+  }
+  if (!(own_sigma > 0.0)) return 1.0;
+  return std::clamp((att.stop_depth - depth) / (own_sigma * chord), 0.0, 1.0);
+}
+
 }  // namespace
 
 ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double step, const std::vector<float>& occupied,
-                   const std::vector<float>& on_disk)
+                   const std::vector<float>& on_disk, const Attenuation* attenuation)
     : src_(src), cam_(cam), grid_(src.brickGrid()) {
   const Index3 g = grid_;
   CLVR_CHECK(occupied.empty() || int64_t(occupied.size()) == g[0] * g[1] * g[2]);
+  CLVR_CHECK(!attenuation || int64_t(attenuation->extinction.size()) == g[0] * g[1] * g[2]);
   CLVR_CHECK(on_disk.empty() || int64_t(on_disk.size()) == g[0] * g[1] * g[2]);
   const size_t n = size_t((g[0] + 1) * (g[1] + 1) * (g[2] + 1));
   for (auto* p : {&taken_, &skipped_, &disk_, &cached_}) p->assign(n, 0.0);
@@ -87,8 +125,9 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
         const Box3 b{{x - 1, y - 1, z - 1}, {x, y, z}};
         glm::dvec3 lo, hi;
         ownedWorldBox(src, b, lo, hi);
-        const double s = boxSamples(cam, step, lo, hi);
         const size_t i = size_t(src.brickIndex(b.lo));
+        const double s = boxSamples(cam, step, lo, hi) *
+                         (attenuation ? aliveFraction(src, cam, *attenuation, b.lo) : 1.0);
         const double f = occupied.empty() ? 1.0 : double(occupied[i]);
         const double bytes = double(src.brick(int64_t(i)).bytes), d = on_disk.empty() ? 0.0 : double(on_disk[i]);
         const double own4[4] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d)};

@@ -52,6 +52,16 @@ CostModel costModelFromJson(const nlohmann::json& j);
 /// The model's time for `w`.
 double predictSeconds(const CostModel& c, const BlockWork& w);
 
+/// What stops rays early, for the sample estimate: each brick's mean
+/// extinction (per world unit, by brick index: the transfer function's
+/// -ln(1 - a) / unit_distance averaged over its macro-cells' value ranges)
+/// and the optical depth at which early ray termination stops a ray
+/// (-ln(1 - terminationOpacity)).
+struct Attenuation {
+  std::vector<float> extinction;
+  double stop_depth = 0.0;
+};
+
 /// Per-brick sample estimates for one view, summed over boxes of bricks in
 /// O(1) by 3D prefix sums. A brick's samples are its owned world volume over
 /// (step * the world area one pixel covers at the brick's centre depth),
@@ -60,11 +70,16 @@ double predictSeconds(const CostModel& c, const BlockWork& w);
 /// in the depth variation across a brick for perspective. `occupied[i]`
 /// (0..1, the fraction of brick i's macro-cells the transfer function keeps)
 /// splits them into taken and skipped samples. `on_disk[i]` (0..1, empty:
-/// all 0) is the fraction of brick i's bytes not in the page cache.
+/// all 0) is the fraction of brick i's bytes not in the page cache. With an
+/// `attenuation`, a brick's samples are scaled by the share of its depth
+/// that rays still travel: rays reach it through the optical depth of the
+/// bricks between it and the eye (marched at half a brick), and stop where
+/// that depth plus its own passes stop_depth (a mean-field estimate: early
+/// termination is what makes dense scenes take fewer samples than they hold).
 class ViewWork {
  public:
   ViewWork(const BrickSource& src, const ResolvedCamera& cam, double step, const std::vector<float>& occupied,
-           const std::vector<float>& on_disk = {});
+           const std::vector<float>& on_disk = {}, const Attenuation* attenuation = nullptr);
 
   /// Rays of a block owning the bricks in `bricks` (its footprint rectangle's pixels).
   double rays(const Box3& bricks) const;

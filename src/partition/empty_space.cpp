@@ -1,6 +1,9 @@
 // Brick transparency from value ranges.
 #include "partition/empty_space.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "store/cell_ranges.h"
 #include "store/memory_source.h"
 
@@ -33,6 +36,75 @@ std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint
     if (!r.lo.empty()) f[size_t(i)] = float(double(kept) / double(r.lo.size()));
   }
   return f;
+}
+
+namespace {
+
+/// The integral of the transfer function's extinction over values, tabulated
+/// so that the mean over any range is two lookups.
+class ExtinctionIntegral {
+ public:
+  explicit ExtinctionIntegral(const TransferFunction& tf) : lo_(tf.lo()), hi_(tf.hi()) {
+    const auto sigma = [&](double v) {
+      const double a = std::clamp(tf.evaluate(v)[3], 0.0, 1.0 - 1e-6);
+      return -std::log1p(-a) / tf.unit_distance;
+    };
+    sigma_lo_ = sigma(lo_);
+    sigma_hi_ = sigma(hi_);
+    prefix_.assign(kEntries + 1, 0.0);
+    width_ = hi_ > lo_ ? (hi_ - lo_) / kEntries : 0.0;
+    for (int i = 0; i < kEntries; ++i) prefix_[i + 1] = prefix_[i] + sigma(lo_ + (i + 0.5) * width_) * width_;
+  }
+  /// Mean extinction over [a, b] (values outside the points take the end values).
+  double mean(double a, double b) const {
+    if (!(b > a)) return at(a);
+    return (integral(b) - integral(a)) / (b - a);
+  }
+
+ private:
+  static constexpr int kEntries = 1024;
+  double at(double v) const {
+    if (!(width_ > 0.0) || v <= lo_) return sigma_lo_;
+    if (v >= hi_) return sigma_hi_;
+    const int i = std::min(kEntries - 1, int((v - lo_) / width_));
+    return (prefix_[i + 1] - prefix_[i]) / width_;
+  }
+  double integral(double v) const {
+    if (!(width_ > 0.0)) return v * sigma_lo_;
+    if (v <= lo_) return (v - lo_) * sigma_lo_;
+    if (v >= hi_) return prefix_.back() + (v - hi_) * sigma_hi_;
+    const double x = (v - lo_) / width_;
+    const int i = std::min(kEntries - 1, int(x));
+    return prefix_[i] + (x - i) * (prefix_[i + 1] - prefix_[i]);
+  }
+  double lo_, hi_, width_ = 0.0, sigma_lo_ = 0.0, sigma_hi_ = 0.0;
+  std::vector<double> prefix_;
+};
+
+}  // namespace
+
+std::vector<float> brickExtinction(const BrickSource& src, const std::vector<uint8_t>& empty,
+                                   const TransferFunction& tf) {
+  std::vector<float> out(size_t(src.brickCount()), 0.0f);
+  if (tf.points.empty()) return out;
+  const ExtinctionIntegral sigma(tf);
+  const bool in_memory = dynamic_cast<const MemorySource*>(&src) != nullptr;
+  for (int64_t i = 0; i < src.brickCount(); ++i) {
+    if (size_t(i) < empty.size() && empty[size_t(i)]) continue;
+    const BrickInfo& b = src.brick(i);
+    if (src.cellRangesReady(i) || in_memory) {
+      const MacroRanges r = src.cellRanges(i);
+      double sum = 0.0;
+      for (size_t c = 0; c < r.lo.size(); ++c)
+        if (r.lo[c] <= r.hi[c]) sum += sigma.mean(r.lo[c], r.hi[c]);
+      if (!r.lo.empty()) {
+        out[size_t(i)] = float(sum / double(r.lo.size()));
+        continue;
+      }
+    }
+    if (b.has_range) out[size_t(i)] = float(sigma.mean(b.vmin, b.vmax));
+  }
+  return out;
 }
 
 }  // namespace clvr

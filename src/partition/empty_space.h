@@ -28,4 +28,13 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
 /// or data in memory), else 1.
 std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table);
 
+/// For the cost model's early-termination estimate (Attenuation in
+/// cost_model.h): each brick's mean extinction per world unit,
+/// -ln(1 - a(v)) / unit_distance of the transfer function averaged over the
+/// value range of each of its macro-cells as if uniform in it (0 for a
+/// transparent brick or cell), from the same ranges as brickOccupancy (the
+/// brick's own range where its cells are not at hand).
+std::vector<float> brickExtinction(const BrickSource& src, const std::vector<uint8_t>& empty,
+                                   const TransferFunction& tf);
+
 }  // namespace clvr

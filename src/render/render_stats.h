@@ -17,8 +17,9 @@ struct BlockTiming {
   int leaf = 0;
   double predicted_s = 0.0;  ///< the model's total (compute, read, upload)
   double measured_s = 0.0;   ///< kernel + composite (device events) + io + upload of this block
-  double kernel_s = 0.0, io_s = 0.0, upload_s = 0.0;
+  double kernel_s = 0.0, composite_s = 0.0, io_s = 0.0, upload_s = 0.0;
   double rays = 0.0, samples = 0.0, skipped = 0.0;  ///< predicted work
+  uint64_t bytes_read = 0, bytes_cached = 0, bytes_uploaded = 0;  ///< predicted bytes (0 when resident)
   uint64_t bytes = 0;
 };
 

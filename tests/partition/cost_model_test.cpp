@@ -6,6 +6,8 @@
 
 #include "partition/bsp.h"
 #include "partition/cost_model.h"
+#include "partition/empty_space.h"
+#include "render/opencl/cost_calibration.h"
 #include "render/opencl/footprint.h"
 #include "store/memory_source.h"
 
@@ -62,6 +64,104 @@ TEST(CostModel, ParallelSamplesAreTheVolumeOverStepTimesPixelArea) {
   EXPECT_EQ(w.rays(all), double(f.w) * double(f.h));
   EXPECT_EQ(f.w, 128);  // x in [0, 128] world units at one unit per pixel, edges on pixel boundaries
   EXPECT_EQ(f.h, 32);
+}
+
+/// Looks down -x at the slab volume: parallel rays meet x-brick 4 (the
+/// face, no volume), then 3, 2, 1, 0.
+ResolvedCamera sideView(const VolumeInfo& v) {
+  CameraSpec spec;
+  const glm::dvec3 c = 0.5 * (v.boxLo() + v.boxHi());
+  spec.eye = c + glm::dvec3(200, 0, 0);
+  spec.center = c;
+  spec.up = glm::dvec3(0, 0, 1);
+  spec.ortho_half_height = 32.0;
+  return resolveCamera(spec, v, 64, 64);
+}
+
+TEST(CostModel, EarlyTerminationStopsTheSamplesBehindAnOpaqueBrick) {
+  const auto src = slabVolume();
+  const ResolvedCamera cam = sideView(src->info());
+  const std::vector<float> occupied(size_t(src->brickCount()), 1.0f);
+  const ViewWork plain(*src, cam, 0.5, occupied);
+  // Without extinction nothing changes.
+  Attenuation clear;
+  clear.extinction.assign(size_t(src->brickCount()), 0.0f);
+  clear.stop_depth = 10.0;
+  const ViewWork same(*src, cam, 0.5, occupied, {}, &clear);
+  const Box3 all{{0, 0, 0}, src->brickGrid()};
+  EXPECT_DOUBLE_EQ(same.samples(all), plain.samples(all));
+  // x-bricks 3 nearly opaque, the rest faint.
+  Attenuation att = clear;
+  for (int64_t z = 0; z < 2; ++z)
+    for (int64_t y = 0; y < 2; ++y)
+      for (int64_t x = 0; x < 5; ++x) att.extinction[size_t(src->brickIndex({x, y, z}))] = x == 3 ? 1e6f : 0.01f;
+  const ViewWork w(*src, cam, 0.5, occupied, {}, &att);
+  // Everything behind brick 3 is out of reach: its first half-brick step
+  // alone passes the stop depth.
+  EXPECT_EQ(w.samples(Box3{{0, 0, 0}, {3, 2, 2}}), 0.0);
+  // Brick 3 itself: nothing in front of it (brick 4 has no volume, its march
+  // leaves the box), so rays take stop_depth / (extinction * mean chord) of
+  // its depth; the owned box is 32^3, mean chord 4 V / S = 2 * 32 / 3.
+  const Box3 b3{{3, 0, 0}, {4, 2, 2}};
+  EXPECT_NEAR(w.samples(b3), plain.samples(b3) * 10.0 / (1e6 * 2.0 * 32.0 / 3.0), 1e-9 * plain.samples(b3));
+  EXPECT_GT(plain.samples(b3), 0.0);
+}
+
+TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
+  const auto src = slabVolume();  // every sample 1
+  TransferFunction tf;
+  tf.points = {{0, 1, 1, 1, 0.5}, {255, 1, 1, 1, 0.5}};
+  tf.unit_distance = 2.0;
+  const std::vector<float> e = brickExtinction(*src, std::vector<uint8_t>(size_t(src->brickCount()), 0), tf);
+  for (int64_t i = 0; i < src->brickCount(); ++i)
+    if (src->brick(i).has_range) EXPECT_NEAR(e[size_t(i)], std::log(2.0) / 2.0, 1e-6) << "brick " << i;
+  // A ramp of opacity: the mean of -ln(1 - a) over a cell's range [0, 255]
+  // as if uniform, closed form for a = v / 510 (a in [0, 1/2]):
+  // mean = (1/255) * 510 * integral_0^{1/2} -ln(1 - u) du, over unit distance 1.
+  tf.points = {{0, 1, 1, 1, 0.0}, {255, 1, 1, 1, 0.5}};
+  tf.unit_distance = 1.0;
+  VolumeInfo v;
+  v.dims = {2, 1, 1};
+  v.dtype = DType::U8;
+  std::vector<std::byte> ramp{std::byte(0), std::byte(255)};
+  const MemorySource two(std::move(ramp), v, 32, 2);
+  // integral_0^{h} -ln(1 - u) du = (1 - h) ln(1 - h) + h
+  const double h = 0.5, exact = ((1.0 - h) * std::log(1.0 - h) + h) * 510.0 / 255.0;
+  const std::vector<float> r = brickExtinction(two, {0}, tf);
+  EXPECT_NEAR(r[0], exact, 1e-4);
+}
+
+TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
+  const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
+  // Two blocks whose kernels took twice the variable terms' prediction,
+  // whose assembly from memory took 1 ns per byte and whose upload 0.5 ns.
+  std::vector<BlockTiming> blocks(2);
+  for (BlockTiming& b : blocks) {
+    b.rays = 1000, b.samples = 100000, b.skipped = 50000;
+    const double var = b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+    b.kernel_s = used.block_s + 2.0 * var - 1e-5;
+    b.composite_s = 1e-5;
+    b.bytes_cached = 200000, b.bytes_uploaded = 400000;
+    b.io_s = 1e-9 * double(b.bytes_cached);
+    b.upload_s = 0.5e-9 * double(b.bytes_uploaded);
+  }
+  double disk = -1.0;
+  const CostModel full = refinedCostModel(used, used, blocks, 1.0, &disk);
+  EXPECT_DOUBLE_EQ(full.block_s, used.block_s);
+  EXPECT_NEAR(full.ray_s, 2e-8, 1e-20);
+  EXPECT_NEAR(full.sample_s, 8e-9, 1e-20);
+  EXPECT_NEAR(full.skip_s, 2e-9, 1e-20);
+  EXPECT_NEAR(full.cache_byte_s, 1e-9, 1e-21);
+  EXPECT_NEAR(full.upload_byte_s, 0.5e-9, 1e-21);
+  EXPECT_EQ(full.read_byte_s, used.read_byte_s);
+  EXPECT_EQ(disk, 0.0);  // nothing came from disk
+  // Half weight averages; a frame from disk fits the disk's speed instead.
+  const CostModel half = refinedCostModel(used, used, blocks, 0.5);
+  EXPECT_NEAR(half.sample_s, 6e-9, 1e-20);
+  for (BlockTiming& b : blocks) b.bytes_read = b.bytes_cached, b.bytes_cached = 0;
+  const CostModel from_disk = refinedCostModel(used, used, blocks, 1.0, &disk);
+  EXPECT_EQ(from_disk.cache_byte_s, used.cache_byte_s);
+  EXPECT_NEAR(disk, 1e-9, 1e-21);
 }
 
 /// Occupied x-bricks 0, 3 and 4 (the face), empty 1 and 2: the choice is

@@ -88,8 +88,11 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     // The disk is timed only when some brick must come from it.
     if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
+    Attenuation att;
+    att.extinction = brickExtinction(src, empty, s.tf);
+    att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
-                                      brickOccupancy(src, empty, table), on_disk);
+                                      brickOccupancy(src, empty, table), on_disk, &att);
     pl.view = view.get();
   }
   plan.cost = pl.cost;

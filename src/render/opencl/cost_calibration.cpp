@@ -2,6 +2,7 @@
 #include "render/opencl/cost_calibration.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -170,26 +171,30 @@ std::filesystem::path cachedModelPath(DeviceContext& dev, const RenderSettings& 
   return root / "costs" / (hashHex(XXH3_64bits(text.data(), text.size())) + ".json");
 }
 
-bool readCachedModel(const std::filesystem::path& path, CostModel& c) {
+bool readCachedModel(const std::filesystem::path& path, CostModel& c, int& refits) {
   if (path.empty()) return false;
   std::ifstream in(path);
   if (!in) return false;
   try {
-    c = costModelFromJson(nlohmann::json::parse(in));
+    const nlohmann::json j = nlohmann::json::parse(in);
+    c = costModelFromJson(j);
+    refits = j.value("refits", 0);
     return true;
   } catch (const std::exception&) {
     return false;  // a damaged cache entry: measure again
   }
 }
 
-void writeCachedModel(const std::filesystem::path& path, const CostModel& c) {
+void writeCachedModel(const std::filesystem::path& path, const CostModel& c, int refits) {
   if (path.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path tmp = path.string() + fmt(".tmp", ::getpid());
   {
     std::ofstream out(tmp);
-    out << costModelJson(c).dump();
+    nlohmann::json j = costModelJson(c);
+    j["refits"] = refits;  // frames whose measured blocks refined the probes' figures
+    out << j.dump();
   }
   std::filesystem::rename(tmp, path, ec);  // atomic: a reader sees all of it or none
   if (ec) std::filesystem::remove(tmp, ec);
@@ -197,34 +202,131 @@ void writeCachedModel(const std::filesystem::path& path, const CostModel& c) {
 
 }  // namespace
 
-double sourceDiskByteSeconds(const BrickSource& src, double fallback) {
+namespace {
+
+/// The models in use in this process, by device and configuration, with how
+/// many frames have refined each; and the disk speed of each store read.
+struct Models {
+  struct Entry {
+    CostModel model;
+    int refits = 0;
+    CostModel written;  ///< as last written to the disk cache
+  };
+  std::mutex mutex;
+  std::map<std::string, Entry> by_key;
+  std::map<std::string, double> disk_by_store;  ///< read_byte_s by bricks.bin path
+};
+Models& models() {
+  static Models m;
+  return m;
+}
+
+std::string modelKey(DeviceContext& dev, const RenderSettings& s) {
+  return fmt(dev.limits().name, "|", dev.limits().platform, "|", int(s.storage), "|", int(s.filter), "|",
+             int(s.classify), "|", int(s.kernel));
+}
+
+std::string bricksPath(const BrickSource& src) {
   const auto* store = dynamic_cast<const StoreSource*>(&src);
-  if (!store) return fallback;
-  static std::mutex mutex;
-  static std::map<std::string, double> measured;  // by bricks.bin path
-  const std::string path = (std::filesystem::path(store->path()) / kBricksFile).string();
-  std::lock_guard<std::mutex> lock(mutex);
-  auto it = measured.find(path);
-  if (it == measured.end()) it = measured.emplace(path, measureDiskByteSeconds(path)).first;
+  return store ? (std::filesystem::path(store->path()) / kBricksFile).string() : std::string();
+}
+
+/// Whether any term moved by more than `rel` of itself.
+bool movedBy(const CostModel& a, const CostModel& b, double rel) {
+  const double ta[] = {a.block_s, a.ray_s, a.sample_s, a.skip_s, a.cache_byte_s, a.upload_byte_s};
+  const double tb[] = {b.block_s, b.ray_s, b.sample_s, b.skip_s, b.cache_byte_s, b.upload_byte_s};
+  for (int i = 0; i < 6; ++i)
+    if (std::abs(ta[i] - tb[i]) > rel * std::max(std::abs(ta[i]), std::abs(tb[i]))) return true;
+  return false;
+}
+
+}  // namespace
+
+double sourceDiskByteSeconds(const BrickSource& src, double fallback) {
+  const std::string path = bricksPath(src);
+  if (path.empty()) return fallback;
+  Models& m = models();
+  std::lock_guard<std::mutex> lock(m.mutex);
+  auto it = m.disk_by_store.find(path);
+  if (it == m.disk_by_store.end()) it = m.disk_by_store.emplace(path, measureDiskByteSeconds(path)).first;
   return it->second > 0.0 ? it->second : fallback;
 }
 
 CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s) {
-  static std::mutex mutex;
-  static std::map<std::string, CostModel> cache;
-  const std::string key = fmt(dev.limits().name, "|", dev.limits().platform, "|", int(s.storage), "|", int(s.filter),
-                              "|", int(s.classify), "|", int(s.kernel));
-  std::lock_guard<std::mutex> lock(mutex);
-  const auto it = cache.find(key);
-  if (it != cache.end()) return it->second;
+  Models& m = models();
+  const std::string key = modelKey(dev, s);
+  std::lock_guard<std::mutex> lock(m.mutex);
+  const auto it = m.by_key.find(key);
+  if (it != m.by_key.end()) return it->second.model;
   const std::filesystem::path path = cachedModelPath(dev, s, key);
-  CostModel c;
-  if (!readCachedModel(path, c)) {
-    c = measureComputeCosts(dev, s);
-    writeCachedModel(path, c);
+  Models::Entry e;
+  int refits = 0;
+  if (!readCachedModel(path, e.model, refits)) {
+    e.model = measureComputeCosts(dev, s);
+    writeCachedModel(path, e.model, 0);
   }
-  cache[key] = c;
+  e.refits = refits;
+  e.written = e.model;
+  m.by_key[key] = e;
+  return e.model;
+}
+
+CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
+                           double weight, double* disk_fit) {
+  // What the frame measured against what `used` predicted, per group of terms.
+  double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, up = 0, up_bytes = 0;
+  for (const BlockTiming& b : blocks) {
+    compute_meas += b.kernel_s + b.composite_s - used.block_s;
+    compute_var += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+    if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0) {
+      io += b.io_s;
+      cached += double(b.bytes_cached);
+      read += double(b.bytes_read);
+    }
+    if (b.upload_s > 0 && b.bytes_uploaded > 0) up += b.upload_s, up_bytes += double(b.bytes_uploaded);
+  }
+  CostModel c = current;
+  const auto blend = [&](double& term, double fit) {
+    if (std::isfinite(fit) && fit > 0.0) term = (1.0 - weight) * term + weight * fit;
+  };
+  // One factor for the per-ray, per-sample and per-skip terms: a frame's
+  // blocks rarely separate them, and the probes fix their proportions.
+  // block_s stays as DeviceContext measured it. Frames with under 0.1 ms of
+  // a kind of work are too short to time it.
+  if (compute_var > 1e-4 && compute_meas > 0.0) {
+    const double k = compute_meas / compute_var;
+    blend(c.ray_s, used.ray_s * k);
+    blend(c.sample_s, used.sample_s * k);
+    blend(c.skip_s, used.skip_s * k);
+  }
+  if (read == 0.0 && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
+  if (disk_fit) *disk_fit = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) / read : 0.0;
+  if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
   return c;
+}
+
+void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
+                           const std::vector<BlockTiming>& blocks, const BrickSource* src) {
+  Models& m = models();
+  const std::string key = modelKey(dev, s);
+  std::lock_guard<std::mutex> lock(m.mutex);
+  const auto it = m.by_key.find(key);
+  if (it == m.by_key.end()) return;
+  Models::Entry& e = it->second;
+  // The probes' figures are idealised (one block, nothing else running):
+  // the first frame replaces them, later frames average in.
+  const double w = e.refits == 0 ? 1.0 : 0.5;
+  double disk_fit = 0.0;
+  e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit);
+  if (src && disk_fit > 0.0) {
+    const auto d = m.disk_by_store.find(bricksPath(*src));
+    if (d != m.disk_by_store.end()) d->second = d->second > 0.0 ? (1.0 - w) * d->second + w * disk_fit : disk_fit;
+  }
+  ++e.refits;
+  if (movedBy(e.model, e.written, 0.05)) {
+    writeCachedModel(cachedModelPath(dev, s, key), e.model, e.refits);
+    e.written = e.model;
+  }
 }
 
 }  // namespace clvr

@@ -10,9 +10,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "cl/device_context.h"
 #include "partition/cost_model.h"
+#include "render/render_stats.h"
 #include "render/scene/render_settings.h"
 
 namespace clvr {
@@ -20,6 +22,22 @@ namespace clvr {
 /// The cost model of `dev` for renders with `s`'s storage, filter,
 /// classification and kernel, measured on first use and cached.
 CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s);
+
+/// Refines the cached model of `dev` and `s` by one frame's measured blocks
+/// (`used`: the model that predicted them; `src`: the source read, for its
+/// disk speed): the per-ray, per-sample and per-skip terms by one factor, the
+/// page-cache, disk and upload terms by bytes over measured seconds. The
+/// first frame replaces the probes' figures, later ones average in (weight
+/// 1/2); the disk cache is rewritten when a term moves by more than 5%.
+void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
+                           const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr);
+
+/// The refinement's arithmetic: `current` moved by `weight` (0..1) towards
+/// what `blocks` measured against `used`'s predictions; `disk_fit` (if
+/// given) receives the disk's seconds per byte the frame measured, 0 when it
+/// read nothing from disk.
+CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
+                           double weight, double* disk_fit = nullptr);
 
 /// The compute terms alone (block, ray, sample, skip, upload), measured now.
 CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s);

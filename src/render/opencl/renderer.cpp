@@ -14,6 +14,7 @@
 #include "cache/brick_cache.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
+#include "render/opencl/cost_calibration.h"
 #include "render/opencl/macro_cells.h"
 #include "render/scene/preintegration.h"
 #include "render/opencl/prefetcher.h"
@@ -384,6 +385,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   timed.t.leaf = t.leaf;
   timed.t.predicted_s = predictSeconds(plan.cost, w);
   timed.t.rays = w.rays, timed.t.samples = w.samples, timed.t.skipped = w.skipped;
+  timed.t.bytes_read = w.bytes_read, timed.t.bytes_cached = w.bytes_cached, timed.t.bytes_uploaded = w.bytes_uploaded;
   timed.t.bytes = leaf.bytes;
   timed.t.io_s = uploaded ? b.assemble_s : 0.0;
   timed.kernel = f.kernels.size() - 1;
@@ -483,15 +485,20 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
       st.blocks_contributing++;
       st.bytes_contributing += plan.tree.leaves[i].bytes;
     }
+  // Every frame's measured blocks refine the device's cost model (a few
+  // profiling queries per block), so later plans are chosen by what blocks
+  // really cost here, not by the calibration probes alone.
+  for (auto& b : f.timed) {
+    b.t.kernel_s = eventSeconds(f.kernels[b.kernel]);
+    b.t.composite_s = eventSeconds(f.composites[b.composite]);
+    b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
+    b.t.measured_s = b.t.kernel_s + b.t.composite_s + b.t.io_s + b.t.upload_s;
+    st.predicted_s += b.t.predicted_s;
+    st.block_times.push_back(b.t);
+  }
+  if (!s.cost && !(s.block_cost_s > 0.0)) refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src);
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
-    for (auto& b : f.timed) {
-      b.t.kernel_s = eventSeconds(f.kernels[b.kernel]);
-      b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
-      b.t.measured_s = b.t.kernel_s + eventSeconds(f.composites[b.composite]) + b.t.io_s + b.t.upload_s;
-      st.predicted_s += b.t.predicted_s;
-      st.block_times.push_back(b.t);
-    }
     st.cost_model = costModelJson(plan.cost);
     for (const auto& e : f.kernels) st.kernel_s += eventSeconds(e);
     for (const auto& e : f.composites) st.composite_s += eventSeconds(e);
