@@ -32,6 +32,7 @@
 #include "io/procedural.h"
 #include "render/scene/camera_path.h"
 #include "render/opencl/cl_renderer.h"
+#include "render/opencl/cost_calibration.h"
 #include "render/opencl/renderer.h"
 #include "store/memory_source.h"
 #include "store/store_source.h"
@@ -170,8 +171,20 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
               "bytes read", "uploaded", "pred s", "meas s");
   std::vector<std::string> partitions{"semi", "octree"};
   for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
+  {
+    // One untimed frame first: the process's first render loads the
+    // programs and the cost model, which no partition should be charged.
+    RenderSettings s;
+    s.width = s.height = 64;
+    s.tf = scenes.front().tf;
+    StoreSource store(scenes.front().store->path());
+    Renderer(std::vector<const BrickSource*>{&store}, dev, s).render(s.camera, nullptr);
+  }
   for (const OocScene& sc : scenes) {
     const uint64_t bytes = sc.store->info().bytes();
+    // The disk's speed is measured (or read from the cache) on a store's first
+    // plan: do it now, so that it is not charged to the first partition run.
+    sourceDiskByteSeconds(*sc.store, 0.0);
     for (const std::string& p : partitions) {
       RenderSettings s;
       s.width = s.height = 256;

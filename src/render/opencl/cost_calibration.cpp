@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -185,19 +186,23 @@ bool readCachedModel(const std::filesystem::path& path, CostModel& c, int& refit
   }
 }
 
-void writeCachedModel(const std::filesystem::path& path, const CostModel& c, int refits) {
+void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json& j) {
   if (path.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path tmp = path.string() + fmt(".tmp", ::getpid());
   {
     std::ofstream out(tmp);
-    nlohmann::json j = costModelJson(c);
-    j["refits"] = refits;  // frames whose measured blocks refined the probes' figures
     out << j.dump();
   }
   std::filesystem::rename(tmp, path, ec);  // atomic: a reader sees all of it or none
   if (ec) std::filesystem::remove(tmp, ec);
+}
+
+void writeCachedModel(const std::filesystem::path& path, const CostModel& c, int refits) {
+  nlohmann::json j = costModelJson(c);
+  j["refits"] = refits;  // frames whose measured blocks refined the probes' figures
+  writeJsonAtomically(path, j);
 }
 
 }  // namespace
@@ -242,13 +247,49 @@ bool movedBy(const CostModel& a, const CostModel& b, double rel) {
 
 }  // namespace
 
+namespace {
+
+/// The filesystem holding `path` (st_dev), as the disk speed's key; empty
+/// when it cannot be stat'ed.
+std::string filesystemKey(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return {};
+  return std::to_string(uint64_t(st.st_dev));
+}
+
+std::filesystem::path diskCachePath(const std::string& fs) {
+  const std::filesystem::path root = cacheRoot();
+  return root.empty() || fs.empty() ? std::filesystem::path() : root / "costs" / ("disk-" + fs + ".json");
+}
+
+}  // namespace
+
 double sourceDiskByteSeconds(const BrickSource& src, double fallback) {
   const std::string path = bricksPath(src);
   if (path.empty()) return fallback;
   Models& m = models();
   std::lock_guard<std::mutex> lock(m.mutex);
   auto it = m.disk_by_store.find(path);
-  if (it == m.disk_by_store.end()) it = m.disk_by_store.emplace(path, measureDiskByteSeconds(path)).first;
+  if (it == m.disk_by_store.end()) {
+    // Disk speed belongs to the filesystem: measured once per filesystem
+    // (64 MiB of O_DIRECT reads, seconds on a slow disk) and kept on disk.
+    const std::string fs = filesystemKey(path);
+    double v = 0.0;
+    const std::filesystem::path cached = diskCachePath(fs);
+    if (!cached.empty()) {
+      std::ifstream in(cached);
+      try {
+        if (in) v = nlohmann::json::parse(in).at("read_byte_s").get<double>();
+      } catch (const std::exception&) {
+        v = 0.0;  // damaged: measure again
+      }
+    }
+    if (!(v > 0.0)) {
+      v = measureDiskByteSeconds(path);
+      if (v > 0.0 && !cached.empty()) writeJsonAtomically(cached, nlohmann::json{{"read_byte_s", v}});
+    }
+    it = m.disk_by_store.emplace(path, v).first;
+  }
   return it->second > 0.0 ? it->second : fallback;
 }
 
