@@ -38,7 +38,10 @@ TEST(Api, AViewRendersAsTheRawFileOfItsSamples) {
   const Image b = render(file, settings);
   EXPECT_GT(stats.blocks_total, 1);  // several blocks (the front ones may occlude the rest)
   EXPECT_GT(*std::max_element(a.rgba.begin(), a.rgba.end()), 0.1f);
-  EXPECT_EQ(maxDiff(a, b), 0.0f);  // same bricks, same partition, same kernels
+  // Same bricks and kernels; the partition may differ, since every frame
+  // refines the device's cost model, so the blocks' seams move by float
+  // rounding at most.
+  EXPECT_LE(maxDiff(a, b), 1e-5f);
 }
 
 TEST(Api, FramesEqualSingleRendersWithProgressPerFrame) {
