@@ -23,17 +23,20 @@ std::unique_ptr<MemorySource> slabVolume() {
   return std::make_unique<MemorySource>(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 32, 2);
 }
 
-/// Looks down -z at the volume's centre; parallel rays, one world unit per
-/// pixel on a 256 x 64 image: the whole volume is on screen.
-ResolvedCamera topView(const VolumeInfo& v) {
+/// Parallel rays at the volume's centre from `offset` away, one world unit
+/// per pixel (64 pixels span the image's height).
+ResolvedCamera orthoView(const VolumeInfo& v, const glm::dvec3& offset, const glm::dvec3& up, int width) {
   CameraSpec spec;
   const glm::dvec3 c = 0.5 * (v.boxLo() + v.boxHi());
-  spec.eye = c + glm::dvec3(0, 0, 100);
+  spec.eye = c + offset;
   spec.center = c;
-  spec.up = glm::dvec3(0, 1, 0);
+  spec.up = up;
   spec.ortho_half_height = 32.0;
-  return resolveCamera(spec, v, 256, 64);
+  return resolveCamera(spec, v, width, 64);
 }
+
+/// Looks down -z on a 256 x 64 image: the whole volume is on screen.
+ResolvedCamera topView(const VolumeInfo& v) { return orthoView(v, {0, 0, 100}, {0, 1, 0}, 256); }
 
 TEST(CostModel, PredictsTheWeightedSumOfTheWork) {
   const CostModel c{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0};
@@ -68,15 +71,7 @@ TEST(CostModel, ParallelSamplesAreTheVolumeOverStepTimesPixelArea) {
 
 /// Looks down -x at the slab volume: parallel rays meet x-brick 4 (the
 /// face, no volume), then 3, 2, 1, 0.
-ResolvedCamera sideView(const VolumeInfo& v) {
-  CameraSpec spec;
-  const glm::dvec3 c = 0.5 * (v.boxLo() + v.boxHi());
-  spec.eye = c + glm::dvec3(200, 0, 0);
-  spec.center = c;
-  spec.up = glm::dvec3(0, 0, 1);
-  spec.ortho_half_height = 32.0;
-  return resolveCamera(spec, v, 64, 64);
-}
+ResolvedCamera sideView(const VolumeInfo& v) { return orthoView(v, {200, 0, 0}, {0, 0, 1}, 64); }
 
 TEST(CostModel, EarlyTerminationStopsTheSamplesBehindAnOpaqueBrick) {
   const auto src = slabVolume();
