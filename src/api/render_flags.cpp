@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "render/scene/camera_path.h"
 #include "render/opencl/kernel_variant.h"
 #include "util/byte_size.h"
 #include "io/header_text.h"
+#include "store/store_source.h"
+#include "store/value_histogram.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -114,6 +117,34 @@ Material parseMaterial(const std::string& v) {
   return Material{float(c[0]), float(c[1]), float(c[2]), float(c[3])};
 }
 
+/// --window LO,HI (LO < HI) or auto.
+void parseWindow(const std::string& v, RenderRequest& r) {
+  r.window = v;
+  if (v == "auto") {
+    r.window_auto = true;
+    return;
+  }
+  const size_t comma = v.find(',');
+  if (comma == std::string::npos || v.find(',', comma + 1) != std::string::npos)
+    throw InputError(fmt("--window '", v, "': expected LO,HI (two numbers) or auto"));
+  double lo = 0, hi = 0;
+  try {
+    lo = parseNumber(v.substr(0, comma), "--window");
+    hi = parseNumber(v.substr(comma + 1), "--window");
+  } catch (const InputError&) {
+    throw InputError(fmt("--window '", v, "': expected LO,HI (two numbers) or auto"));
+  }
+  if (!(lo < hi)) throw InputError(fmt("--window '", v, "': LO must be below HI"));
+  r.window_range = std::array<double, 2>{lo, hi};
+}
+
+/// The value histogram --window auto reads: the store's, else counted now.
+std::optional<ValueHistogram> windowHistogram(const BrickSource& src) {
+  if (const auto* store = dynamic_cast<const StoreSource*>(&src))
+    if (auto h = readHistogramFile(store->path())) return h;
+  return scanSourceHistogram(src);
+}
+
 }  // namespace
 
 std::string canonicalFlag(const std::string& name) {
@@ -189,7 +220,7 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
     else if (name == "shading") s.shading = parseSwitch(v, flag);
     else if (name == "material") s.material = parseMaterial(v);
     else if (name == "tf-name") r.tf_name = v;
-    else if (name == "window") r.window = v;
+    else if (name == "window") parseWindow(v, r);
     else if (name == "background") s.background = parseVec3(v, flag);
     else if (name == "device") r.device = int(parseInteger(v, flag));
     else if (name == "reference") r.reference = parseSwitch(v, flag);
@@ -233,7 +264,16 @@ void resolveForVolume(RenderRequest& r, const BrickSource& src, bool demo) {
     }
     if (!(vhi > vlo)) vhi = vlo + 1.0;
   }
-  s.tf = loadTransferFunction(r.tf.empty() ? (demo ? "demo" : "grey") : r.tf, vlo, vhi);
+  if (r.window_auto) {
+    const std::optional<ValueHistogram> h = windowHistogram(src);
+    if (!h) throw InputError(fmt("--window auto: ", src.describe(), " has no finite value to take percentiles of"));
+    const double p1 = h->percentile(0.01), p99 = h->percentile(0.99);
+    if (!(p1 < p99))
+      throw InputError(fmt("--window auto: the 1st and 99th percentiles of ", src.describe(), " are both ", p1,
+                           "; give --window LO,HI"));
+    r.window_range = std::array<double, 2>{p1, p99};
+  }
+  s.tf = loadTransferFunction(r.tf.empty() ? (demo ? "demo" : "grey") : r.tf, r.tf_name, r.window_range, vlo, vhi);
 }
 
 std::vector<CameraSpec> RenderRequest::cameras() const {

@@ -30,6 +30,8 @@ struct RenderRequest {
   std::string tf;          ///< --tf as given (file, preset or inline JSON); empty: the default
   std::string tf_name;     ///< --tf-name: the entry of a ParaView colour-map file
   std::string window;      ///< --window LO,HI or auto: the value range a preset or file is rescaled to
+  TfWindow window_range;   ///< --window LO,HI parsed (LO < HI); resolveForVolume sets it for auto
+  bool window_auto = false;  ///< --window auto: the 1st to 99th percentile of the value histogram
   int device = -1;         ///< --device; -1: the default device
   bool reference = false;  ///< --reference: the C++ in-core renderer
   int frames = -1;          ///< --frames N: a turntable of N frames; -1: none
@@ -45,8 +47,10 @@ struct RenderRequest {
 RenderRequest parseRenderFlags(const FlagList& flags);
 
 /// The checks and defaults that depend on the volume: the step against its
-/// spacing, and the transfer function (presets over the data's range; the
-/// default "demo" for the demo volume, else "grey").
+/// spacing, --window auto (the store's histogram.json, else a histogram
+/// counted from `level0`'s bricks now), and the transfer function (presets
+/// over the window or the data's range; the default "demo" for the demo
+/// volume, else "grey").
 void resolveForVolume(RenderRequest& request, const BrickSource& level0, bool demo);
 
 /// Parses a switch's text: "", "true", "1", "on", "yes" or "false", "0", "off", "no".

@@ -201,7 +201,7 @@ int runVerify(const std::string& store) {
   const double mbs = r.seconds > 0 ? double(r.bytes) / r.seconds / 1e6 : 0.0;
   if (r.ok()) {
     std::cerr << "clvr: verify: " << store << ": ok, " << r.bricks << " bricks in " << r.levels << " levels, "
-              << r.bytes << " bytes in " << r.seconds << " s (" << mbs << " MB/s)\n";
+              << (r.histogram ? "histogram, " : "") << r.bytes << " bytes in " << r.seconds << " s (" << mbs << " MB/s)\n";
     return 0;
   }
   std::cerr << "clvr: error: verify " << store << ": " << r.bad.size() << " of " << r.bricks

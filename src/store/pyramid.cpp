@@ -105,6 +105,7 @@ int buildPyramid(const std::string& dir, int levels, const ConvertOptions& opt) 
     // the divider keeps to the rest.
     ConvertOptions o = opt;
     o.mem_bytes = opt.mem_bytes - opt.mem_bytes / 4;
+    o.histogram = false;
     if (opt.progress)
       o.progress = [&, done_before](uint64_t done, uint64_t) { opt.progress(done_before + done, all_bytes); };
     done_before += levelInfo(chain[0]->info(), l).bytes();

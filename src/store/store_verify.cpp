@@ -12,6 +12,7 @@
 #include "io/file_io.h"
 #include "store/manifest.h"
 #include "store/store_source.h"
+#include "store/value_histogram.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -24,6 +25,21 @@ namespace fs = std::filesystem;
 // cache (64 MiB runs were 1.7x slower from the page cache: first-touch faults
 // and a cold buffer).
 constexpr uint64_t kChunkBytes = uint64_t(8) << 20;
+
+// histogram.json (optional): its hash, and as many counts as level 0 has
+// samples (integers: all of them; float32: at most, NaNs are not counted).
+void verifyHistogram(const fs::path& dir, const VolumeInfo& v, VerifyReport& r) {
+  try {
+    const std::optional<ValueHistogram> h = readHistogramFile(dir.string());
+    if (!h) return;
+    r.histogram = true;
+    const uint64_t total = h->total(), samples = uint64_t(v.voxelCount());
+    if (v.dtype == DType::F32 ? total > samples : total != samples)
+      r.problems.push_back(fmt(kHistogramFile, ": counts ", total, " samples, level 0 has ", samples));
+  } catch (const InputError& e) {
+    r.problems.push_back(e.what());
+  }
+}
 
 void verifyLevel(const fs::path& dir, int level, VerifyReport& r, const std::function<void(const BadBrick&)>& on_bad) {
   const std::string manifest_path = (dir / kManifestFile).string();
@@ -38,6 +54,7 @@ void verifyLevel(const fs::path& dir, int level, VerifyReport& r, const std::fun
     return;
   }
   ++r.levels;
+  if (level == 0) verifyHistogram(dir, m.info, r);
   std::vector<size_t> order(m.bricks.size());
   std::iota(order.begin(), order.end(), size_t(0));
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return m.bricks[a].offset < m.bricks[b].offset; });

@@ -1,7 +1,8 @@
 // `clvr verify`: checks a store end to end without rendering it -- every
 // level's manifest (readManifest's full validation) and every brick's bytes
 // against its XXH3-64 hash, reading bricks.bin sequentially in large chunks
-// so that the check runs at disk speed.
+// so that the check runs at disk speed -- and the stored value histogram, if
+// any, against its hash and level 0's sample count.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +25,8 @@ struct VerifyReport {
   int64_t bricks = 0;             ///< bricks checked over all levels
   uint64_t bytes = 0;             ///< brick bytes read and hashed
   std::vector<BadBrick> bad;      ///< every brick that failed
-  std::vector<std::string> problems;  ///< store-level problems (manifest, sizes)
+  std::vector<std::string> problems;  ///< store-level problems (manifest, sizes, histogram)
+  bool histogram = false;         ///< level 0 has a histogram.json, and it was checked
   double seconds = 0.0;
   bool ok() const { return bad.empty() && problems.empty(); }
 };

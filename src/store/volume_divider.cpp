@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -19,6 +21,7 @@
 #include "store/brick_params.h"
 #include "store/cell_ranges.h"
 #include "store/manifest.h"
+#include "store/value_histogram.h"
 #include "store/value_range.h"
 #include "util/error.h"
 
@@ -106,6 +109,27 @@ static void publish(const std::string& from, const std::string& to) {
   throw InputError(fmt(to, ": cannot rename ", from, " to it: ", errnoText(err)));
 }
 
+// The float32 histogram: the range from the bricks' ranges (the cores cover
+// the volume, the data boxes lie in it), then each brick read back from
+// `bricks_path` into `buf` (room for the largest) and its core binned.
+// None when no sample is finite or the range is infinite.
+static std::optional<ValueHistogram> floatHistogram(const Manifest& m, const std::string& bricks_path, std::byte* buf) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const BrickInfo& b : m.bricks)
+    if (b.has_range) lo = std::min(lo, double(b.vmin)), hi = std::max(hi, double(b.vmax));
+  if (!(lo <= hi) || !std::isfinite(lo) || !std::isfinite(hi)) return std::nullopt;
+  ValueHistogram h;
+  h.lo = lo, h.hi = hi;
+  h.bins.assign(size_t(kHistogramBins), 0);
+  const File data = File::openRead(bricks_path);
+  for (const BrickInfo& b : m.bricks) {
+    if (!b.has_range) continue;  // all NaN: nothing to count
+    CLVR_CHECK(data.readAt(b.offset, buf, b.bytes) == b.bytes, bricks_path, " is short at brick offset ", b.offset);
+    h.addBox(buf, b.data, b.core, DType::F32);
+  }
+  return h;
+}
+
 ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir, const ConvertOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const VolumeInfo& v = in.info();
@@ -149,6 +173,10 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   const int s = dtypeBytes(v.dtype);
   const int64_t B = opt.brick_size;
   const int64_t gx = (v.dims[0] + B - 1) / B, gy = (v.dims[1] + B - 1) / B, gz = (v.dims[2] + B - 1) / B;
+  // Integer volumes count every value as the tiles pass; float32 bins in a
+  // second pass over bricks.bin once the range is known (storedHistogram).
+  std::optional<IntegerValueCounts> counts;
+  if (opt.histogram && v.dtype != DType::F32) counts.emplace(v.dtype);
   uint64_t offset = 0;
   int64_t next_index = 0;
   uint64_t done_bytes = 0;  // core samples cut so far, for opt.progress
@@ -163,6 +191,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
         CLVR_CHECK(tile_bytes <= plan.read_bytes, tile_bytes, " > ", plan.read_bytes);
         in.readBox(tile_box, tile.get());
         report.bytes_read += tile_bytes;
+        if (counts) counts->addBox(tile.get(), tile_box, cores);
         done_bytes += uint64_t(cores.count()) * uint64_t(s);
         for (int64_t by = by0; by < by1; ++by)
           for (int64_t bx = bx0; bx < bx1; ++bx) {
@@ -192,14 +221,20 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
           }
         if (opt.progress) opt.progress(done_bytes, v.bytes());
       }
-  tile.reset();
-  cut.reset();
   data.sync();
   data.close();
   if (macro) {
     macro->sync();
     macro->close();
   }
+  tile.reset();
+  uint64_t histogram_bytes = 0;
+  if (opt.histogram) {
+    const std::optional<ValueHistogram> h =
+        counts ? counts->histogram(kHistogramBins) : floatHistogram(m, (fs::path(tmp) / kBricksFile).string(), cut.get());
+    if (h) histogram_bytes = writeHistogramFile(*h, tmp);
+  }
+  cut.reset();
 
   File mf = File::createNew((fs::path(tmp) / kManifestFile).string());
   writeManifest(m, mf);
@@ -213,7 +248,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   // Make the rename itself durable.
   syncDirectory(out.has_parent_path() ? out.parent_path().string() : std::string("."));
 
-  report.bytes_written = offset + macro_bytes + manifest_bytes;
+  report.bytes_written = offset + macro_bytes + manifest_bytes + histogram_bytes;
   report.bricks = int64_t(m.bricks.size());
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;

@@ -33,6 +33,9 @@ struct ConvertOptions {
   /// Format version to write: kStoreVersion, or 1 (no macro.bin), which
   /// tests use to make the stores an older clvr wrote.
   int store_version = kStoreVersion;
+  /// Whether to store the value histogram (histogram.json, value_histogram.h):
+  /// level 0 does; pyramid levels do not need one.
+  bool histogram = true;
   /// Called with (bytes of the volume done, its bytes) after each tile;
   /// buildPyramid reports over all its levels together.
   ProgressFn progress;
@@ -49,7 +52,7 @@ struct TilePlan {
 /// What a conversion did.
 struct ConvertReport {
   uint64_t bytes_read = 0;     ///< bytes delivered by readBox (ghosts between tiles are read twice)
-  uint64_t bytes_written = 0;  ///< bricks.bin, macro.bin and manifest.json
+  uint64_t bytes_written = 0;  ///< bricks.bin, macro.bin, manifest.json and histogram.json
   int64_t bricks = 0;
   double seconds = 0.0;
   TilePlan plan;

@@ -50,17 +50,6 @@ std::string humanBytes(uint64_t b) {
   return s.str();
 }
 
-template <typename T>
-void addSamples(const std::byte* data, size_t n, double lo, double scale, ValueHistogram& h) {
-  const T* v = reinterpret_cast<const T*>(data);
-  const size_t last = h.bins.size() - 1;
-  for (size_t i = 0; i < n; ++i) {
-    const double x = double(v[i]);
-    if (!(x == x)) continue;
-    h.bins[std::min(last, size_t(std::max(0.0, (x - lo) * scale)))]++;
-  }
-}
-
 /// One pass over the whole volume in z-slabs of at most ~64 MiB: the range,
 /// then (second pass over the same slabs only when the type's range is not
 /// fixed) the histogram. Integer types bin over the values' range directly.
@@ -95,36 +84,14 @@ void scanVolume(const RegionReader& reader, int nbins, VolumeSummary& s) {
   ValueHistogram h;
   h.lo = lo, h.hi = hi;
   h.bins.assign(size_t(nbins), 0);
-  const double scale = hi > lo ? double(nbins) / (hi - lo) : 0.0;
   forEachSlab([&](size_t n) {
-    switch (v.dtype) {
-      case DType::U8: addSamples<uint8_t>(buf.data(), n, lo, scale, h); break;
-      case DType::U16: addSamples<uint16_t>(buf.data(), n, lo, scale, h); break;
-      case DType::I16: addSamples<int16_t>(buf.data(), n, lo, scale, h); break;
-      case DType::F32: addSamples<float>(buf.data(), n, lo, scale, h); break;
-    }
+    const Box3 box{{0, 0, 0}, {v.dims[0], v.dims[1], int64_t(n) / (v.dims[0] * v.dims[1])}};
+    h.addBox(buf.data(), box, box, v.dtype);
   });
   s.histogram = std::move(h);
 }
 
 }  // namespace
-
-double ValueHistogram::percentile(double p) const {
-  uint64_t total = 0;
-  for (const uint64_t b : bins) total += b;
-  if (total == 0 || bins.empty()) return lo;
-  const double want = p * double(total);
-  uint64_t below = 0;
-  for (size_t i = 0; i < bins.size(); ++i) {
-    if (double(below + bins[i]) >= want) {
-      // Linear within the bin.
-      const double f = bins[i] ? (want - double(below)) / double(bins[i]) : 0.0;
-      return lo + (hi - lo) * (double(i) + f) / double(bins.size());
-    }
-    below += bins[i];
-  }
-  return hi;
-}
 
 VolumeSummary summarizeVolume(const std::string& path, const RawFlags& raw, bool scan, int bins) {
   VolumeSummary s;
@@ -157,6 +124,9 @@ VolumeSummary summarizeVolume(const std::string& path, const RawFlags& raw, bool
       for (int64_t i = 0; i < st.brickCount(); ++i) largest = std::max(largest, st.brick(i).bytes);
       const SourceRegionReader reader(st, std::max<uint64_t>(largest, uint64_t(256) << 20));
       scanVolume(reader, bins, s);
+    } else {
+      s.histogram = readHistogramFile(path);
+      s.histogram_stored = s.histogram.has_value();
     }
     return s;
   }
@@ -187,7 +157,8 @@ nlohmann::json VolumeSummary::toJson() const {
   }
   j["range"] = range ? nlohmann::json{(*range)[0], (*range)[1]} : nlohmann::json(nullptr);
   if (histogram) {
-    j["histogram"] = {{"lo", histogram->lo}, {"hi", histogram->hi}, {"bins", histogram->bins}};
+    j["histogram"] = {{"lo", histogram->lo}, {"hi", histogram->hi}, {"bins", histogram->bins},
+                      {"source", histogram_stored ? "stored" : "scan"}};
     j["percentiles"] = {{"p1", histogram->percentile(0.01)}, {"p50", histogram->percentile(0.5)},
                         {"p99", histogram->percentile(0.99)}};
   }
@@ -216,7 +187,7 @@ std::string VolumeSummary::toText() const {
   else
     o << "  range     " << (kind == "store" ? "none (no finite value)" : "not read (give --scan)") << "\n";
   if (histogram)
-    o << "  histogram " << histogram->bins.size() << " bins; 1% " << histogram->percentile(0.01) << ", median "
+    o << "  histogram " << histogram->bins.size() << (histogram_stored ? " bins (stored)" : " bins (scanned)") << "; 1% " << histogram->percentile(0.01) << ", median "
       << histogram->percentile(0.5) << ", 99% " << histogram->percentile(0.99) << "\n";
   o << "  on disk   " << humanBytes(bytes_on_disk) << "\n";
   return o.str();

@@ -14,16 +14,9 @@
 
 #include "io/open_volume.h"
 #include "io/volume_info.h"
+#include "store/value_histogram.h"
 
 namespace clvr {
-
-/// A value histogram over [lo, hi] in equal bins, with percentiles read from it.
-struct ValueHistogram {
-  double lo = 0.0, hi = 0.0;
-  std::vector<uint64_t> bins;
-  /// The value below which `p` (0..1) of the counted samples lie, to bin resolution.
-  double percentile(double p) const;
-};
 
 /// Everything `clvr info` shows.
 struct VolumeSummary {
@@ -37,7 +30,8 @@ struct VolumeSummary {
   int64_t empty_bricks = 0;  ///< stores only: bricks with no value (all NaN)
   std::vector<Index3> level_dims;  ///< stores: level 0 and each pyramid level
   std::optional<std::array<double, 2>> range;  ///< value range, when known
-  std::optional<ValueHistogram> histogram;     ///< when scanned
+  std::optional<ValueHistogram> histogram;     ///< when scanned, or stored in the store
+  bool histogram_stored = false;               ///< histogram is the store's histogram.json, not a scan
   uint64_t bytes_on_disk = 0;
   nlohmann::json toJson() const;
   /// Human-readable lines, one fact each.
@@ -46,7 +40,8 @@ struct VolumeSummary {
 
 /// Summarizes the store or input at `path`. For an input that is not a store
 /// the value range and histogram are known only with `scan` (one pass over
-/// the samples, `bins` bins); a store's range comes from its bricks' ranges.
-VolumeSummary summarizeVolume(const std::string& path, const RawFlags& raw, bool scan, int bins = 256);
+/// the samples, `bins` bins); a store's range comes from its bricks' ranges
+/// and, without `scan`, its histogram from histogram.json when it has one.
+VolumeSummary summarizeVolume(const std::string& path, const RawFlags& raw, bool scan, int bins = kHistogramBins);
 
 }  // namespace clvr

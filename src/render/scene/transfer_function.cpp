@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "render/scene/paraview_colormap.h"
+#include "render/scene/tf_presets.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -60,39 +62,49 @@ TransferFunction parseTransferFunction(const std::string& text, const std::strin
   return tf;
 }
 
-TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi) {
-  // Presets are written over [0, 1] and stretched over the data's range.
-  std::vector<std::array<double, 5>> unit;
-  if (arg == "grey") {
-    unit = {{0.0, 0, 0, 0, 0}, {1.0, 1, 1, 1, 0.5}};
-  } else if (arg == "fire") {
-    unit = {{0.0, 0, 0, 0, 0}, {0.25, 0.6, 0.05, 0.0, 0.02}, {0.6, 1.0, 0.5, 0.0, 0.2}, {1.0, 1.0, 1.0, 0.8, 0.8}};
-  } else if (arg == "bone") {
-    unit = {{0.0, 0, 0, 0, 0}, {0.3, 0.5, 0.3, 0.2, 0}, {0.45, 0.9, 0.8, 0.7, 0.3}, {1.0, 1.0, 1.0, 1.0, 0.9}};
-  } else if (arg == "demo") {
-    unit = {{0.0, 0, 0, 0, 0},       {0.18, 0.1, 0.2, 0.6, 0.0}, {0.3, 0.2, 0.5, 1.0, 0.06},
-            {0.5, 0.1, 0.9, 0.6, 0.1}, {0.7, 1.0, 0.8, 0.2, 0.4}, {1.0, 1.0, 0.3, 0.1, 0.9}};
+TransferFunction rescaleTransferFunction(const TransferFunction& tf, double lo, double hi) {
+  TransferFunction out = tf;
+  const double a = tf.lo(), span = tf.hi() - tf.lo();
+  for (auto& p : out.points)
+    p[0] = span > 0.0 && p[0] == tf.hi() ? hi : span > 0.0 ? lo + (p[0] - a) * ((hi - lo) / span) : lo;
+  return out;
+}
+
+// A file or inline function: clvr's JSON, or a ParaView colour-map array.
+static TransferFunction parseTfText(const std::string& text, const std::string& what, const std::string& name) {
+  if (isParaViewColorMapText(text)) return parseParaViewColorMap(text, what, name);
+  if (!name.empty())
+    throw InputError(fmt("--tf-name '", name, "': ", what, " is not a ParaView colour-map file (a JSON array of maps)"));
+  return parseTransferFunction(text, what);
+}
+
+TransferFunction loadTransferFunction(const std::string& arg, const std::string& name, const TfWindow& window,
+                                      double vlo, double vhi) {
+  if (auto preset = presetTransferFunction(arg, vlo, vhi, window)) {
+    if (!name.empty()) throw InputError(fmt("--tf-name '", name, "': --tf ", arg, " is a preset, not a ParaView colour-map file"));
+    return *preset;
   }
-  if (!unit.empty()) {
-    TransferFunction tf;
-    for (auto p : unit) {
-      p[0] = vlo + p[0] * (vhi - vlo);
-      tf.points.push_back(p);
-    }
-    return tf;
-  }
-  // Inline JSON (the Python module's list of points): an object, or just the points.
+  TransferFunction tf;
   const size_t first = arg.find_first_not_of(" \t\n");
-  if (first != std::string::npos && arg[first] == '{') return parseTransferFunction(arg, "--tf");
-  if (first != std::string::npos && arg[first] == '[')
-    return parseTransferFunction("{\"points\": " + arg + "}", "--tf");
-  if (!std::filesystem::exists(arg))
-    throw InputError(fmt("--tf '", arg, "': no such file, and not a preset (grey, fire, bone, demo)"));
-  std::ifstream in(arg);
-  std::stringstream s;
-  s << in.rdbuf();
-  if (!in) throw InputError(fmt("--tf '", arg, "': cannot read the file"));
-  return parseTransferFunction(s.str(), arg);
+  if (first != std::string::npos && arg[first] == '{') {
+    tf = parseTfText(arg, "--tf", name);
+  } else if (first != std::string::npos && arg[first] == '[') {
+    // Inline points (the Python module's list), or an inline ParaView array.
+    tf = parseTfText(isParaViewColorMapText(arg) ? arg : "{\"points\": " + arg + "}", "--tf", name);
+  } else {
+    if (!std::filesystem::exists(arg))
+      throw InputError(fmt("--tf '", arg, "': no such file, and not a preset (", presetNameList(), ")"));
+    std::ifstream in(arg);
+    std::stringstream s;
+    s << in.rdbuf();
+    if (!in) throw InputError(fmt("--tf '", arg, "': cannot read the file"));
+    tf = parseTfText(s.str(), arg, name);
+  }
+  return window ? rescaleTransferFunction(tf, (*window)[0], (*window)[1]) : tf;
+}
+
+TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi) {
+  return loadTransferFunction(arg, "", std::nullopt, vlo, vhi);
 }
 
 TfTable buildTfTable(const TransferFunction& tf, double step, int size) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,9 +28,26 @@ struct TransferFunction {
 
 /// Parses a JSON transfer function; throws InputError naming the file.
 TransferFunction parseTransferFunction(const std::string& json_text, const std::string& what);
-/// `arg` is a file path, a preset name ("grey", "fire", "bone", "demo")
-/// laid over the value range [vlo, vhi], or inline JSON: an object as in a
-/// file, or its list of points "[[v, r, g, b, a], ...]".
+
+/// --window: the value range [lo, hi] (lo < hi) a transfer function is laid over.
+using TfWindow = std::optional<std::array<double, 2>>;
+
+/// `tf` with its control points' values mapped linearly from their span
+/// [lo(), hi()] onto [lo, hi] (a single point moves to lo); colours and
+/// opacities unchanged.
+TransferFunction rescaleTransferFunction(const TransferFunction& tf, double lo, double hi);
+
+/// `arg` is a preset name (render/tf_presets.h: colour maps laid over the
+/// window, else over the value range [vlo, vhi]; CT presets in Hounsfield
+/// units), a file path (clvr's {"points": ...} or a ParaView colour-map
+/// array, whose entry `name` is taken: render/paraview_colormap.h), or
+/// inline JSON: an object as in a file, or its list of points
+/// "[[v, r, g, b, a], ...]". A file's or inline function's values are data
+/// units; with a window their span is rescaled onto it. `name` is for
+/// ParaView files only. Throws InputError with one line naming the flag.
+TransferFunction loadTransferFunction(const std::string& arg, const std::string& name, const TfWindow& window,
+                                      double vlo, double vhi);
+/// loadTransferFunction without an entry name or window.
 TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi);
 
 /// The sampled table: premultiplied colour and opacity corrected for `step`
