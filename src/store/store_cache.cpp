@@ -17,6 +17,7 @@
 #include "store/pyramid.h"
 #include "store/store_source.h"
 #include "store/store_writer.h"
+#include "store/value_histogram.h"
 #include "util/byte_size.h"
 #include "util/cache_dir.h"
 #include "util/error.h"
@@ -63,6 +64,8 @@ uint64_t expectedStoreBytes(const VolumeInfo& v, const ConvertOptions& opt) {
     for (const BrickInfo& b : bricks)
       total += b.bytes + kManifestBytesPerBrick + (opt.store_version >= 2 ? cellRecordBytes(b.core) : 0);
   }
+  // histogram.json: each bin's count at most 20 digits and a comma, plus its other fields.
+  if (opt.histogram && opt.store_version >= 2) total += uint64_t(kHistogramBins) * 21 + 256;
   return total;
 }
 

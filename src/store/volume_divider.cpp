@@ -176,7 +176,8 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   // Integer volumes count every value as the tiles pass; float32 bins in a
   // second pass over bricks.bin once the range is known (storedHistogram).
   std::optional<IntegerValueCounts> counts;
-  if (opt.histogram && v.dtype != DType::F32) counts.emplace(v.dtype);
+  const bool histogram = opt.histogram && m.version >= 2;  // version 1 predates it
+  if (histogram && v.dtype != DType::F32) counts.emplace(v.dtype);
   uint64_t offset = 0;
   int64_t next_index = 0;
   uint64_t done_bytes = 0;  // core samples cut so far, for opt.progress
@@ -229,7 +230,7 @@ ConvertReport convertToStore(const RegionReader& in, const std::string& out_dir,
   }
   tile.reset();
   uint64_t histogram_bytes = 0;
-  if (opt.histogram) {
+  if (histogram) {
     const std::optional<ValueHistogram> h =
         counts ? counts->histogram(kHistogramBins) : floatHistogram(m, (fs::path(tmp) / kBricksFile).string(), cut.get());
     if (h) histogram_bytes = writeHistogramFile(*h, tmp);

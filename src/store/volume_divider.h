@@ -34,7 +34,8 @@ struct ConvertOptions {
   /// tests use to make the stores an older clvr wrote.
   int store_version = kStoreVersion;
   /// Whether to store the value histogram (histogram.json, value_histogram.h):
-  /// level 0 does; pyramid levels do not need one.
+  /// level 0 does; pyramid levels do not need one, and version 1 stores
+  /// (as the clvr before it wrote) have none.
   bool histogram = true;
   /// Called with (bytes of the volume done, its bytes) after each tile;
   /// buildPyramid reports over all its levels together.

@@ -81,10 +81,11 @@ TEST_P(VolumeDividerByType, StoreBricksEqualTheInputWithGhosts) {
   const int64_t expected_bricks = ((97 + brick - 1) / brick) * ((61 + brick - 1) / brick) * ((43 + brick - 1) / brick);
   EXPECT_EQ(r.bricks, expected_bricks);
   EXPECT_EQ(r.bytes_written, fs::file_size(dir.file("out/bricks.bin")) + fs::file_size(dir.file("out/macro.bin")) +
-                                 fs::file_size(dir.file("out/manifest.json")));
+                                 fs::file_size(dir.file("out/manifest.json")) +
+                                 fs::file_size(dir.file("out/histogram.json")));
   EXPECT_GE(r.bytes_read, v.bytes());
   EXPECT_EQ(test::listDir(dir.path()), "out");  // no temporary left
-  EXPECT_EQ(test::listDir(dir.file("out")), "bricks.bin macro.bin manifest.json");
+  EXPECT_EQ(test::listDir(dir.file("out")), "bricks.bin histogram.json macro.bin manifest.json");
   expectStoreEqualsVolume(dir.file("out"), data, v, brick, 2);
 }
 
