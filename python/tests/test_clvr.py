@@ -76,6 +76,31 @@ def test_float_array_with_the_cli_string_forms(tmp_path):
     assert np.abs(np.clip(img[..., :3], 0, 1) - cli).max() <= TOL
 
 
+def test_colour_map_keywords_render_as_the_cli_flags(tmp_path):
+    # tf_name= and window= go through the CLI's parser: a ParaView file's
+    # entry laid over a window, and --window auto, as the CLI renders them.
+    vol = ramp_volume(np.uint8, (24, 32, 40))
+    vol.tofile(tmp_path / "v.raw")
+    maps = [{"Name": "Other", "RGBPoints": [0, 1, 0, 0, 1, 0, 1, 0]},
+            {"Name": "Blue to Red", "ColorSpace": "Diverging", "RGBPoints": [-1, 0.23, 0.3, 0.75, 1, 0.7, 0.02, 0.15],
+             "Points": [-1, 0, 0.5, 0, 1, 0.6, 0.5, 0]}]
+    (tmp_path / "maps.json").write_text(json.dumps(maps))
+    raw = [tmp_path / "v.raw", "--dims", "40,32,24", "--dtype", "uint8"]
+    view = dict(size=(40, 32), orbit=(30, 20))
+    img = clvr.render(vol, tf=tmp_path / "maps.json", tf_name="Blue to Red", window=(20, 230), **view)
+    cli = cli_png(tmp_path, raw, ["--size", "40x32", "--orbit", "30,20", "--tf", tmp_path / "maps.json",
+                                  "--tf-name", "Blue to Red", "--window", "20,230"])
+    assert img[..., 3].max() > 0.2
+    assert np.abs(np.clip(img[..., :3], 0, 1) - cli).max() <= TOL
+    auto = clvr.render(vol, tf="viridis", window="auto", **view)
+    cli = cli_png(tmp_path, raw, ["--size", "40x32", "--orbit", "30,20", "--tf", "viridis", "--window", "auto"],
+                  name="auto.png")
+    assert np.abs(np.clip(auto[..., :3], 0, 1) - cli).max() <= TOL
+    # auto is not the whole range: the image differs from --window 0,255.
+    full = clvr.render(vol, tf="viridis", window=(0, 255), **view)
+    assert np.abs(full - auto).max() > 0.05
+
+
 def test_a_store_renders_from_a_path_with_progress(tmp_path):
     vol = ramp_volume(np.uint8)
     vol.tofile(tmp_path / "v.raw")
@@ -116,6 +141,8 @@ def cli_error(*args):
     ({"device_mem": "12Q"}, ["--device-mem", "12Q"]),
     ({"tf": "nosuchpreset"}, ["--tf", "nosuchpreset"]),
     ({"orbit": (1, 2, 3, 4)}, ["--orbit", "1,2,3,4"]),
+    ({"window": (5, 5)}, ["--window", "5,5"]),
+    ({"tf": "grey", "tf_name": "Cool to Warm"}, ["--tf", "grey", "--tf-name", "Cool to Warm"]),
 ])
 def test_bad_arguments_raise_the_cli_message(tmp_path, kwargs, flags):
     expected = cli_error("render", "--demo", "-o", tmp_path / "x.png", *flags)
