@@ -17,6 +17,7 @@
 #include "clvr/clvr.h"
 #include "io/open_volume.h"
 #include "render/scene/camera_path.h"
+#include "render/scene/tf_presets.h"
 #include "store/store_verify.h"
 #include "store/volume_summary.h"
 #include "util/error.h"
@@ -227,7 +228,8 @@ int run(int argc, char** argv) {
   rf.text(render, "orbit", "AZ,EL[,DIST]: orbit camera in degrees, DIST in bounding radii (default 30,20,3)");
   rf.text(render, "fov", "vertical field of view, degrees (default 30)");
   rf.text(render, "ortho", "parallel projection of this half height");
-  rf.text(render, "tf", "transfer function: JSON file, inline JSON points, or preset grey|fire|bone|demo");
+  rf.text(render, "tf", "transfer function: JSON file (clvr points or a ParaView colour-map export), inline JSON points, "
+          "or preset " + presetNameList());
   rf.text(render, "step", "sample distance, world units (default half the smallest spacing)");
   rf.text(render, "ert", "early ray termination opacity in (0, 1] (default 1: only when opaque)");
   rf.text(render, "device-mem", "device memory budget, e.g. 512M (default: half the device's)");
@@ -243,7 +245,8 @@ int run(int argc, char** argv) {
   rf.flag(render, "shading", "gradient-shaded Blinn-Phong with a headlight");
   rf.text(render, "material", "shading KA,KD,KS,P (default 0.1,0.7,0.2,10, as VTK)");
   rf.text(render, "tf-name", "the entry of a ParaView colour-map file given to --tf");
-  rf.text(render, "window", "LO,HI or auto (1st to 99th percentile of the store's histogram): rescale the transfer function to this value range");
+  rf.text(render, "window",
+          "LO,HI or auto (1st to 99th percentile of the value histogram): lay the transfer function over this value range");
   rf.text(render, "background", "background colour R,G,B in [0,1] (default 0,0,0)");
   render->add_option("--stats", rc.stats, "write render statistics as JSON to this file");
   rf.text(render, "device", "OpenCL device index (see 'clvr devices'; default: first GPU, else first)");
