@@ -9,8 +9,10 @@ input `clvr render` reads, a clvr.Volume, or a 3D NumPy array in C order
 [z][y][x] of uint8, uint16, int16 or float32, rendered without a copy.
 Keywords are the CLI's flags (size, orbit, tf, step, device_mem, ...); a
 value is given as the CLI's text ("512x512") or as Python values ((512, 512),
-numbers, True for a switch); tf may be a preset, a file or a list of
-[value, r, g, b, a] points. Errors raise clvr.Error with the CLI's message.
+numbers, True for a switch); tf may be a preset, a file (clvr's points or a
+ParaView colour-map export, whose entry tf_name= picks) or a list of
+[value, r, g, b, a] points, and window=(lo, hi) or window="auto" lays it over
+a value range. Errors raise clvr.Error with the CLI's message.
 """
 
 import json
