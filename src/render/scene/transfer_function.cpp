@@ -65,8 +65,11 @@ TransferFunction parseTransferFunction(const std::string& text, const std::strin
 TransferFunction rescaleTransferFunction(const TransferFunction& tf, double lo, double hi) {
   TransferFunction out = tf;
   const double a = tf.lo(), span = tf.hi() - tf.lo();
-  for (auto& p : out.points)
-    p[0] = span > 0.0 && p[0] == tf.hi() ? hi : span > 0.0 ? lo + (p[0] - a) * ((hi - lo) / span) : lo;
+  for (auto& p : out.points) {
+    if (!(span > 0.0)) p[0] = lo;          // one value: nothing to stretch
+    else if (p[0] == tf.hi()) p[0] = hi;   // exactly, whatever the rounding
+    else p[0] = lo + (p[0] - a) * ((hi - lo) / span);
+  }
   return out;
 }
 
