@@ -56,6 +56,10 @@ TEST(ParaViewColorMap, OneMapNeedsNoNameAndAWindowRescalesIt) {
   EXPECT_EQ(w.points[0], (P{0, 0, 0, 1, 0}));
   EXPECT_EQ(w.points[1], (P{127.5, 1, 1, 1, 0.5}));
   EXPECT_EQ(w.points[2], (P{255, 1, 0, 0, 1}));
+  // One map on its own, outside an array, reads the same.
+  const std::string single = dir.file("single.json");
+  test::writeTextFile(single, R"({"Name": "Plain", "RGBPoints": [-1, 0, 0, 1, 0, 1, 1, 1, 1, 1, 0, 0]})");
+  EXPECT_EQ(loadTransferFunction(single, 0, 255).points, as_is.points);
   // By name through the same loader, from a file of several.
   const std::string two = dir.file("two.json");
   test::writeTextFile(two, kTwoMaps);

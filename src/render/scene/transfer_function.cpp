@@ -76,6 +76,11 @@ TransferFunction rescaleTransferFunction(const TransferFunction& tf, double lo, 
 // A file or inline function: clvr's JSON, or a ParaView colour-map array.
 static TransferFunction parseTfText(const std::string& text, const std::string& what, const std::string& name) {
   if (isParaViewColorMapText(text)) return parseParaViewColorMap(text, what, name);
+  // One ParaView map on its own, outside the array the export writes.
+  if (text.find("\"RGBPoints\"") != std::string::npos) {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_object() && j.contains("RGBPoints")) return parseParaViewColorMap("[" + text + "]", what, name);
+  }
   if (!name.empty())
     throw InputError(fmt("--tf-name '", name, "': ", what, " is not a ParaView colour-map file (a JSON array of maps)"));
   return parseTransferFunction(text, what);
