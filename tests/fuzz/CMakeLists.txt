@@ -9,9 +9,12 @@ set(src ${PROJECT_SOURCE_DIR}/src)
 file(GLOB io_sources CONFIGURE_DEPENDS ${src}/io/*.cpp)
 # Image stacks (OpenImageIO) and the format factory are not header parsers.
 list(REMOVE_ITEM io_sources ${src}/io/image_stack_reader.cpp ${src}/io/open_volume.cpp ${src}/io/procedural.cpp)
+# The transfer-function readers (clvr's JSON, ParaView colour maps) and what they call.
+set(tf_sources ${src}/render/scene/transfer_function.cpp ${src}/render/scene/paraview_colormap.cpp
+  ${src}/render/scene/color_space.cpp ${src}/render/scene/tf_presets.cpp)
 add_library(clvr_fuzz_parsers STATIC ${io_sources} ${src}/store/manifest.cpp ${src}/store/brick_source.cpp
-  ${src}/store/brick_params.cpp ${src}/util/error.cpp)
-target_include_directories(clvr_fuzz_parsers PUBLIC ${src})
+  ${src}/store/brick_params.cpp ${src}/util/error.cpp ${tf_sources})
+target_include_directories(clvr_fuzz_parsers PUBLIC ${src} ${PROJECT_SOURCE_DIR}/kernels)
 target_compile_options(clvr_fuzz_parsers PUBLIC -fsanitize=fuzzer-no-link,address,undefined
   -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 target_link_libraries(clvr_fuzz_parsers PUBLIC clvr_options glm::glm nlohmann_json::nlohmann_json
