@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "render/scene/projection.h"
 #include "render/scene/camera_path.h"
 #include "render/opencl/kernel_variant.h"
 #include "util/byte_size.h"
@@ -208,6 +209,7 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
   if (!(s.lod_pixels > 0.0)) throw InputError("--lod-pixels: expected a positive number of pixels");
   if (s.mode == RenderMode::Iso && std::isnan(s.iso)) throw InputError("--mode iso needs --iso VALUE");
   if (s.mode != RenderMode::Iso && !std::isnan(s.iso)) throw InputError("--iso needs --mode iso");
+  checkProjectionSettings(s);
   return r;
 }
 

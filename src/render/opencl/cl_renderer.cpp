@@ -15,6 +15,7 @@
 #include "render/opencl/cost_calibration.h"
 #include "render/opencl/macro_cells.h"
 #include "render/opencl/renderer.h"
+#include "render/scene/projection.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -66,8 +67,11 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
                           minimum - plan.fixed_bytes, "; use at least ", minimum));
   const uint64_t block_budget = plan.device_mem - plan.fixed_bytes;
 
-  const std::vector<uint8_t> empty =
-      s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
+  // The projection modes count every sample, transparent or not: no brick
+  // is empty by the transfer function there.
+  const std::vector<uint8_t> empty = s.cull && !isProjection(s.mode)
+                                         ? transparentBricks(src, table)
+                                         : std::vector<uint8_t>(size_t(src.brickCount()), 0);
 
   PartitionLimits pl;
   // A block is staged in host memory on its way to the device, and the
@@ -89,7 +93,9 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
-                                      brickOccupancy(src, empty, table), on_disk);
+                                      isProjection(s.mode) ? std::vector<float>(size_t(src.brickCount()), 1.0f)
+                                                           : brickOccupancy(src, empty, table),
+                                      on_disk);
     pl.view = view.get();
   }
   plan.cost = pl.cost;

@@ -55,6 +55,8 @@ KernelVariant chooseKernel(KernelChoice choice, const DeviceLimits& device, bool
 
 const char* kernelProgram(KernelVariant v) { return v == KernelVariant::Cpu ? "raycast_cpu" : "raycast"; }
 
+const char* projectionProgram(KernelVariant v) { return v == KernelVariant::Cpu ? "project_cpu" : "project"; }
+
 std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter_linear, bool preintegrated,
                           int macro_shift) {
   std::string d = fmt("-DVOXEL_T=", voxelType(t), " -DMACRO_SHIFT=", macro_shift);

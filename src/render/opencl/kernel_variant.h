@@ -33,6 +33,10 @@ KernelVariant chooseKernel(KernelChoice choice, const DeviceLimits& device, bool
 
 /// The embedded program of a variant ("raycast" or "raycast_cpu").
 const char* kernelProgram(KernelVariant v);
+/// The embedded projection program of a variant ("project" or "project_cpu",
+/// render/opencl/projection_pass.h); same defines as kernelProgram's plus
+/// -DPROJECT_MODE, same launch shape.
+const char* projectionProgram(KernelVariant v);
 /// Build defines for a variant and the render's data type, storage, filter
 /// and classification.
 std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter_linear, bool preintegrated,

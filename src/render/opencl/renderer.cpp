@@ -15,6 +15,8 @@
 #include "cl/residency.h"
 #include "cl/shared_types.h"
 #include "render/opencl/macro_cells.h"
+#include "render/opencl/projection_pass.h"
+#include "render/scene/projection.h"
 #include "render/scene/preintegration.h"
 #include "render/opencl/prefetcher.h"
 #include "util/error.h"
@@ -61,6 +63,7 @@ struct BlockTask {
   int closed[3];                     ///< whether the block owns its upper face per axis
   Footprint fp;
   bool fetch = false;  ///< not resident at its turn: read it
+  float bound = 0.0f;  ///< projection modes: the block's value bound (projectionBound)
   int gate = -1;       ///< the task after which its occlusion test runs (-1: none)
 };
 
@@ -108,6 +111,7 @@ struct Renderer::Impl {
   LedgerBuffer frame, block_image, tf, counters, contributed, visible, macro;
   std::unique_ptr<ResidencyManager> residency;
   cl::Kernel raycast, composite, occlusion;
+  std::unique_ptr<ProjectionPass> projection;  ///< the projection modes' kernels (null in other modes)
   std::vector<std::unique_ptr<BrickCache>> caches;
   std::unique_ptr<StagingPool> staging;
   std::vector<uint8_t> saturating;  ///< per leaf: may turn a ray opaque (ert) on its own
@@ -141,6 +145,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
       step(s.stepFor(src.info().spacing)),
       table(classificationTable(s, step)),
       ledger(0) {
+  checkProjectionSettings(s);
   const auto t0 = std::chrono::steady_clock::now();
   plan = planRender(src, dev, s, table);
   plan_s = seconds(t0);
@@ -151,6 +156,11 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   findSaturating();
   composite = cl::Kernel(dev.program("composite", ""), "composite_under");
   occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
+  if (isProjection(s.mode)) {
+    const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
+    projection = std::make_unique<ProjectionPass>(
+        dev, s.mode, plan.kernel, kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift));
+  }
 }
 
 void Renderer::Impl::allocateDevice() {
@@ -235,7 +245,10 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera) {
   cl::CommandQueue& q = dev.queue();
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
   const size_t leaves = plan.tree.leaves.size();
-  q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
+  if (projection)
+    projection->clear(frame.get(), pixels);
+  else
+    q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
   q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
   q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
   q.enqueueFillBuffer(visible.get(), cl_uint(0), 0, leaves * 4);
@@ -259,6 +272,16 @@ void Renderer::Impl::cull(Frame& f) {
     } else {
       f.tasks.push_back(t);
     }
+  }
+  if (projection) {
+    // Projections merge in any order: mip casts the blocks by descending
+    // bound (minip ascending), so the frame settles early and the value test
+    // culls later blocks before they are read (front to back among equals).
+    for (BlockTask& t : f.tasks)
+      t.bound = s.cull ? projectionBound(s.mode, *levels[size_t(t.level)], t.bases) : projectionNoBound(s.mode);
+    if (s.cull && projection->culls())
+      std::stable_sort(f.tasks.begin(), f.tasks.end(),
+                       [&](const BlockTask& a, const BlockTask& b) { return projection->before(a.bound, b.bound); });
   }
   // Which blocks will be resident at their turn: those need no read.
   std::vector<int> keys;
@@ -322,12 +345,14 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   const size_t n = f.tasks.size();
   f.tests_after.assign(n, {});
   f.visible.assign(n, 0);
-  if (!s.cull) return;
+  if (!s.cull || (projection && !projection->culls())) return;
   for (size_t k = 0; k < n; ++k) {
     BlockTask& t = f.tasks[k];
     if (!t.fetch) continue;
+    // A projection's test waits for every earlier block that can raise
+    // (lower) the frame over the footprint: the last one that overlaps it.
     for (size_t j = k; j-- > 0;) {
-      if (saturating[size_t(f.tasks[j].leaf)] && overlaps(f.tasks[j].fp, t.fp)) {
+      if ((projection || saturating[size_t(f.tasks[j].leaf)]) && overlaps(f.tasks[j].fp, t.fp)) {
         t.gate = int(j);
         f.tests_after[j].push_back(k);
         break;
@@ -394,14 +419,14 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
 
 void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc) {
   const VolumeInfo& v = src.info();
-  if (!raycast()) {
+  if (!projection && !raycast()) {
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
     const std::string defines =
         kernelDefines(plan.kernel, v.dtype, plan.storage, linear, table.preintegrated, kMacroShift);
     raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
   }
   cl::CommandQueue& q = dev.queue();
-  q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
+  if (!projection) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
   ClvrBlock blk{};
   blk.own_lo = {t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f};
   blk.own_hi = {t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f};
@@ -421,6 +446,12 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.leaf = t.leaf;
   blk.macro_full = std::all_of(bc.occupancy.begin(), bc.occupancy.end(), [](uint8_t c) { return c != 0; });
   const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+  if (projection) {
+    f.kernels.emplace_back();
+    projection->cast(block_cam, blk, mem, t.bound, frame.get(), block_image.get(), counters.get(), contributed.get(),
+                     &f.kernels.back());
+    return;
+  }
   raycast.setArg(0, block_cam);
   raycast.setArg(1, blk);
   raycast.setArg(2, mem);
@@ -437,6 +468,11 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
 }
 
 void Renderer::Impl::compositeBlock(Frame& f, const BlockTask& t) {
+  if (projection) {
+    f.composites.emplace_back();
+    projection->merge(t.fp, s.width, block_image.get(), frame.get(), &f.composites.back());
+    return;
+  }
   const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
   composite.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
   composite.setArg(1, cl_int(s.width));
@@ -453,17 +489,25 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
   // the termination opacity hides block k. (1.0 is reached exactly by a
   // saturating transfer function.) The answer is read without blocking.
   const BlockTask& t = f.tasks[k];
-  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
-  occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
-  occlusion.setArg(1, cl_int(s.width));
-  occlusion.setArg(2, cl_float(s.terminationOpacity()));
-  occlusion.setArg(3, frame.get());
-  occlusion.setArg(4, visible.get());
-  occlusion.setArg(5, cl_int(k));
   cl::CommandQueue& q = dev.queue();
-  q.enqueueNDRangeKernel(occlusion, cl::NullRange,
-                         cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
-                         cl::NDRange(local, local));
+  if (projection) {
+    // The projection's value test: is any pixel whose ray meets the block
+    // not yet settled against the block's bound?
+    const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+    projection->testNeeded(block_cam, t.own_lo, t.own_hi, float(step), t.fp, t.bound, frame.get(), visible.get(),
+                           int(k));
+  } else {
+    const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+    occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
+    occlusion.setArg(1, cl_int(s.width));
+    occlusion.setArg(2, cl_float(s.terminationOpacity()));
+    occlusion.setArg(3, frame.get());
+    occlusion.setArg(4, visible.get());
+    occlusion.setArg(5, cl_int(k));
+    q.enqueueNDRangeKernel(occlusion, cl::NullRange,
+                           cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
+                           cl::NDRange(local, local));
+  }
   cl::Event answer;
   q.enqueueReadBuffer(visible.get(), CL_FALSE, k * 4, 4, &f.visible[k], nullptr, &answer);
   pf.openGate(k, answer, &f.visible[k]);
@@ -473,6 +517,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   cl::CommandQueue& q = dev.queue();
   const size_t leaves = plan.tree.leaves.size();
   ImageRGBA img(s.width, s.height);
+  if (projection) projection->resolve(frame.get(), uint64_t(s.width) * uint64_t(s.height), tf.get(), table);
   q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
   std::vector<cl_uint> counts(kCounters), contrib(leaves);
   q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
@@ -552,7 +597,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     f.st.cells_s += b.cells_s;
     cl::Event upload;
     if (b.occluded) {
-      f.st.blocks_culled["occluded"]++;
+      f.st.blocks_culled[r.projection ? r.projection->culledReason() : "occluded"]++;
     } else {
       try {
         if (b.error) std::rethrow_exception(b.error);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "render/scene/projection.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -77,6 +78,7 @@ TfTable buildPreintTable(const TransferFunction& tf, double step, int size) {
 }
 
 TfTable classificationTable(const RenderSettings& s, double step) {
+  if (isProjection(s.mode)) return buildUncorrectedTfTable(s.tf, s.tf_table_size);
   if (s.classify != Classify::Preintegrated) return buildTfTable(s.tf, step, s.tf_table_size);
   // Frames that keep the transfer function and the step (an orbit, a
   // benchmark's repeats) reuse the last pre-integrated table (~50 ms to build).

@@ -23,7 +23,8 @@ TfTable buildPreintTable(const TransferFunction& tf, double step, int size = 256
 constexpr int kPreintSub = 2;
 
 /// The table a render classifies through: buildTfTable for Classify::Post,
-/// buildPreintTable for Classify::Preintegrated, for step `step`. The last
+/// buildPreintTable for Classify::Preintegrated, for step `step`; in the
+/// projection modes buildUncorrectedTfTable (no step). The last
 /// pre-integrated table is kept and returned again while the transfer
 /// function, step and size stay the same.
 TfTable classificationTable(const RenderSettings& s, double step);

@@ -113,6 +113,23 @@ TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
   return t;
 }
 
+TfTable buildUncorrectedTfTable(const TransferFunction& tf, int size) {
+  CLVR_CHECK(size >= 2 && !tf.points.empty());
+  TfTable t;
+  t.entries.resize(size_t(size));
+  const double lo = tf.lo(), hi = tf.hi();
+  for (int i = 0; i < size; ++i) {
+    const double v = hi > lo ? lo + (hi - lo) * double(i) / double(size - 1) : lo;
+    const auto c = tf.evaluate(v);
+    t.entries[size_t(i)] = {float(c[0] * c[3]), float(c[1] * c[3]), float(c[2] * c[3]), float(c[3])};
+  }
+  t.lo = float(lo);
+  t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
+  t.size = size;
+  t.indexOpacity();
+  return t;
+}
+
 // Prefix counts: out[k] = number of non-zero flags among the first k.
 template <typename Flag>
 static std::vector<uint32_t> prefixCounts(size_t n, Flag nonzero) {

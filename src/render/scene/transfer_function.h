@@ -61,6 +61,10 @@ struct TfTable {
   void indexOpacity();
 };
 TfTable buildTfTable(const TransferFunction& tf, double step, int size = 4096);
+/// The table of the projection modes (render/scene/projection.h): the same
+/// entries without opacity correction, premultiplied (a*r, a*g, a*b, a): a
+/// projected value is no slab of any thickness.
+TfTable buildUncorrectedTfTable(const TransferFunction& tf, int size = 4096);
 
 /// transparentOver by scanning every entry the interval touches, O(size):
 /// the reference the prefix counts are tested and benchmarked against.

@@ -1,0 +1,56 @@
+/* Projects one block into its block image: the maximum, minimum or sum and
+ * count of the sample values each ray takes in the block (shared/projection.h),
+ * the GPU variant. Launch: 2D over the block's screen footprint
+ * (blk.footprint.zw), one work-item per pixel. Each ray takes exactly the
+ * samples the block owns (shared/sampling.h), NaN values empty; no ray stops
+ * early and no macro-cell is skipped (every sample may be the extreme). A
+ * pixel the frame has already settled against `bound` (the block's largest
+ * value for mip, smallest for minip; clvr_project_settled) takes no sample:
+ * the block cannot change it.
+ * Inputs: the camera, the block, its voxels (a 3D image or a buffer, chosen
+ * by STORAGE_IMAGE / STORAGE_BUFFER), bound, and the frame's accumulators so
+ * far (float4 (v, n, 0, 0) per pixel, row pitch cam.width).
+ * Output: the block's accumulator (v, n, 0, 0) for each footprint pixel in
+ * block_image, the samples taken added to counters, and contributed[blk.leaf]
+ * set when the block changes some pixel of the frame.
+ * Build options: -DPROJECT_MODE=1|2|3 (mip, minip, average), -DVOXEL_T=...,
+ * -DSTORAGE_IMAGE or -DSTORAGE_BUFFER, -DFILTER_LINEAR (images only). */
+#pragma OPENCL FP_CONTRACT OFF
+#include "shared/types.h"
+#include "shared/sampling.h"
+#include "shared/block_sample.h"
+#include "shared/projection.h"
+
+__kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PARAM, const float bound,
+                            __global const float4* frame, __global float4* block_image, __global uint* counters,
+                            __global uint* contributed) {
+  const int gx = get_global_id(0), gy = get_global_id(1);
+  if (gx >= blk.footprint.z || gy >= blk.footprint.w) return;
+  const int px = blk.footprint.x + gx, py = blk.footprint.y + gy;
+  const size_t pixel = (size_t)py * (size_t)cam.width + (size_t)px;
+
+  float o[3], d[3];
+  clvr_pixel_ray(&cam, px, py, o, d);
+  const float lo[3] = {blk.own_lo.x, blk.own_lo.y, blk.own_lo.z};
+  const float hi[3] = {blk.own_hi.x, blk.own_hi.y, blk.own_hi.z};
+  const int closed[3] = {blk.own_closed.x, blk.own_closed.y, blk.own_closed.z};
+
+  const float4 before = frame[pixel];
+  float v = clvr_project_identity(PROJECT_MODE), count = 0.0f;
+  uint taken = 0;
+  int n0, n1;
+  if (!clvr_project_settled(PROJECT_MODE, before.x, before.y, bound) &&
+      clvr_sample_range(o, d, lo, hi, blk.step, 0x7fffff00, &n0, &n1)) {
+    for (int n = n0; n <= n1; ++n) {
+      float x[3];
+      clvr_sample_position(o, d, n, blk.step, x);
+      if (!clvr_owns(x, lo, hi, closed)) continue;
+      clvr_project_add(PROJECT_MODE, &v, &count, sample_value(vol, &blk, x));
+      ++taken;
+    }
+  }
+  block_image[pixel] = (float4)(v, count, 0.0f, 0.0f);
+  if (clvr_project_changes(PROJECT_MODE, before.x, before.y, v, count)) contributed[blk.leaf] = 1u; /* benign race */
+  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
+  atomic_add(&counters[group & blk.counter_mask], taken);
+}

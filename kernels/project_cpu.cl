@@ -1,0 +1,81 @@
+/* Projects one block into its block image: the CPU variant of project.cl.
+ * Same arguments, samples and outputs as project.cl over a buffer; the shape
+ * of the work is raycast_cpu.cl's: one work-item per 4x4 pixel packet
+ * (global = ceil(footprint.zw / 4)), the 16 rays the lanes of float16/int16
+ * variables (shared/packet16.h), each ray's exact owned interval found once,
+ * and the next sample's corners fetched before this one is taken. A lane the
+ * frame has settled against `bound` takes no sample (clvr_project_settled).
+ * Build options: -DPROJECT_MODE=1|2|3 (mip, minip, average),
+ * -DVOXEL_T=uchar|ushort|short|float, -DVOXEL_IS_FLOAT. Buffers only. */
+#pragma OPENCL FP_CONTRACT OFF
+#include "shared/types.h"
+#include "shared/sampling.h"
+#include "shared/packet16.h"
+#include "shared/projection.h"
+
+/* clvr_project_settled for 16 pixels (-1: settled). */
+INL int16 settled16(float16 v, float16 n, float bound) {
+  if (PROJECT_MODE == CLVR_PROJECT_MIP) return (n > 0.0f) & (v >= bound);
+  if (PROJECT_MODE == CLVR_PROJECT_MINIP) return (n > 0.0f) & (v <= bound);
+  return (int16)0;
+}
+
+/* clvr_project_add of `value` for the lanes in `take` (NaN values are empty). */
+INL void add16(float16* v, float16* n, float16 value, int16 take) {
+  take &= value == value;
+  if (PROJECT_MODE == CLVR_PROJECT_MIP) *v = select(*v, value, take & (value > *v));
+  else if (PROJECT_MODE == CLVR_PROJECT_MINIP) *v = select(*v, value, take & (value < *v));
+  else *v = select(*v, *v + value, take);
+  *n = select(*n, *n + 1.0f, take);
+}
+
+__kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global const VOXEL_T* vol,
+                            const float bound, __global const float4* frame, __global float4* block_image,
+                            __global uint* counters, __global uint* contributed) {
+  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
+  const int16 inside = (gx < blk.footprint.z) & (gy < blk.footprint.w);
+  if (!any16(inside)) return;
+  const int16 px = blk.footprint.x + gx, py = blk.footprint.y + gy;
+  const int16 pixel = select((int16)0, py * cam.width + px, inside);
+
+  vec3x16 o, d;
+  pixel_rays(&cam, px, py, &o, &d);
+  __global const float* frame_f = (__global const float*)frame;
+  const float16 before_v = GATHERF16(frame_f, pixel * 4), before_n = GATHERF16(frame_f, pixel * 4 + 1);
+  int16 n, last;
+  owned_interval(&o, &d, &blk, inside & ~settled16(before_v, before_n, bound), &n, &last);
+  int16 active = n <= last;
+  float16 v = clvr_project_identity(PROJECT_MODE), count = 0.0f;
+  int16 taken = 0;
+  vec3x16 x = position(&o, &d, n, blk.step);
+  float16 value = sample16(vol, &blk, &x, active, 1);
+  while (any16(active)) {
+    const int16 next = n + 1;
+    const int16 ahead = active & (next <= last);
+    const vec3x16 xn = position(&o, &d, next, blk.step);
+    const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
+    add16(&v, &count, value, active);
+    taken -= active;
+    active = ahead;
+    n = next;
+    value = vn;
+  }
+#define STORE(k) \
+  if (inside.s##k) block_image[pixel.s##k] = (float4)(v.s##k, count.s##k, 0.0f, 0.0f);
+  STORE(0) STORE(1) STORE(2) STORE(3) STORE(4) STORE(5) STORE(6) STORE(7)
+  STORE(8) STORE(9) STORE(a) STORE(b) STORE(c) STORE(d) STORE(e) STORE(f)
+#undef STORE
+  int changed = 0;
+#define CHANGED(k) \
+  changed |= inside.s##k && clvr_project_changes(PROJECT_MODE, before_v.s##k, before_n.s##k, v.s##k, count.s##k);
+  CHANGED(0) CHANGED(1) CHANGED(2) CHANGED(3) CHANGED(4) CHANGED(5) CHANGED(6) CHANGED(7)
+  CHANGED(8) CHANGED(9) CHANGED(a) CHANGED(b) CHANGED(c) CHANGED(d) CHANGED(e) CHANGED(f)
+#undef CHANGED
+  if (changed) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
+  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
+  atomic_add(&counters[group & blk.counter_mask], (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 +
+                                                         taken.s5 + taken.s6 + taken.s7 + taken.s8 + taken.s9 +
+                                                         taken.sa + taken.sb + taken.sc + taken.sd + taken.se +
+                                                         taken.sf));
+}
