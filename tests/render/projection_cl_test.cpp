@@ -51,6 +51,12 @@ class ProjectionScenes : public testing::TestWithParam<Param> {};
 TEST_P(ProjectionScenes, OutOfCoreMatchesTheReference) {
   test::SceneSetup k = test::stabilityScene(GetParam().scene).build();
   k.s.mode = GetParam().mode;
+  // A transfer function that shows every value over the scene's range (the
+  // scenes' own are transparent at the low values a minimum projects),
+  // except where the scene tests a transparent one.
+  const double lo = k.s.tf.lo(), hi = k.s.tf.hi();
+  if (!k.empty_image)
+    k.s.tf.points = {{lo, 0.1, 0.2, 0.8, 0.3}, {0.5 * (lo + hi), 1.0, 0.6, 0.1, 0.7}, {hi, 1, 1, 1, 1}};
   k.s.kernel = GetParam().kernel;
   k.s.storage = StorageChoice::Buffer;
   k.s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
