@@ -44,6 +44,8 @@ struct Param {
   const char* scene;
   RenderMode mode;
   KernelChoice kernel;
+  StorageChoice storage = StorageChoice::Buffer;  ///< images: the GPU variant
+  Filter filter = Filter::Manual;
 };
 
 class ProjectionScenes : public testing::TestWithParam<Param> {};
@@ -58,7 +60,8 @@ TEST_P(ProjectionScenes, OutOfCoreMatchesTheReference) {
   if (!k.empty_image)
     k.s.tf.points = {{lo, 0.1, 0.2, 0.8, 0.3}, {0.5 * (lo + hi), 1.0, 0.6, 0.1, 0.7}, {hi, 1, 1, 1, 1}};
   k.s.kernel = GetParam().kernel;
-  k.s.storage = StorageChoice::Buffer;
+  k.s.storage = GetParam().storage;
+  k.s.filter = GetParam().filter;
   k.s.block_cost_s = 1e-4;  // a fixed cost model: partitions independent of machine load
   k.s.device_mem = test::budgetForBlocks(*k.src, k.s, k.block_bytes ? k.block_bytes : test::brickBytes(*k.src));
 
@@ -68,14 +71,19 @@ TEST_P(ProjectionScenes, OutOfCoreMatchesTheReference) {
   const ErrorMetrics m = computeErrorMetrics(img, ref);
   std::string culled;
   for (const auto& [why, n] : stats.blocks_culled) culled += fmt(" ", why, " ", n);
-  std::printf("  %-40s %-7s %-3s %3d blocks (%3d rendered;%s)  %s  mean alpha %.3f\n", GetParam().scene,
-              projectionName(k.s.mode), stats.kernel.c_str(), stats.blocks_total, stats.blocks_rendered,
+  const bool exact = k.s.storage == StorageChoice::Buffer || k.s.filter == Filter::Manual;
+  std::printf("  %-40s %-7s %-7s %3d blocks (%3d rendered;%s)  %s  mean alpha %.3f\n", GetParam().scene,
+              projectionName(k.s.mode), k.s.storage == StorageChoice::Buffer ? stats.kernel.c_str()
+                                        : exact                                ? "image"
+                                                                               : "imageHW",
+              stats.blocks_total, stats.blocks_rendered,
               culled.c_str(), m.summary().c_str(), test::meanAlpha(ref));
   EXPECT_LE(m.maxAbs(), kBound);
-  // Buffers do the reference's float operations; only a mean's sum is
-  // taken in another order (per block), so anything above rounding is a
-  // regression long before it reaches 1/255.
-  EXPECT_LE(m.maxAbs(), 1e-4);
+  // Buffers and manual filtering do the reference's float operations; only
+  // a mean's sum is taken in another order (per block), so anything above
+  // rounding is a regression long before it reaches 1/255. The image
+  // sampler's filter is only held to 1/255.
+  if (exact) EXPECT_LE(m.maxAbs(), 1e-4);
   EXPECT_GE(stats.blocks_total, k.min_blocks);
   EXPECT_LE(stats.device_mem_peak, k.s.device_mem);
   EXPECT_EQ(stats.blocks_culled.count("empty"), 0u) << "the transfer function culls nothing in a projection";
@@ -96,13 +104,22 @@ std::vector<Param> params() {
   for (const char* scene : kScenes)
     for (RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average})
       for (KernelChoice kc : {KernelChoice::Cpu, KernelChoice::Gpu}) p.push_back({scene, m, kc});
+  // The GPU variant on images, manual and the sampler's filter, on a few scenes.
+  for (const char* scene : {"rays_parallel_to_block_faces", "eye_inside_a_block", "one_voxel_thin_blocks",
+                            "int16_full_range"})
+    for (RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average})
+      for (Filter f : {Filter::Manual, Filter::Hardware})
+        p.push_back({scene, m, KernelChoice::Gpu, StorageChoice::Image, f});
   return p;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ProjectionScenes, testing::ValuesIn(params()),
                          [](const testing::TestParamInfo<Param>& p) {
                            return std::string(p.param.scene) + "_" + projectionName(p.param.mode) +
-                                  (p.param.kernel == KernelChoice::Cpu ? "_cpu" : "_gpu");
+                                  (p.param.storage == StorageChoice::Image
+                                       ? (p.param.filter == Filter::Manual ? "_image_manual" : "_image_hardware")
+                                   : p.param.kernel == KernelChoice::Cpu ? "_buffer_cpu"
+                                                                         : "_buffer_gpu");
                          });
 
 /// A grey ramp, opaque everywhere: a pixel with a sample is (v/255, v/255,
