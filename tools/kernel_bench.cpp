@@ -2,7 +2,8 @@
 // the CPU and GPU kernel variants and of the C++ reference renderer on all
 // cores, measured side by side in one run (rounds interleave the three; the
 // best round counts), then the rate with culling on for the demo volume and a
-// partly empty scene (macro-cell skipping in both variants).
+// partly empty scene (macro-cell skipping in both variants); and each
+// projection mode's dense rate per variant (--mode mip|minip|average).
 //
 //   kernel_bench [--quick] [--repeats N] [--image N] [--sizes 256,512] [--device N] [--profile cpu|gpu]
 //
@@ -24,6 +25,7 @@
 #include "io/procedural.h"
 #include "render/opencl/cl_renderer.h"
 #include "render/check/reference_renderer.h"
+#include "render/scene/projection.h"
 #include "store/memory_source.h"
 #include "util/error.h"
 
@@ -176,6 +178,39 @@ bool culled(DeviceContext& dev, const char* name, int64_t n, int image, int repe
   return ok;
 }
 
+/// The projection modes (--mode mip|minip|average) on the dense volume, no
+/// culling: every owned sample is taken, so the rate is the projection
+/// kernels' own, per variant and for the reference.
+bool projectionRates(DeviceContext& dev, int64_t n, int image, int repeats) {
+  const auto src = volume(n, denseField);
+  const std::vector<float> whole = readWholeVolume(*src, 4ull << 30);
+  std::printf("projection modes, dense %lld^3 uint8 into %dx%d, no culling (best of %d)\n", (long long)n, image,
+              image, repeats);
+  bool ok = true;
+  for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average}) {
+    RenderSettings s = settingsFor(image, loadTransferFunction("fire", 0, 255), false);
+    s.mode = m;
+    Run cpu, gpu, ref;
+    renderVariant(*src, dev, s, KernelChoice::Cpu, Run{});
+    renderVariant(*src, dev, s, KernelChoice::Gpu, Run{});
+    for (int r = 0; r < repeats; ++r) {
+      cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
+      gpu = renderVariant(*src, dev, s, KernelChoice::Gpu, std::move(gpu));
+      RenderStats st;
+      const double cpu0 = cpuSeconds();
+      ImageRGBA img = renderReference(whole, src->info(), s, &st);
+      st.total_s = st.kernel_s;
+      keepBest(ref, st, std::move(img), cpuSeconds() - cpu0);
+    }
+    std::printf("  %-8s cpu %10llu samples %8.4f s (%7.1f Msamples/s)   gpu %8.4f s (%7.1f Msamples/s)   "
+                "reference %8.4f s (%7.1f Msamples/s)\n",
+                projectionName(m), (unsigned long long)cpu.samples, cpu.kernel_s, rate(cpu, cpu.kernel_s),
+                gpu.kernel_s, rate(gpu, gpu.kernel_s), ref.kernel_s, rate(ref, ref.kernel_s));
+    ok = agree(projectionName(m), cpu, gpu) && cpu.samples == ref.samples && ok;
+  }
+  return ok;
+}
+
 int profileVariant(DeviceContext& dev, KernelChoice k, int64_t n, int image, int repeats) {
   const auto src = volume(n, denseField);
   const RenderSettings s = settingsFor(image, faint(), false);
@@ -230,6 +265,7 @@ int main(int argc, char** argv) {
     if (!profile.empty()) return profileVariant(dev, parseKernelChoice(profile), sizes.front(), image, repeats);
     bool ok = true;
     for (const int64_t n : sizes) ok = dense(dev, n, image, repeats) && ok;
+    ok = projectionRates(dev, sizes.front(), image, repeats) && ok;
     TransferFunction demo_tf = loadTransferFunction("demo", 0, 255);
     ok = culled(dev, "demo", sizes.front(), image, repeats, demoField, demo_tf) && ok;
     ok = culled(dev, "sparse", sizes.front(), image, repeats, sparseField, loadTransferFunction("fire", 0, 255)) && ok;
