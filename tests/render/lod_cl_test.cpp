@@ -9,6 +9,7 @@
 #include "io/memory_region_reader.h"
 #include "io/procedural.h"
 #include "render/check/reference_renderer.h"
+#include "render/scene/projection.h"
 #include "store/pyramid.h"
 #include "support/scenes.h"
 #include "support/temp_dir.h"
@@ -92,6 +93,38 @@ TEST(Lod, AutoReadsFarFewerBytesForASmallImage) {
   std::printf("), %.3f s; %.1fx fewer bytes, PSNR %.1f dB\n", lod.total_s, ratio, psnr(a, b));
   EXPECT_GE(ratio, 8.0);
   EXPECT_GT(psnr(a, b), 25.0);
+}
+
+TEST(Lod, ProjectionsAtLevelOneSampleLikeLevelOneAlone) {
+  // The projection modes take LOD as compositing does; their value culling
+  // bounds a level-1 block by level 1's brick ranges (the tent filter may
+  // spread a value past the level-0 bricks of the block).
+  auto p = makePyramid(65, 8);
+  ASSERT_GE(p->levels.size(), 2u);
+  RenderSettings s = test::baseSettings(64, 48);
+  s.tf.points = {{0, 0.1, 0.2, 0.8, 0.3}, {128, 1, 0.6, 0.1, 0.7}, {255, 1, 1, 1, 1}};
+  s.camera.azimuth = 20;
+  s.camera.elevation = 30;
+  s.step = 0.7;
+  s.lod = 1;
+  s.device_mem = test::budgetForBlocks(*p->levels[0], s, 20 * 20 * 20);
+  for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average}) {
+    s.mode = m;
+    const ImageRGBA ref = renderReference(*p->levels[1], s);
+    for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+      s.kernel = k;
+      RenderStats st;
+      const ImageRGBA img = renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
+      const float diff = maxAbsDifference(img, ref);
+      std::printf("  %-7s %s: %d blocks rendered at level %d; max |diff| vs the level-1 reference = %.3g\n",
+                  projectionName(m), st.kernel.c_str(), st.blocks_rendered, st.blocks_by_lod.begin()->first, diff);
+      EXPECT_EQ(st.blocks_by_lod.size(), 1u);
+      EXPECT_EQ(st.blocks_by_lod.begin()->first, 1);
+      EXPECT_GE(st.blocks_total, 8);
+      EXPECT_LE(diff, 1e-5f);
+    }
+    EXPECT_GT(test::meanAlpha(ref), 0.05);
+  }
 }
 
 }  // namespace
