@@ -76,6 +76,21 @@ def test_float_array_with_the_cli_string_forms(tmp_path):
     assert np.abs(np.clip(img[..., :3], 0, 1) - cli).max() <= TOL
 
 
+@pytest.mark.parametrize("mode", ["mip", "minip", "average"])
+def test_projection_modes_render_as_the_cli_renders_them(tmp_path, mode):
+    vol = ramp_volume(np.uint8)
+    vol.tofile(tmp_path / "v.raw")
+    points = [[0, 0.1, 0.2, 0.8, 0.3], [128, 1, 0.6, 0.1, 0.7], [255, 1, 1, 1, 1]]
+    img = clvr.render(vol, size=(48, 40), orbit=(30, 20), tf=points, mode=mode, device_mem="1M")
+    cli = cli_png(tmp_path, [tmp_path / "v.raw", "--dims", "64,48,40", "--dtype", "uint8"],
+                  ["--size", "48x40", "--orbit", "30,20", "--tf", json.dumps(points), "--mode", mode,
+                   "--device-mem", "1M"])
+    # A ray with samples gets the transfer function's colour at its value
+    # (opaque where the value is 255), one without gets 0: the corners.
+    assert img[..., 3].max() > 0.3 and img[0, 0, 3] == 0
+    assert np.abs(np.clip(img[..., :3], 0, 1) - cli).max() <= TOL
+
+
 def test_a_store_renders_from_a_path_with_progress(tmp_path):
     vol = ramp_volume(np.uint8)
     vol.tofile(tmp_path / "v.raw")
@@ -116,6 +131,8 @@ def cli_error(*args):
     ({"device_mem": "12Q"}, ["--device-mem", "12Q"]),
     ({"tf": "nosuchpreset"}, ["--tf", "nosuchpreset"]),
     ({"orbit": (1, 2, 3, 4)}, ["--orbit", "1,2,3,4"]),
+    ({"mode": "bogus"}, ["--mode", "bogus"]),
+    ({"mode": "mip", "classify": "preintegrated"}, ["--mode", "mip", "--classify", "preintegrated"]),
 ])
 def test_bad_arguments_raise_the_cli_message(tmp_path, kwargs, flags):
     expected = cli_error("render", "--demo", "-o", tmp_path / "x.png", *flags)
