@@ -6,7 +6,8 @@
  * early and no macro-cell is skipped (every sample may be the extreme). A
  * pixel the frame has already settled against `bound` (the block's largest
  * value for mip, smallest for minip; clvr_project_settled) takes no sample:
- * the block cannot change it.
+ * the block cannot change it; a ray whose own extreme reaches the bound
+ * stops (lossless: no later sample can pass it).
  * Inputs: the camera, the block, its voxels (a 3D image or a buffer, chosen
  * by STORAGE_IMAGE / STORAGE_BUFFER), bound, and the frame's accumulators so
  * far (float4 (v, n, 0, 0) per pixel, row pitch cam.width).
@@ -47,6 +48,8 @@ __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
       if (!clvr_owns(x, lo, hi, closed)) continue;
       clvr_project_add(PROJECT_MODE, &v, &count, sample_value(vol, &blk, x));
       ++taken;
+      /* No later sample of the block can pass its bound: the ray is done. */
+      if (clvr_project_settled(PROJECT_MODE, v, count, bound)) break;
     }
   }
   block_image[pixel] = (float4)(v, count, 0.0f, 0.0f);

@@ -4,7 +4,8 @@
  * (global = ceil(footprint.zw / 4)), the 16 rays the lanes of float16/int16
  * variables (shared/packet16.h), each ray's exact owned interval found once,
  * and the next sample's corners fetched before this one is taken. A lane the
- * frame has settled against `bound` takes no sample (clvr_project_settled).
+ * frame has settled against `bound` takes no sample (clvr_project_settled),
+ * and a lane stops once its own extreme reaches the bound, as in project.cl.
  * Build options: -DPROJECT_MODE=1|2|3 (mip, minip, average),
  * -DVOXEL_T=uchar|ushort|short|float, -DVOXEL_IS_FLOAT. Buffers only. */
 #pragma OPENCL FP_CONTRACT OFF
@@ -57,7 +58,7 @@ __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
     add16(&v, &count, value, active);
     taken -= active;
-    active = ahead;
+    active = ahead & ~settled16(v, count, bound); /* project.cl's stop at the bound */
     n = next;
     value = vn;
   }
