@@ -202,11 +202,47 @@ bool projectionRates(DeviceContext& dev, int64_t n, int image, int repeats) {
       st.total_s = st.kernel_s;
       keepBest(ref, st, std::move(img), cpuSeconds() - cpu0);
     }
-    std::printf("  %-8s cpu %10llu samples %8.4f s (%7.1f Msamples/s)   gpu %8.4f s (%7.1f Msamples/s)   "
-                "reference %8.4f s (%7.1f Msamples/s)\n",
+    std::printf("  %-8s cpu %10llu samples %8.4f s (%7.1f Msamples/s, %7.1f per cpu-s)   gpu %8.4f s (%7.1f "
+                "Msamples/s)   reference %8.4f s (%7.1f Msamples/s, %7.1f per cpu-s)\n",
                 projectionName(m), (unsigned long long)cpu.samples, cpu.kernel_s, rate(cpu, cpu.kernel_s),
-                gpu.kernel_s, rate(gpu, gpu.kernel_s), ref.kernel_s, rate(ref, ref.kernel_s));
+                rate(cpu, cpu.cpu_s), gpu.kernel_s, rate(gpu, gpu.kernel_s), ref.kernel_s, rate(ref, ref.kernel_s),
+                rate(ref, ref.cpu_s));
     ok = agree(projectionName(m), cpu, gpu) && cpu.samples == ref.samples && ok;
+  }
+  return ok;
+}
+
+/// MIP and MinIP value culling on the sparse scene (MinIP on its negative):
+/// samples, bytes read and kernel seconds with culling off and on.
+bool projectionCulling(DeviceContext& dev, int64_t n, int image, int repeats) {
+  std::printf("projection culling, sparse %lld^3 uint8 into %dx%d, blocks of about 1/32 of the volume (best of %d)\n",
+              (long long)n, image, image, repeats);
+  bool ok = true;
+  for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip}) {
+    const auto src = volume(n, [m](double x, double y, double z) {
+      const double f = sparseField(x, y, z);
+      return m == RenderMode::Minip ? 1.0 - f : f;
+    });
+    ImageRGBA images[2];
+    for (const bool cull : {false, true}) {
+      RenderSettings s = settingsFor(image, loadTransferFunction("fire", 0, 255), cull);
+      s.mode = m;
+      s.device_mem = std::max(minimumDeviceMemory(*src, s), fixedDeviceBytes(*src, s) + uint64_t(n * n * n) / 16);
+      Run cpu;
+      RenderStats st;
+      renderOpenCL(*src, dev, s, &st);
+      for (int r = 0; r < repeats; ++r) cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
+      ImageRGBA img = renderOpenCL(*src, dev, s, &st);
+      int culled = 0;
+      for (const auto& [why, k] : st.blocks_culled) culled += why == "frustum" ? 0 : k;
+      std::printf("  %-6s cull %-3s cpu %10llu samples %8.4f s, %3d of %3d blocks value-culled, %10llu bytes read\n",
+                  projectionName(m), cull ? "on" : "off", (unsigned long long)cpu.samples, cpu.kernel_s, culled,
+                  st.blocks_total, (unsigned long long)st.bytes_read);
+      images[cull ? 1 : 0] = std::move(img);
+    }
+    const float diff = maxAbsDifference(images[0], images[1]);
+    std::printf("  %s: max |image diff| culled vs not %.3g\n", projectionName(m), diff);
+    ok = diff == 0.0f && ok;
   }
   return ok;
 }
@@ -266,6 +302,7 @@ int main(int argc, char** argv) {
     bool ok = true;
     for (const int64_t n : sizes) ok = dense(dev, n, image, repeats) && ok;
     ok = projectionRates(dev, sizes.front(), image, repeats) && ok;
+    ok = projectionCulling(dev, sizes.front(), image, repeats) && ok;
     TransferFunction demo_tf = loadTransferFunction("demo", 0, 255);
     ok = culled(dev, "demo", sizes.front(), image, repeats, demoField, demo_tf) && ok;
     ok = culled(dev, "sparse", sizes.front(), image, repeats, sparseField, loadTransferFunction("fire", 0, 255)) && ok;
