@@ -219,7 +219,8 @@ TEST_P(ProjectionAnalytic, OneVoxelProjectsItsTrilinearTent) {
     EXPECT_LE(d, 1e-5);
     EXPECT_GT(test::meanAlpha(e), 0.2);
     float seen = 0.0f;  // the voxel shows: some ray passes near its sample point
-    for (int i = 0; i < s.width * s.height; ++i) seen = std::max(seen, std::abs(e.rgba[size_t(i) * 4] * 255.0f - float(c.background)));
+    for (int i = 0; i < s.width * s.height; ++i)
+      seen = std::max(seen, std::abs(e.rgba[size_t(i) * 4] * 255.0f - float(c.background)));
     EXPECT_GT(seen, 0.3 * std::abs(c.peak - c.background));
   }
 }

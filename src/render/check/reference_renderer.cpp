@@ -118,7 +118,8 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
             if (acc[3] >= s.terminationOpacity()) break;
           }
         }
-        if (project) clvr_project_resolve(project, table.entries.data(), table.size, table.lo, table.scale, pv, pn, acc);
+        if (project)
+          clvr_project_resolve(project, table.entries.data(), table.size, table.lo, table.scale, pv, pn, acc);
         std::copy(acc, acc + 4, img.at(px, py));
       }
     }

@@ -158,8 +158,8 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
   if (isProjection(s.mode)) {
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
-    projection = std::make_unique<ProjectionPass>(
-        dev, s.mode, plan.kernel, kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift));
+    const std::string defines = kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift);
+    projection = std::make_unique<ProjectionPass>(dev, s.mode, plan.kernel, defines);
   }
 }
 
