@@ -10,6 +10,7 @@
 
 #include "render/check/image_metrics.h"
 #include "render/check/reference_renderer.h"
+#include "render/opencl/renderer.h"
 #include "render/scene/projection.h"
 #include "shared/sampling.h"
 #include "support/scenes.h"
@@ -317,6 +318,32 @@ TEST_P(ProjectionCulling, ReadsFewerBytesAndKeepsTheImage) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, ProjectionCulling, testing::Values(RenderMode::Mip, RenderMode::Minip),
                          [](const testing::TestParamInfo<RenderMode>& p) { return projectionName(p.param); });
+
+TEST(ProjectionFrames, EachFrameOfATurntableEqualsAFreshRender) {
+  // A Renderer keeps its slots, caches and frame buffers across frames: each
+  // frame must start from the empty accumulator, and blocks resident from
+  // the last frame (not value-tested) must still merge exactly.
+  const auto src = sparseVolume(false);
+  RenderSettings s = test::baseSettings(48, 48);
+  s.mode = RenderMode::Mip;
+  s.tf = loadTransferFunction("fire", 0, 255);
+  s.block_cost_s = 1e-4;
+  s.device_mem = test::budgetForBlocks(*src, s, 3 * 20 * 20 * 20);
+  Renderer renderer({src.get()}, test::testDevice(), s);
+  for (int k = 0; k < 3; ++k) {
+    CameraSpec cam;
+    cam.azimuth = 30 + 120 * k, cam.elevation = 20, cam.distance = 2.0;
+    RenderStats st;
+    const ImageRGBA frame = renderer.render(cam, &st);
+    RenderSettings one = s;
+    one.camera = cam;
+    const float diff = maxAbsDifference(frame, renderOpenCL(*src, test::testDevice(), one));
+    std::printf("  frame %d: %d blocks rendered, %llu bytes read; max |diff| to a fresh render %.3g\n", k,
+                st.blocks_rendered, (unsigned long long)st.bytes_read, diff);
+    EXPECT_EQ(diff, 0.0f);
+    EXPECT_GT(test::meanAlpha(frame), 0.01);
+  }
+}
 
 TEST(ProjectionSettings, RefusePreintegrationAndShading) {
   const auto src = test::fieldVolume("smooth", 16, DType::U8, 8);
