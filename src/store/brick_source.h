@@ -61,6 +61,10 @@ class BrickSource {
   virtual void keepCellRanges(int64_t index, const MacroRanges& r) const = 0;
   /// What this source reads from, for messages ("store 'x.clvr'").
   virtual std::string describe() const = 0;
+  /// Whether every brick's range was computed from its samples, so that a
+  /// brick without one (has_range false) holds no value at all: every
+  /// sample of its data box is NaN. False where ranges are unknown.
+  virtual bool rangesRecorded() const { return false; }
 };
 
 /// Brick infos for a grid of bricks over `v` (core and data boxes only).

@@ -32,6 +32,7 @@ class MemorySource : public BrickSource {
   bool cellRangesReady(int64_t index) const override { return cells_.known(*this, index); }
   void keepCellRanges(int64_t index, const MacroRanges& r) const override { cells_.keep(*this, index, r); }
   std::string describe() const override { return reader_.describe(); }
+  bool rangesRecorded() const override { return true; }  ///< computed at construction
   /// The same samples as a RegionReader, e.g. to convert them to a store.
   const RegionReader& reader() const { return reader_; }
   /// All samples of the volume.

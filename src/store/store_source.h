@@ -37,6 +37,9 @@ class StoreSource : public BrickSource {
     if (!cells_file_) computed_.keep(*this, index, r);
   }
   std::string describe() const override;
+  /// The divider and the pyramid builder record each brick's range (null:
+  /// all NaN).
+  bool rangesRecorded() const override { return true; }
   /// Whether the store holds its bricks' cell ranges (format version 2 with
   /// this clvr's kMacroCell). The CLI notes when it does not.
   bool storesCellRanges() const { return cells_file_.has_value(); }

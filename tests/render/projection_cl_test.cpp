@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "render/check/image_metrics.h"
 #include "render/check/reference_renderer.h"
@@ -318,6 +319,37 @@ TEST_P(ProjectionCulling, ReadsFewerBytesAndKeepsTheImage) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, ProjectionCulling, testing::Values(RenderMode::Mip, RenderMode::Minip),
                          [](const testing::TestParamInfo<RenderMode>& p) { return projectionName(p.param); });
+
+TEST(ProjectionCullingNaN, BlocksOfOnlyNaNAreNotRead) {
+  // Float data, NaN wherever x < 24: the blocks there take no sample (every
+  // base voxel is NaN), so no mode reads them, and the image is unchanged.
+  const auto src = test::indexVolume({48, 32, 32}, DType::F32, 8, [](int64_t i, int64_t j, int64_t k) {
+    return i < 24 ? std::numeric_limits<double>::quiet_NaN() : double((i * 7 + j * 3 + k * 5) % 50);
+  });
+  for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average}) {
+    RenderSettings s = test::baseSettings(48, 48, 0, 50);
+    s.tf.points = {{0, 0.1, 0.2, 0.8, 0.3}, {25, 1, 0.6, 0.1, 0.7}, {50, 1, 1, 1, 1}};
+    s.mode = m;
+    s.block_cost_s = 1e-4;
+    s.device_mem = test::budgetForBlocks(*src, s, 4 * 12 * 12 * 12 * 4);
+    RenderSettings off = s;
+    off.cull = false;
+    RenderStats on_st, off_st;
+    const ImageRGBA on_img = renderOpenCL(*src, test::testDevice(), s, &on_st);
+    renderOpenCL(*src, test::testDevice(), off, &off_st);
+    const float diff = maxAbsDifference(on_img, renderReference(*src, s));
+    const int nan = on_st.blocks_culled.count("nan") ? on_st.blocks_culled.at("nan") : 0;
+    std::printf("  %-7s %d blocks, %d culled as all NaN; bytes read %llu, %llu with --no-cull; max |diff| to the "
+                "reference %.3g\n",
+                projectionName(m), on_st.blocks_total, nan, (unsigned long long)on_st.bytes_read,
+                (unsigned long long)off_st.bytes_read, diff);
+    EXPECT_GE(on_st.blocks_total, 8);
+    EXPECT_GT(nan, 0);
+    EXPECT_LT(on_st.bytes_read, off_st.bytes_read);
+    EXPECT_LE(diff, 1e-5f);
+    EXPECT_GT(test::meanAlpha(on_img), 0.05);
+  }
+}
 
 TEST(ProjectionFrames, EachFrameOfATurntableEqualsAFreshRender) {
   // A Renderer keeps its slots, caches and frame buffers across frames: each

@@ -75,9 +75,15 @@ TEST(ProjectionBound, BoundsEverySampleOfTheBlockAndCullsNothingWithoutRanges) {
   EXPECT_LE(vmax, float(10 + 16 * 10 + 256 * 10)) << "no brick beyond the ghosts";
   EXPECT_LE(vmin, float(4 + 16 * 4 + 256 * 4));
   EXPECT_TRUE(std::isinf(projectionBound(RenderMode::Average, *src, block)));
+  // The all-NaN brick: a memory source records every range, so a block of
+  // it alone takes no sample (NaN: culled), and next to others it adds
+  // nothing to their bound.
   const Box3 nan_block{{12, 12, 12}, {16, 16, 16}};
-  EXPECT_EQ(projectionBound(RenderMode::Mip, *src, nan_block), INFINITY);
-  EXPECT_EQ(projectionBound(RenderMode::Minip, *src, nan_block), -INFINITY);
+  for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average})
+    EXPECT_TRUE(std::isnan(projectionBound(m, *src, nan_block)));
+  const float around = projectionBound(RenderMode::Mip, *src, Box3{{8, 8, 8}, {16, 16, 16}});
+  EXPECT_LT(around, INFINITY);
+  EXPECT_GE(around, float(11 + 16 * 15 + 256 * 9)) << "the largest finite value of the other bricks";
 }
 
 }  // namespace

@@ -279,6 +279,11 @@ void Renderer::Impl::cull(Frame& f) {
     // culls later blocks before they are read (front to back among equals).
     for (BlockTask& t : f.tasks)
       t.bound = s.cull ? projectionBound(s.mode, *levels[size_t(t.level)], t.bases) : projectionNoBound(s.mode);
+    // A block whose bricks are all NaN takes no sample: never read.
+    const auto all_nan = [](const BlockTask& t) { return std::isnan(t.bound); };
+    f.st.blocks_culled["nan"] += int(std::count_if(f.tasks.begin(), f.tasks.end(), all_nan));
+    f.tasks.erase(std::remove_if(f.tasks.begin(), f.tasks.end(), all_nan), f.tasks.end());
+    if (!f.st.blocks_culled["nan"]) f.st.blocks_culled.erase("nan");
     if (s.cull && projection->culls())
       std::stable_sort(f.tasks.begin(), f.tasks.end(),
                        [&](const BlockTask& a, const BlockTask& b) { return projection->before(a.bound, b.bound); });

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "shared/projection.h"
 #include "util/error.h"
@@ -34,7 +35,7 @@ float projectionNoBound(RenderMode m) { return m == RenderMode::Minip ? -INFINIT
 
 float projectionBound(RenderMode m, const BrickSource& src, const Box3& bases) {
   const float none = projectionNoBound(m);
-  if (m == RenderMode::Average || src.ghost() < 1) return none;
+  if (src.ghost() < 1) return none;
   const int64_t edge = src.brickSize();
   const Index3 grid = src.brickGrid();
   Index3 b0, b1;
@@ -49,13 +50,16 @@ float projectionBound(RenderMode m, const BrickSource& src, const Box3& bases) {
     for (int64_t y = b0[1]; y <= b1[1]; ++y)
       for (int64_t x = b0[0]; x <= b1[0]; ++x) {
         const BrickInfo& b = src.brick(src.brickIndex({x, y, z}));
+        // A recorded brick without a range is all NaN, ghosts included:
+        // every sample based in it has a NaN corner and is not taken.
+        if (!b.has_range && src.rangesRecorded()) continue;
         if (!b.has_range) return none;
         lo = std::min(lo, b.vmin);
         hi = std::max(hi, b.vmax);
         any = true;
       }
-  if (!any) return none;
-  return m == RenderMode::Mip ? hi : lo;
+  if (!any) return std::numeric_limits<float>::quiet_NaN();
+  return m == RenderMode::Mip ? hi : m == RenderMode::Minip ? lo : none;
 }
 
 }  // namespace clvr

@@ -26,8 +26,10 @@ void checkProjectionSettings(const RenderSettings& s);
 /// the largest value any sample can take in the block (mip), the smallest
 /// (minip), from the value ranges (ghosts included) of the bricks of `src`
 /// whose cores meet `bases`, the block's trilinear base voxels (their ghosts
-/// hold each base's +1 neighbour). +Inf (mip) or -Inf (minip) when a brick
-/// has no range, and for average: nothing can be culled then.
+/// hold each base's +1 neighbour). +Inf (mip, average) or -Inf (minip) when
+/// a brick's range is unknown, and always for average: nothing can be culled
+/// by value then. NaN when every such brick is recorded as all NaN
+/// (BrickSource::rangesRecorded): the block takes no sample at all.
 float projectionBound(RenderMode m, const BrickSource& src, const Box3& bases);
 /// The bound that culls nothing: +Inf (mip, average) or -Inf (minip).
 float projectionNoBound(RenderMode m);
