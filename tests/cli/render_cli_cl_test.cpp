@@ -2,7 +2,8 @@
 // the documented keys; a raw file and its converted store give the same
 // image; a device budget below the smallest block is a one-line error that
 // leaves no file behind; --classify preintegrated renders on both paths; a
-// store of the older format version renders the same image, with a note.
+// store of the older format version renders the same image, with a note;
+// the projection modes match the reference over the background, --ert aside.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -134,6 +135,37 @@ TEST(RenderCli, ClassifyPreintegratedRendersAndMatchesTheReferenceClosely) {
   }
   EXPECT_LE(worst, 1) << "8-bit outputs of the OpenCL and reference paths";
   EXPECT_GT(lit, int(a.size() / 20));
+}
+
+TEST(RenderCli, ProjectionModesMatchTheReferenceOverTheBackground) {
+  // The pixel is C + (1 - A) * background in every mode: a corner whose ray
+  // misses the volume is the background, and --ert is ignored.
+  test::TempDir dir;
+  for (const char* mode : {"mip", "minip", "average"}) {
+    for (const char* path : {"--reference", "--ert=0.3", ""}) {
+      std::vector<std::string> args = {"render", "--demo", "--size", "48x40", "--mode", mode, "--tf",
+                                       "[[0,1,0,0,1],[255,1,1,1,1]]", "--background", "0,0,1",
+                                       "-o", dir.file(std::string(mode) + path + ".png")};
+      if (*path) args.push_back(path);
+      const test::CommandResult r = test::runClvr(args);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    int w = 0, h = 0, w2 = 0, h2 = 0, w3 = 0, h3 = 0;
+    const auto ref = readPng(dir.file(std::string(mode) + "--reference.png"), &w, &h);
+    const auto cl = readPng(dir.file(std::string(mode) + ".png"), &w2, &h2);
+    const auto ert = readPng(dir.file(std::string(mode) + "--ert=0.3.png"), &w3, &h3);
+    ASSERT_EQ(ref.size(), cl.size());
+    ASSERT_EQ(cl, ert) << mode << ": --ert changed a projection";
+    int worst = 0;
+    for (size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::abs(int(ref[i]) - int(cl[i])));
+    EXPECT_LE(worst, 1) << mode << ": 8-bit outputs of the OpenCL and reference paths";
+    const size_t c = ref.size() / (size_t(w) * size_t(h));  // channels
+    EXPECT_EQ(cl[0], 0);
+    EXPECT_EQ(cl[1], 0);
+    EXPECT_EQ(cl[2], 255) << mode << ": the corner shows the background";
+    const size_t mid = (size_t(h / 2) * size_t(w) + size_t(w / 2)) * c;
+    EXPECT_GT(cl[mid], 200) << mode << ": the middle shows the volume (red and opaque at every value)";
+  }
 }
 
 TEST(RenderCli, UnknownClassifyIsOneLineAndNoFile) {
