@@ -56,10 +56,6 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
                           RenderStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   CLVR_CHECK(int64_t(volume.size()) == info.voxelCount());
-  checkProjectionSettings(s);
-  // Projection modes: every owned sample's value into one accumulator
-  // (kernels/shared/projection.h), no early termination.
-  const int project = isProjection(s.mode) ? projectionKernelMode(s.mode) : 0;
   const ResolvedCamera rc = resolveCamera(s.camera, info, s.width, s.height);
   const ClvrCamera cam = toDevice(rc, info);
   const float step = float(s.stepFor(info.spacing));
@@ -81,6 +77,26 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
     for (int k = 0; k < 8; ++k) c[k] = voxel(i0[0] + (k & 1), i0[1] + ((k >> 1) & 1), i0[2] + (k >> 2));
     return clvr_trilinear(c, f);
   };
+  // Projection modes: every owned sample's value into one accumulator
+  // (kernels/shared/projection.h), no early termination; the pixel is its
+  // value through the uncorrected table. Returns the samples taken.
+  checkProjectionSettings(s);
+  const int project = isProjection(s.mode) ? projectionKernelMode(s.mode) : 0;
+  const auto projectRay = [&](const float* o, const float* d, float* rgba) {
+    uint64_t looked = 0;
+    float v = clvr_project_identity(project), count = 0.0f;
+    int n0, n1;
+    if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1))
+      for (int n = n0; n <= n1; ++n) {
+        float x[3];
+        clvr_sample_position(o, d, n, step, x);
+        if (!clvr_owns(x, lo, hi, closed)) continue;
+        clvr_project_add(project, &v, &count, value(x));
+        ++looked;
+      }
+    clvr_project_resolve(project, table.entries.data(), table.size, table.lo, table.scale, v, count, rgba);
+    return looked;
+  };
 
   ImageRGBA img(s.width, s.height);
   std::atomic<uint64_t> samples{0};
@@ -90,19 +106,17 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
     for (int py = next_row++; py < s.height; py = next_row++) {
       for (int px = 0; px < s.width; ++px) {
         float o[3], d[3], acc[4] = {0, 0, 0, 0};
-        float pv = project ? clvr_project_identity(project) : 0.0f, pn = 0.0f;
         clvr_pixel_ray(&cam, px, py, o, d);
+        if (project) {
+          taken += projectRay(o, d, img.at(px, py));
+          continue;
+        }
         int n0, n1;
         if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1)) {
           for (int n = n0; n <= n1; ++n) {
             float x[3];
             clvr_sample_position(o, d, n, step, x);
             if (!clvr_owns(x, lo, hi, closed)) continue;
-            ++taken;
-            if (project) {
-              clvr_project_add(project, &pv, &pn, value(x));
-              continue;
-            }
             float rgba[4];
             if (table.preintegrated) {
               // Segment n runs to sample n+1 (or 0.99 voxel along the ray
@@ -115,11 +129,10 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
               clvr_classify(table.entries.data(), table.size, table.lo, table.scale, value(x), rgba);
             }
             clvr_under(acc, rgba);
+            ++taken;
             if (acc[3] >= s.terminationOpacity()) break;
           }
         }
-        if (project)
-          clvr_project_resolve(project, table.entries.data(), table.size, table.lo, table.scale, pv, pn, acc);
         std::copy(acc, acc + 4, img.at(px, py));
       }
     }

@@ -145,7 +145,6 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
       step(s.stepFor(src.info().spacing)),
       table(classificationTable(s, step)),
       ledger(0) {
-  checkProjectionSettings(s);
   const auto t0 = std::chrono::steady_clock::now();
   plan = planRender(src, dev, s, table);
   plan_s = seconds(t0);
@@ -157,6 +156,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   composite = cl::Kernel(dev.program("composite", ""), "composite_under");
   occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
   if (isProjection(s.mode)) {
+    checkProjectionSettings(s);  // (the flag parser already has: this is for the C++ API)
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
     const std::string defines = kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift);
     projection = std::make_unique<ProjectionPass>(dev, s.mode, plan.kernel, defines);
