@@ -10,6 +10,8 @@
 #include "cache/block_assembly.h"
 #include "cache/brick_cache.h"
 #include "render/scene/preintegration.h"
+#include "render/scene/projection.h"
+#include "shared/projection.h"
 #include "shared/sampling.h"
 #include "util/error.h"
 
@@ -75,6 +77,26 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
     for (int k = 0; k < 8; ++k) c[k] = voxel(i0[0] + (k & 1), i0[1] + ((k >> 1) & 1), i0[2] + (k >> 2));
     return clvr_trilinear(c, f);
   };
+  // Projection modes: every owned sample's value into one accumulator
+  // (kernels/shared/projection.h), no early termination; the pixel is its
+  // value through the uncorrected table. Returns the samples taken.
+  checkProjectionSettings(s);
+  const int project = isProjection(s.mode) ? projectionKernelMode(s.mode) : 0;
+  const auto projectRay = [&](const float* o, const float* d, float* rgba) {
+    uint64_t looked = 0;
+    float v = clvr_project_identity(project), count = 0.0f;
+    int n0, n1;
+    if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1))
+      for (int n = n0; n <= n1; ++n) {
+        float x[3];
+        clvr_sample_position(o, d, n, step, x);
+        if (!clvr_owns(x, lo, hi, closed)) continue;
+        clvr_project_add(project, &v, &count, value(x));
+        ++looked;
+      }
+    clvr_project_resolve(project, table.entries.data(), table.size, table.lo, table.scale, v, count, rgba);
+    return looked;
+  };
 
   ImageRGBA img(s.width, s.height);
   std::atomic<uint64_t> samples{0};
@@ -85,6 +107,10 @@ ImageRGBA renderReference(const std::vector<float>& volume, const VolumeInfo& in
       for (int px = 0; px < s.width; ++px) {
         float o[3], d[3], acc[4] = {0, 0, 0, 0};
         clvr_pixel_ray(&cam, px, py, o, d);
+        if (project) {
+          taken += projectRay(o, d, img.at(px, py));
+          continue;
+        }
         int n0, n1;
         if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1)) {
           for (int n = n0; n <= n1; ++n) {

@@ -57,6 +57,8 @@ void runProbe(DeviceContext& dev, const RenderSettings& base, const Probe& p, do
   RenderSettings s = base;
   s.width = s.height = p.image;
   s.cost = CostModel{};  // fixed: no recursion into calibration
+  s.mode = RenderMode::Composite;
+  s.shading = false;
   s.lod = 0;
   s.cull = true;
   s.ert = 1.0f;
@@ -227,8 +229,10 @@ Models& models() {
 }
 
 std::string modelKey(DeviceContext& dev, const RenderSettings& s) {
+  // Each mode (and shading) keeps its own model: they start from the same
+  // probes (composite, unshaded), and their frames refine them apart.
   return fmt(dev.limits().name, "|", dev.limits().platform, "|", int(s.storage), "|", int(s.filter), "|",
-             int(s.classify), "|", int(s.kernel));
+             int(s.classify), "|", int(s.kernel), "|", int(s.mode), "|", int(s.shading));
 }
 
 std::string bricksPath(const BrickSource& src) {
