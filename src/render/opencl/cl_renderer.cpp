@@ -15,6 +15,7 @@
 #include "render/opencl/cost_calibration.h"
 #include "render/opencl/macro_cells.h"
 #include "render/opencl/renderer.h"
+#include "render/scene/projection.h"
 #include "render/scene/shading.h"
 #include "util/error.h"
 
@@ -69,14 +70,15 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
 
   // Bricks culled unread: those the transfer function makes transparent, or
   // in iso mode those whose range excludes the iso value (a transparent
-  // table says nothing about an isosurface).
-  // Iso ranges are level 0's: with levels in use (--lod other than 0) a
-  // coarser level's tent-filtered values may reach past them, so nothing is
-  // culled by range then.
+  // table says nothing about an isosurface). The projection modes count
+  // every sample, transparent or not: no brick is empty by the transfer
+  // function there. Iso ranges are level 0's: with levels in use (--lod
+  // other than 0) a coarser level's tent-filtered values may reach past
+  // them, so nothing is culled by range then.
   std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
   if (s.cull && s.mode == RenderMode::Iso && s.lod == 0)
     for (int64_t i = 0; i < src.brickCount(); ++i) empty[size_t(i)] = brickExcludesIso(src.brick(i), s.iso);
-  else if (s.cull && s.mode != RenderMode::Iso)
+  else if (s.cull && s.mode != RenderMode::Iso && !isProjection(s.mode))
     empty = transparentBricks(src, table);
 
   PartitionLimits pl;
@@ -98,8 +100,15 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     // The disk is timed only when some brick must come from it.
     if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
+    // Opacity stops rays in composite mode only (projections take every
+    // sample; an isosurface stops at its hit, which no transfer function says).
+    Attenuation att;
+    att.extinction = brickExtinction(src, empty, s.tf);
+    att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
-                                      brickOccupancy(src, empty, table), on_disk);
+                                      isProjection(s.mode) ? std::vector<float>(size_t(src.brickCount()), 1.0f)
+                                                           : brickOccupancy(src, empty, table),
+                                      on_disk, s.mode == RenderMode::Composite ? &att : nullptr);
     pl.view = view.get();
   }
   plan.cost = pl.cost;

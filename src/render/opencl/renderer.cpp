@@ -14,7 +14,10 @@
 #include "cache/brick_cache.h"
 #include "cl/residency.h"
 #include "cl/shared_types.h"
+#include "render/opencl/cost_calibration.h"
 #include "render/opencl/macro_cells.h"
+#include "render/opencl/projection_pass.h"
+#include "render/scene/projection.h"
 #include "render/scene/preintegration.h"
 #include "render/opencl/prefetcher.h"
 #include "render/scene/shading.h"
@@ -62,6 +65,7 @@ struct BlockTask {
   int closed[3];                     ///< whether the block owns its upper face per axis
   Footprint fp;
   bool fetch = false;  ///< not resident at its turn: read it
+  float bound = 0.0f;  ///< projection modes: the block's value bound (projectionBound)
   int gate = -1;       ///< the task after which its occlusion test runs (-1: none)
 };
 
@@ -109,6 +113,7 @@ struct Renderer::Impl {
   LedgerBuffer frame, block_image, tf, counters, contributed, visible, macro;
   std::unique_ptr<ResidencyManager> residency;
   cl::Kernel raycast, composite, occlusion;
+  std::unique_ptr<ProjectionPass> projection;  ///< the projection modes' kernels (null in other modes)
   std::vector<std::unique_ptr<BrickCache>> caches;
   std::unique_ptr<StagingPool> staging;
   std::vector<uint8_t> saturating;  ///< per leaf: may turn a ray opaque (ert) on its own
@@ -154,6 +159,12 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   findSaturating();
   composite = cl::Kernel(dev.program("composite", ""), "composite_under");
   occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
+  if (isProjection(s.mode)) {
+    checkProjectionSettings(s);  // (the flag parser already has: this is for the C++ API)
+    const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
+    const std::string defines = kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift);
+    projection = std::make_unique<ProjectionPass>(dev, s.mode, plan.kernel, defines);
+  }
 }
 
 void Renderer::Impl::allocateDevice() {
@@ -239,7 +250,10 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera) {
   cl::CommandQueue& q = dev.queue();
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
   const size_t leaves = plan.tree.leaves.size();
-  q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
+  if (projection)
+    projection->clear(frame.get(), pixels);
+  else
+    q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
   q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
   q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
   q.enqueueFillBuffer(visible.get(), cl_uint(0), 0, leaves * 4);
@@ -263,6 +277,21 @@ void Renderer::Impl::cull(Frame& f) {
     } else {
       f.tasks.push_back(t);
     }
+  }
+  if (projection) {
+    // Projections merge in any order: mip casts the blocks by descending
+    // bound (minip ascending), so the frame settles early and the value test
+    // culls later blocks before they are read (front to back among equals).
+    for (BlockTask& t : f.tasks)
+      t.bound = s.cull ? projectionBound(s.mode, *levels[size_t(t.level)], t.bases) : projectionNoBound(s.mode);
+    // A block whose bricks are all NaN takes no sample: never read.
+    const auto all_nan = [](const BlockTask& t) { return std::isnan(t.bound); };
+    f.st.blocks_culled["nan"] += int(std::count_if(f.tasks.begin(), f.tasks.end(), all_nan));
+    f.tasks.erase(std::remove_if(f.tasks.begin(), f.tasks.end(), all_nan), f.tasks.end());
+    if (!f.st.blocks_culled["nan"]) f.st.blocks_culled.erase("nan");
+    if (s.cull && projection->culls())
+      std::stable_sort(f.tasks.begin(), f.tasks.end(),
+                       [&](const BlockTask& a, const BlockTask& b) { return projection->before(a.bound, b.bound); });
   }
   // Which blocks will be resident at their turn: those need no read.
   std::vector<int> keys;
@@ -326,12 +355,14 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   const size_t n = f.tasks.size();
   f.tests_after.assign(n, {});
   f.visible.assign(n, 0);
-  if (!s.cull) return;
+  if (!s.cull || (projection && !projection->culls())) return;
   for (size_t k = 0; k < n; ++k) {
     BlockTask& t = f.tasks[k];
     if (!t.fetch) continue;
+    // A projection's test waits for every earlier block that can raise
+    // (lower) the frame over the footprint: the last one that overlaps it.
     for (size_t j = k; j-- > 0;) {
-      if (saturating[size_t(f.tasks[j].leaf)] && overlaps(f.tasks[j].fp, t.fp)) {
+      if ((projection || saturating[size_t(f.tasks[j].leaf)]) && overlaps(f.tasks[j].fp, t.fp)) {
         t.gate = int(j);
         f.tests_after[j].push_back(k);
         break;
@@ -391,6 +422,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   timed.t.leaf = t.leaf;
   timed.t.predicted_s = predictSeconds(plan.cost, w);
   timed.t.rays = w.rays, timed.t.samples = w.samples, timed.t.skipped = w.skipped;
+  timed.t.bytes_read = w.bytes_read, timed.t.bytes_cached = w.bytes_cached, timed.t.bytes_uploaded = w.bytes_uploaded;
   timed.t.bytes = leaf.bytes;
   timed.t.io_s = uploaded ? b.assemble_s : 0.0;
   timed.kernel = f.kernels.size() - 1;
@@ -401,7 +433,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
 
 void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc) {
   const VolumeInfo& v = src.info();
-  if (!raycast()) {
+  if (!projection && !raycast()) {
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
     const std::string defines =
         kernelDefines(plan.kernel, v.dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
@@ -409,7 +441,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
     raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
   }
   cl::CommandQueue& q = dev.queue();
-  q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
+  if (!projection) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
   ClvrBlock blk{};
   blk.own_lo = {t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f};
   blk.own_hi = {t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f};
@@ -429,6 +461,12 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.leaf = t.leaf;
   blk.macro_full = std::all_of(bc.occupancy.begin(), bc.occupancy.end(), [](uint8_t c) { return c != 0; });
   const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+  if (projection) {
+    f.kernels.emplace_back();
+    projection->cast(block_cam, blk, mem, t.bound, frame.get(), block_image.get(), counters.get(), contributed.get(),
+                     &f.kernels.back());
+    return;
+  }
   raycast.setArg(0, block_cam);
   raycast.setArg(1, blk);
   raycast.setArg(2, mem);
@@ -446,6 +484,11 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
 }
 
 void Renderer::Impl::compositeBlock(Frame& f, const BlockTask& t) {
+  if (projection) {
+    f.composites.emplace_back();
+    projection->merge(t.fp, s.width, block_image.get(), frame.get(), &f.composites.back());
+    return;
+  }
   const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
   composite.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
   composite.setArg(1, cl_int(s.width));
@@ -462,17 +505,25 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
   // the termination opacity hides block k. (1.0 is reached exactly by a
   // saturating transfer function.) The answer is read without blocking.
   const BlockTask& t = f.tasks[k];
-  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
-  occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
-  occlusion.setArg(1, cl_int(s.width));
-  occlusion.setArg(2, cl_float(s.terminationOpacity()));
-  occlusion.setArg(3, frame.get());
-  occlusion.setArg(4, visible.get());
-  occlusion.setArg(5, cl_int(k));
   cl::CommandQueue& q = dev.queue();
-  q.enqueueNDRangeKernel(occlusion, cl::NullRange,
-                         cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
-                         cl::NDRange(local, local));
+  if (projection) {
+    // The projection's value test: is any pixel whose ray meets the block
+    // not yet settled against the block's bound?
+    const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+    projection->testNeeded(block_cam, t.own_lo, t.own_hi, float(step), t.fp, t.bound, frame.get(), visible.get(),
+                           int(k));
+  } else {
+    const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+    occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
+    occlusion.setArg(1, cl_int(s.width));
+    occlusion.setArg(2, cl_float(s.terminationOpacity()));
+    occlusion.setArg(3, frame.get());
+    occlusion.setArg(4, visible.get());
+    occlusion.setArg(5, cl_int(k));
+    q.enqueueNDRangeKernel(occlusion, cl::NullRange,
+                           cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
+                           cl::NDRange(local, local));
+  }
   cl::Event answer;
   q.enqueueReadBuffer(visible.get(), CL_FALSE, k * 4, 4, &f.visible[k], nullptr, &answer);
   pf.openGate(k, answer, &f.visible[k]);
@@ -482,6 +533,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   cl::CommandQueue& q = dev.queue();
   const size_t leaves = plan.tree.leaves.size();
   ImageRGBA img(s.width, s.height);
+  if (projection) projection->resolve(frame.get(), uint64_t(s.width) * uint64_t(s.height), tf.get(), table);
   q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
   std::vector<cl_uint> counts(kCounters), contrib(leaves);
   q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
@@ -492,15 +544,20 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
       st.blocks_contributing++;
       st.bytes_contributing += plan.tree.leaves[i].bytes;
     }
+  // Every frame's measured blocks refine the device's cost model (a few
+  // profiling queries per block), so later plans are chosen by what blocks
+  // really cost here, not by the calibration probes alone.
+  for (auto& b : f.timed) {
+    b.t.kernel_s = eventSeconds(f.kernels[b.kernel]);
+    b.t.composite_s = eventSeconds(f.composites[b.composite]);
+    b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
+    b.t.measured_s = b.t.kernel_s + b.t.composite_s + b.t.io_s + b.t.upload_s;
+    st.predicted_s += b.t.predicted_s;
+    st.block_times.push_back(b.t);
+  }
+  if (!s.cost && !(s.block_cost_s > 0.0)) refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src);
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
-    for (auto& b : f.timed) {
-      b.t.kernel_s = eventSeconds(f.kernels[b.kernel]);
-      b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
-      b.t.measured_s = b.t.kernel_s + eventSeconds(f.composites[b.composite]) + b.t.io_s + b.t.upload_s;
-      st.predicted_s += b.t.predicted_s;
-      st.block_times.push_back(b.t);
-    }
     st.cost_model = costModelJson(plan.cost);
     for (const auto& e : f.kernels) st.kernel_s += eventSeconds(e);
     for (const auto& e : f.composites) st.composite_s += eventSeconds(e);
@@ -561,7 +618,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     f.st.cells_s += b.cells_s;
     cl::Event upload;
     if (b.occluded) {
-      f.st.blocks_culled["occluded"]++;
+      f.st.blocks_culled[r.projection ? r.projection->culledReason() : "occluded"]++;
     } else {
       try {
         if (b.error) std::rethrow_exception(b.error);

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "render/scene/paraview_colormap.h"
+#include "render/scene/tf_presets.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -60,39 +62,57 @@ TransferFunction parseTransferFunction(const std::string& text, const std::strin
   return tf;
 }
 
-TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi) {
-  // Presets are written over [0, 1] and stretched over the data's range.
-  std::vector<std::array<double, 5>> unit;
-  if (arg == "grey") {
-    unit = {{0.0, 0, 0, 0, 0}, {1.0, 1, 1, 1, 0.5}};
-  } else if (arg == "fire") {
-    unit = {{0.0, 0, 0, 0, 0}, {0.25, 0.6, 0.05, 0.0, 0.02}, {0.6, 1.0, 0.5, 0.0, 0.2}, {1.0, 1.0, 1.0, 0.8, 0.8}};
-  } else if (arg == "bone") {
-    unit = {{0.0, 0, 0, 0, 0}, {0.3, 0.5, 0.3, 0.2, 0}, {0.45, 0.9, 0.8, 0.7, 0.3}, {1.0, 1.0, 1.0, 1.0, 0.9}};
-  } else if (arg == "demo") {
-    unit = {{0.0, 0, 0, 0, 0},       {0.18, 0.1, 0.2, 0.6, 0.0}, {0.3, 0.2, 0.5, 1.0, 0.06},
-            {0.5, 0.1, 0.9, 0.6, 0.1}, {0.7, 1.0, 0.8, 0.2, 0.4}, {1.0, 1.0, 0.3, 0.1, 0.9}};
+TransferFunction rescaleTransferFunction(const TransferFunction& tf, double lo, double hi) {
+  TransferFunction out = tf;
+  const double a = tf.lo(), span = tf.hi() - tf.lo();
+  for (auto& p : out.points) {
+    if (!(span > 0.0)) p[0] = lo;          // one value: nothing to stretch
+    else if (p[0] == tf.hi()) p[0] = hi;   // exactly, whatever the rounding
+    else p[0] = lo + (p[0] - a) * ((hi - lo) / span);
   }
-  if (!unit.empty()) {
-    TransferFunction tf;
-    for (auto p : unit) {
-      p[0] = vlo + p[0] * (vhi - vlo);
-      tf.points.push_back(p);
-    }
-    return tf;
+  return out;
+}
+
+// A file or inline function: clvr's JSON, or a ParaView colour-map array.
+static TransferFunction parseTfText(const std::string& text, const std::string& what, const std::string& name) {
+  if (isParaViewColorMapText(text)) return parseParaViewColorMap(text, what, name);
+  // One ParaView map on its own, outside the array the export writes.
+  if (text.find("\"RGBPoints\"") != std::string::npos) {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_object() && j.contains("RGBPoints")) return parseParaViewColorMap("[" + text + "]", what, name);
   }
-  // Inline JSON (the Python module's list of points): an object, or just the points.
+  if (!name.empty())
+    throw InputError(fmt("--tf-name '", name, "': ", what, " is not a ParaView colour-map file (a JSON array of maps)"));
+  return parseTransferFunction(text, what);
+}
+
+TransferFunction loadTransferFunction(const std::string& arg, const std::string& name, const TfWindow& window,
+                                      double vlo, double vhi) {
+  if (auto preset = presetTransferFunction(arg, vlo, vhi, window)) {
+    if (!name.empty()) throw InputError(fmt("--tf-name '", name, "': --tf ", arg, " is a preset, not a ParaView colour-map file"));
+    return *preset;
+  }
+  TransferFunction tf;
   const size_t first = arg.find_first_not_of(" \t\n");
-  if (first != std::string::npos && arg[first] == '{') return parseTransferFunction(arg, "--tf");
-  if (first != std::string::npos && arg[first] == '[')
-    return parseTransferFunction("{\"points\": " + arg + "}", "--tf");
-  if (!std::filesystem::exists(arg))
-    throw InputError(fmt("--tf '", arg, "': no such file, and not a preset (grey, fire, bone, demo)"));
-  std::ifstream in(arg);
-  std::stringstream s;
-  s << in.rdbuf();
-  if (!in) throw InputError(fmt("--tf '", arg, "': cannot read the file"));
-  return parseTransferFunction(s.str(), arg);
+  if (first != std::string::npos && arg[first] == '{') {
+    tf = parseTfText(arg, "--tf", name);
+  } else if (first != std::string::npos && arg[first] == '[') {
+    // Inline points (the Python module's list), or an inline ParaView array.
+    tf = parseTfText(isParaViewColorMapText(arg) ? arg : "{\"points\": " + arg + "}", "--tf", name);
+  } else {
+    if (!std::filesystem::exists(arg))
+      throw InputError(fmt("--tf '", arg, "': no such file, and not a preset (", presetNameList(), ")"));
+    std::ifstream in(arg);
+    std::stringstream s;
+    s << in.rdbuf();
+    if (!in) throw InputError(fmt("--tf '", arg, "': cannot read the file"));
+    tf = parseTfText(s.str(), arg, name);
+  }
+  return window ? rescaleTransferFunction(tf, (*window)[0], (*window)[1]) : tf;
+}
+
+TransferFunction loadTransferFunction(const std::string& arg, double vlo, double vhi) {
+  return loadTransferFunction(arg, "", std::nullopt, vlo, vhi);
 }
 
 TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
@@ -105,6 +125,23 @@ TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
     const auto c = tf.evaluate(v);
     const double alpha = 1.0 - std::pow(1.0 - c[3], step / tf.unit_distance);
     t.entries[size_t(i)] = {float(c[0] * alpha), float(c[1] * alpha), float(c[2] * alpha), float(alpha)};
+  }
+  t.lo = float(lo);
+  t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
+  t.size = size;
+  t.indexOpacity();
+  return t;
+}
+
+TfTable buildUncorrectedTfTable(const TransferFunction& tf, int size) {
+  CLVR_CHECK(size >= 2 && !tf.points.empty());
+  TfTable t;
+  t.entries.resize(size_t(size));
+  const double lo = tf.lo(), hi = tf.hi();
+  for (int i = 0; i < size; ++i) {
+    const double v = hi > lo ? lo + (hi - lo) * double(i) / double(size - 1) : lo;
+    const auto c = tf.evaluate(v);
+    t.entries[size_t(i)] = {float(c[0] * c[3]), float(c[1] * c[3]), float(c[2] * c[3]), float(c[3])};
   }
   t.lo = float(lo);
   t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
