@@ -38,6 +38,17 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # pkg-config rather than OpenImageIOConfig.cmake: Debian 12's config names
 # /usr/include/opencv4, which exists only with libopencv-dev installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Sort-last rendering over MPI (src/mpi, README "MPI"): on when an MPI is
+# found (Debian: libopenmpi-dev); without it clvr builds and tests as before.
+find_package(MPI QUIET COMPONENTS CXX)
+option(CLVR_MPI "Build the MPI sort-last renderer (mpirun -n P clvr render ...)" ${MPI_CXX_FOUND})
+if(CLVR_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "CLVR_MPI is on but no MPI was found: apt-get install libopenmpi-dev openmpi-bin")
+endif()
+if(SKBUILD)
+  set(CLVR_MPI OFF)
+endif()
+message(STATUS "clvr: MPI ${CLVR_MPI}")
 
 # Warnings and the floating-point rule every target shares. Contraction is off
 # so the host reference computes sample positions with the same roundings as

@@ -6,7 +6,11 @@ file(GLOB core_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/partition/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cache/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cl/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/render/*/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/image/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+# src/mpi's pure parts (rank partition, schedules, merge rules) are core; its
+# mpi_*.cpp files need MPI and make clvr_mpi.
+file(GLOB mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_*.cpp)
+list(REMOVE_ITEM core_sources ${mpi_sources})
 add_library(clvr_core STATIC ${core_sources})
 clvr_embed_kernels(clvr_core)
 # Position-independent: the core is linked into libclvr.so and the Python module.
@@ -37,6 +41,15 @@ set_target_properties(clvr_shared PROPERTIES OUTPUT_NAME clvr EXPORT_NAME clvr
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 add_library(clvr::clvr ALIAS clvr_shared)
 
+if(CLVR_MPI)
+  add_library(clvr_mpi STATIC ${mpi_sources})
+  target_link_libraries(clvr_mpi PUBLIC clvr_api MPI::MPI_CXX)
+  target_compile_definitions(clvr_mpi PUBLIC CLVR_WITH_MPI)
+endif()
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(clvr ${cli_sources})
 target_link_libraries(clvr PRIVATE clvr_api CLI11::CLI11)
+if(CLVR_MPI)
+  target_link_libraries(clvr PRIVATE clvr_mpi)
+endif()

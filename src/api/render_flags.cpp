@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "mpi/composite_schedule.h"
 #include "render/scene/camera_path.h"
 #include "render/opencl/kernel_variant.h"
 #include "util/byte_size.h"
@@ -127,7 +128,8 @@ const std::vector<std::string>& renderFlagList() {
       "size",   "eye",    "center", "up",         "orbit",     "fov",       "ortho",        "tf",
       "step",   "ert",    "device-mem", "host-mem", "storage", "filter",    "classify",     "background",
       "device", "reference", "lod", "lod-pixels", "partition", "skip-corrupt", "no-cull", "kernel",
-      "frames", "camera-path", "mode", "iso", "iso-color", "shading", "material", "tf-name", "window"};
+      "frames", "camera-path", "mode", "iso", "iso-color", "shading", "material", "tf-name", "window",
+      "composite"};
   return names;
 }
 
@@ -190,6 +192,7 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
     else if (name == "material") s.material = parseMaterial(v);
     else if (name == "tf-name") r.tf_name = v;
     else if (name == "window") r.window = v;
+    else if (name == "composite") r.composite = compositeSchemeName(parseCompositeScheme(v));
     else if (name == "background") s.background = parseVec3(v, flag);
     else if (name == "device") r.device = int(parseInteger(v, flag));
     else if (name == "reference") r.reference = parseSwitch(v, flag);

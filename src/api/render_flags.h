@@ -34,6 +34,10 @@ struct RenderRequest {
   bool reference = false;  ///< --reference: the C++ in-core renderer
   int frames = -1;          ///< --frames N: a turntable of N frames; -1: none
   std::string camera_path;  ///< --camera-path FILE: the frames of a JSON camera path
+  /// --composite binary-swap|radix-k|direct-send: the compositing scheme
+  /// under MPI (mpi/composite_schedule.h); empty: binary swap for a power of
+  /// two ranks, else radix-k. A single process ignores it.
+  std::string composite;
   /// The cameras this request renders: settings.camera alone, a turntable or
   /// a camera path (render/camera_path.h). Throws InputError.
   std::vector<CameraSpec> cameras() const;

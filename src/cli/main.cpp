@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -21,6 +22,13 @@
 #include "store/volume_summary.h"
 #include "util/error.h"
 #include "util/progress.h"
+#ifdef CLVR_WITH_MPI
+#include <mpi.h>
+
+#include "mpi/mpi_failure.h"
+#include "mpi/mpi_render.h"
+#include "mpi/mpi_session.h"
+#endif
 
 namespace clvr {
 namespace {
@@ -130,19 +138,52 @@ struct RenderCommand {
   Verbosity verbosity;
 };
 
+int writeRender(const RenderCommand& c, const Options& settings, bool sequence, const std::vector<Image>& images,
+                const Stats& total);
+
 int runRender(const RenderCommand& c) {
-  checkSavePath(c.output);
   const auto [input_flags, settings] = splitInputFlags(c.flags.given());
-  checkRenderSettings(settings);  // a bad flag fails before the input is read
   bool sequence = false;
   for (const auto& [name, text] : settings.items()) sequence = sequence || name == "frames" || name == "camera-path";
-  const Volume volume = c.demo ? Volume::demo() : Volume::open(c.input, input_flags);
+  const auto check = [&, &settings = settings] {
+    checkSavePath(c.output);
+    checkRenderSettings(settings);  // a bad flag fails before the input is read
+  };
+  const auto open = [&, &input_flags = input_flags] {
+    return c.demo ? Volume::demo() : Volume::open(c.input, input_flags);
+  };
+#ifdef CLVR_WITH_MPI
+  // Under mpirun every rank opens the volume and renders its region; rank 0
+  // composites, writes and reports (src/mpi, README "MPI"). Each step that
+  // may fail ends in the collective check, so one line names the rank.
+  if (mpiActive()) {
+    std::optional<Volume> volume;
+    collectively([&] {
+      check();
+      volume.emplace(open());
+    });
+    const bool root = worldRank() == 0;
+    if (root && !c.verbosity.quiet)
+      for (const std::string& n : volume->notes()) std::cerr << "clvr: note: " << n << "\n";
+    Stats total;
+    const std::vector<Image> images = renderDistributed(*volume, settings, &total);
+    return root ? writeRender(c, settings, sequence, images, total) : 0;
+  }
+#endif
+  check();
+  const Volume volume = open();
   if (!c.verbosity.quiet)
     for (const std::string& n : volume.notes()) std::cerr << "clvr: note: " << n << "\n";
   Stats total;
   ProgressBar bar(c.verbosity.mode(), "render", "blocks");
   const std::vector<Image> images = renderSequence(volume, settings, nullptr, &total, drawOn(bar));
   bar.finish();
+  return writeRender(c, settings, sequence, images, total);
+}
+
+/// Writes the frames and the stats of a render, and says what it wrote.
+int writeRender(const RenderCommand& c, const Options& settings, bool sequence, const std::vector<Image>& images,
+                const Stats& total) {
   if (!c.verbosity.quiet)
     for (const std::string& w : total.warnings) std::cerr << "clvr: warning: " << w << "\n";
   // Frame k of a sequence is NAME_000k.EXT; a failed sequence leaves none behind.
@@ -255,6 +296,7 @@ int run(int argc, char** argv) {
   rf.flag(render, "no-cull", "render every block and sample (no empty, frustum, occlusion or macro-cell culling)");
   rf.text(render, "kernel", "ray caster: auto (cpu on CPU devices, default), cpu (packets of 16 rays; buffers) or gpu");
   rf.text(render, "frames", "render a turntable of N frames (azimuth + k*360/N) as OUT_0000.EXT, OUT_0001.EXT, ...");
+  rf.text(render, "composite", "under mpirun: binary-swap (a power of two ranks; the default there), radix-k (any count; the default otherwise) or direct-send");
   rf.text(render, "camera-path", "render the frames of a JSON camera path (keyframes, see README) as OUT_0000.EXT, ...");
   addRawFlags(render, rf);
   addVerbosity(render, rc.verbosity);
@@ -305,13 +347,27 @@ int run(int argc, char** argv) {
 }  // namespace clvr
 
 int main(int argc, char** argv) {
+#ifdef CLVR_WITH_MPI
+  // MPI starts only under mpirun; a plain `clvr` never touches it.
+  clvr::MpiSession mpi(&argc, &argv);
+#endif
   try {
     return clvr::run(argc, argv);
+#ifdef CLVR_WITH_MPI
+  } catch (const clvr::RankFailure& e) {
+    // Every rank throws this together (src/mpi/mpi_failure.h); rank 0 says it.
+    if (e.report()) std::cerr << "clvr: error: " << e.what() << "\n";
+    return 1;
+#endif
   } catch (const cl::Error& e) {
     std::cerr << "clvr: error: " << clvr::describeClError(e) << "\n";
   } catch (const std::exception& e) {
     std::string msg = e.what();
     std::cerr << "clvr: error: " << msg << (msg.empty() || msg.back() != '\n' ? "\n" : "");
   }
+#ifdef CLVR_WITH_MPI
+  // An error outside the collective checks: the last resort ends every rank.
+  if (clvr::mpiActive() && clvr::worldSize() > 1) MPI_Abort(MPI_COMM_WORLD, 1);
+#endif
   return 1;
 }

@@ -123,6 +123,10 @@ struct Builder {
     const int64_t n = bricks.count();
     const int64_t empties = emptyCount(bricks);
     const bool fits_here = fits(bricks);
+    if (limits.region && empties < n)
+      for (int a = 0; a < 3; ++a)
+        for (const int64_t plane : {limits.region->lo[a], limits.region->hi[a]})
+          if (bricks.lo[a] < plane && plane < bricks.hi[a]) return cut(id, bricks, a, plane);
     const auto make_leaf = [&] {
       BspLeaf leaf{bricks, coreOf(bricks), dataOf(bricks), bytesOf(bricks), empties == n};
       if (!leaf.empty) {
@@ -167,14 +171,19 @@ struct Builder {
     }
     CLVR_CHECK(best_axis >= 0);
     if (fits_here && best[0] >= asIs(bricks) * (1.0 - 1e-9)) return make_leaf();
+    return cut(id, bricks, best_axis, best_split);
+  }
+
+  // Makes node `id` an inner node cut at brick `split` on `axis`.
+  int cut(int id, const Box3& bricks, int axis, int64_t split) {
     Box3 lo = bricks, hi = bricks;
-    lo.hi[best_axis] = best_split;
-    hi.lo[best_axis] = best_split;
+    lo.hi[axis] = split;
+    hi.lo[axis] = split;
     const int l = build(lo);
     const int h = build(hi);
     BspNode& node = tree.nodes[size_t(id)];
-    node.axis = best_axis;
-    node.split = best_split;
+    node.axis = axis;
+    node.split = split;
     node.child[0] = l;
     node.child[1] = h;
     return id;

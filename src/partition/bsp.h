@@ -43,6 +43,11 @@ struct PartitionLimits {
   /// The view's work per brick (samples, rays); null: the bytes and block
   /// terms alone decide (a partition independent of the view).
   const ViewWork* view = nullptr;
+  /// Under MPI, this process's region (a box of bricks, mpi/rank_partition.h):
+  /// a node that straddles it is cut at its faces before anything else, so
+  /// no leaf mixes this rank's bricks with another's (the caller marks the
+  /// bricks outside empty). Null: the whole grid is this process's.
+  const Box3* region = nullptr;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.

@@ -66,10 +66,16 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
                           minimum - plan.fixed_bytes, "; use at least ", minimum));
   const uint64_t block_budget = plan.device_mem - plan.fixed_bytes;
 
-  const std::vector<uint8_t> empty =
+  std::vector<uint8_t> empty =
       s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
+  if (s.region) markOutsideEmpty(src.brickGrid(), *s.region, empty);
 
   PartitionLimits pl;
+  if (s.region) {
+    if (s.partition != "semi")
+      throw InputError(fmt("--partition ", s.partition, ": under MPI only 'semi' (the ranks' regions cut its BSP)"));
+    pl.region = &*s.region;
+  }
   // A block is staged in host memory on its way to the device, and the
   // read-ahead wants at least two staging buffers with room left for bricks:
   // blocks stay within a quarter of --host-mem (or one brick).

@@ -83,6 +83,10 @@ struct RenderSettings {
   double iso = std::numeric_limits<double>::quiet_NaN();
   /// --iso-color R,G,B; unset: the transfer function's colour at `iso`.
   std::optional<glm::dvec3> iso_color;
+  /// Under MPI, the bricks (a box of the brick grid) this rank renders
+  /// (mpi/rank_partition.h); the rest of the volume is other ranks' and is
+  /// neither read nor cast. Unset: the whole volume.
+  std::optional<Box3> region;
   int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
   /// Called with (BSP leaves visited, leaves) as the frame's blocks are
   /// visited (culled ones count too); empty: no reports.
