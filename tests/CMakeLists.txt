@@ -96,3 +96,23 @@ if(CLVR_BUILD_TOOLS)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(PartitionCompare.QuickRunsInCoreAndOutOfCore PROPERTIES LABELS opencl)
 endif()
+
+# The MPI tests (src/mpi, README "MPI"): the driver under mpirun for P = 1, 2,
+# 3, 4, 5 and 8 on one machine, each rank's PoCL held to one thread. Without
+# CLVR_MPI one test says they were skipped.
+if(CLVR_MPI)
+  add_executable(mpi_render_driver mpi/mpi_render_driver.cpp)
+  target_link_libraries(mpi_render_driver PRIVATE clvr_mpi)
+  set(mpirun ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root -x POCL_MAX_PTHREAD_COUNT=1)
+  add_test(NAME Mpi.MakeStore COMMAND mpi_render_driver --make-store ${CMAKE_CURRENT_BINARY_DIR}/mpi_store.clvr)
+  set_tests_properties(Mpi.MakeStore PROPERTIES FIXTURES_SETUP mpi_store LABELS mpi)
+  foreach(p 1 2 3 4 5 8)
+    add_test(NAME Mpi.EqualsSingleProcessOn${p}Ranks
+      COMMAND ${mpirun} -n ${p} $<TARGET_FILE:mpi_render_driver> ${CMAKE_CURRENT_BINARY_DIR}/mpi_store.clvr)
+    set_tests_properties(Mpi.EqualsSingleProcessOn${p}Ranks PROPERTIES FIXTURES_REQUIRED mpi_store LABELS mpi
+      ENVIRONMENT "POCL_MAX_PTHREAD_COUNT=1" TIMEOUT 120 RUN_SERIAL ON)
+  endforeach()
+else()
+  add_test(NAME Mpi.SkippedWithoutMpi COMMAND sh -c "echo 'MPI tests skipped: clvr was built without CLVR_MPI (apt-get install libopenmpi-dev openmpi-bin)'; exit 77")
+  set_tests_properties(Mpi.SkippedWithoutMpi PROPERTIES SKIP_RETURN_CODE 77 LABELS mpi)
+endif()
