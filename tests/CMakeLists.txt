@@ -112,6 +112,11 @@ if(CLVR_MPI)
     set_tests_properties(Mpi.EqualsSingleProcessOn${p}Ranks PROPERTIES FIXTURES_REQUIRED mpi_store LABELS mpi
       ENVIRONMENT "POCL_MAX_PTHREAD_COUNT=1" TIMEOUT 120 RUN_SERIAL ON)
   endforeach()
+  add_test(NAME Mpi.CliWritesOnRankZeroAndFailsCleanly
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_cli_test.sh $<TARGET_FILE:clvr> ${MPIEXEC_EXECUTABLE}
+            ${CMAKE_CURRENT_BINARY_DIR}/mpi_store.clvr ${CMAKE_CURRENT_BINARY_DIR}/mpi_cli)
+  set_tests_properties(Mpi.CliWritesOnRankZeroAndFailsCleanly PROPERTIES FIXTURES_REQUIRED mpi_store LABELS mpi
+    TIMEOUT 120 RUN_SERIAL ON)
 else()
   add_test(NAME Mpi.SkippedWithoutMpi COMMAND sh -c "echo 'MPI tests skipped: clvr was built without CLVR_MPI (apt-get install libopenmpi-dev openmpi-bin)'; exit 77")
   set_tests_properties(Mpi.SkippedWithoutMpi PROPERTIES SKIP_RETURN_CODE 77 LABELS mpi)
