@@ -18,6 +18,7 @@
 #include "mpi/mpi_failure.h"
 #include "mpi/mpi_session.h"
 #include "mpi/mpi_stats.h"
+#include "mpi/rank_device.h"
 #include "mpi/rank_partition.h"
 #include "mpi/tile_merge.h"
 #include "partition/empty_space.h"
@@ -40,14 +41,6 @@ double since(std::chrono::steady_clock::time_point t0) {
 /// in planning as a real budget error would.
 void applyTestHooks(int rank, RenderSettings& s) {
   if (const char* v = std::getenv("CLVR_TEST_FAIL_RANK"); v && std::atoi(v) == rank) s.device_mem = 1024;
-}
-
-std::vector<int> gpuIndices() {
-  std::vector<int> gpus;
-  const std::vector<std::string> list = listDevices();
-  for (size_t i = 0; i < list.size(); ++i)
-    if (list[i].find(", GPU,") != std::string::npos) gpus.push_back(int(i));
-  return gpus;
 }
 
 /// What a rank's share of one view costs: the bricks' work under the cost
@@ -112,12 +105,6 @@ int leavesElsewhere(const RenderPlan& plan, const Box3& region) {
 }
 
 }  // namespace
-
-int deviceForRank(int requested, int local_rank, const std::vector<int>& gpus) {
-  if (requested >= 0) return requested;
-  if (gpus.empty()) return -1;
-  return gpus[size_t(local_rank) % gpus.size()];
-}
 
 std::vector<Image> renderDistributed(const Volume& volume, const Options& settings, Stats* total) {
   const Volume::Impl& vol = volume.impl();

@@ -20,9 +20,4 @@ namespace clvr {
 /// returns no frames. Throws RankFailure on every rank when any rank fails.
 std::vector<Image> renderDistributed(const Volume& volume, const Options& settings, Stats* total);
 
-/// The device a rank opens: --device when given, else the GPUs round-robin
-/// by the rank on this node (`gpus` are the GPU indices of listDevices();
-/// none: -1, the default device).
-int deviceForRank(int requested, int local_rank, const std::vector<int>& gpus);
-
 }  // namespace clvr
