@@ -117,6 +117,13 @@ if(CLVR_MPI)
             ${CMAKE_CURRENT_BINARY_DIR}/mpi_store.clvr ${CMAKE_CURRENT_BINARY_DIR}/mpi_cli)
   set_tests_properties(Mpi.CliWritesOnRankZeroAndFailsCleanly PROPERTIES FIXTURES_REQUIRED mpi_store LABELS mpi
     TIMEOUT 120 RUN_SERIAL ON)
+  # The MPI benchmark's quick mode: measured on 1-3 ranks, then the model.
+  if(CLVR_BUILD_TOOLS)
+    add_test(NAME MpiBench.QuickRunMeasuresAndModels
+      COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/mpi_bench.sh --quick --build ${PROJECT_BINARY_DIR} --out mpi_bench_quick > mpi_bench_quick.txt && cat mpi_bench_quick.txt && test $(grep -c '^measured' mpi_bench_quick.txt) -eq 6 && test $(grep -c '^model' mpi_bench_quick.txt) -eq 5"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(MpiBench.QuickRunMeasuresAndModels PROPERTIES LABELS mpi TIMEOUT 120 RUN_SERIAL ON)
+  endif()
 else()
   add_test(NAME Mpi.SkippedWithoutMpi COMMAND sh -c "echo 'MPI tests skipped: clvr was built without CLVR_MPI (apt-get install libopenmpi-dev openmpi-bin)'; exit 77")
   set_tests_properties(Mpi.SkippedWithoutMpi PROPERTIES SKIP_RETURN_CODE 77 LABELS mpi)

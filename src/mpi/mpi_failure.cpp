@@ -14,14 +14,17 @@
 namespace clvr {
 namespace {
 
-// Waits for `req` with short sleeps: ranks that finished early must not spin
-// on a core that a rank still rendering on the same node needs.
+// Waits for `req`: spinning for the first millisecond (ranks that finish
+// together go on together), then with short sleeps, so that a rank done
+// early does not spin on a core that a rank still rendering on the same node
+// needs (a sleep delays it by at most ~100 us).
 void waitPolitely(MPI_Request& req) {
-  int done = 0;
-  for (int spins = 0;; ++spins) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int done = 0;;) {
     MPI_Test(&req, &done, MPI_STATUS_IGNORE);
     if (done) return;
-    if (spins > 100) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (std::chrono::steady_clock::now() - t0 > std::chrono::milliseconds(1))
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 }
 

@@ -1,0 +1,240 @@
+// MPI compositing benchmark (README "MPI"), three modes:
+//
+//   mpirun -n P mpi_bench measure STORE [--size WxH] [--frames N] [--csv FILE]
+//     Renders an N-frame turntable of STORE distributed over P ranks with
+//     every scheme that runs on P, and appends one CSV row per scheme: the
+//     compositing time per frame (the slowest rank's rounds and gather), the
+//     bytes each rank sent, its messages, and the time the cost model below
+//     predicts for the same schedules. With P >= 2 it first measures the
+//     model's terms: per message (alpha) and per byte (beta) by ping-pong
+//     between ranks 0 and 1, per merged pixel (gamma) by timing the merge.
+//   mpi_bench model --alpha A --beta B --gamma G [--size WxH] [--csv FILE]
+//     The model for P = 64 ... 4096 (no MPI needed): a cube of 64^3-voxel
+//     bricks cut into P regions by the rank partition, seen from the default
+//     orbit; each scheme's schedule (the same code the ranks run) gives every
+//     rank's messages, bytes sent and pixels merged, and
+//       T = max over ranks of (messages * alpha + bytes * beta + pixels * gamma)
+//     with rank 0's gather of the final image counted as the ranks do.
+//   --quick (either mode): small sizes, for the ctest.
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "clvr/clvr.h"
+#include "mpi/composite_schedule.h"
+#include "mpi/mpi_render.h"
+#include "mpi/mpi_session.h"
+#include "mpi/rank_partition.h"
+#include "mpi/tile_merge.h"
+#include "render/opencl/footprint.h"
+
+namespace {
+
+using namespace clvr;
+using json = nlohmann::json;
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+struct Costs {
+  double alpha = 0, beta = 0, gamma = 0;
+};
+
+// Half the round trip of `bytes` between ranks 0 and 1, best of `reps`.
+double pingPong(int rank, size_t bytes, int reps) {
+  std::vector<char> buf(std::max<size_t>(bytes, 1));
+  double best = 1e30;
+  for (int i = 0; i < reps; ++i) {
+    MPI_Barrier(MPI_COMM_WORLD);
+    const double t0 = now();
+    if (rank == 0) {
+      MPI_Send(buf.data(), int(bytes), MPI_CHAR, 1, 0, MPI_COMM_WORLD);
+      MPI_Recv(buf.data(), int(bytes), MPI_CHAR, 1, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    } else if (rank == 1) {
+      MPI_Recv(buf.data(), int(bytes), MPI_CHAR, 0, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      MPI_Send(buf.data(), int(bytes), MPI_CHAR, 0, 0, MPI_COMM_WORLD);
+    }
+    best = std::min(best, (now() - t0) / 2);
+  }
+  return best;
+}
+
+Costs measureCosts(int rank, bool quick) {
+  Costs c;
+  const size_t big = quick ? (1u << 20) : (8u << 20);
+  const double small = pingPong(rank, 16, quick ? 20 : 200);
+  const double large = pingPong(rank, big, quick ? 3 : 10);
+  c.alpha = small;
+  c.beta = std::max(0.0, (large - small) / double(big));
+  // gamma: 'over' of one tile behind another, per pixel.
+  const PixelRect r{0, 0, 1024, quick ? 128 : 1024};
+  Tile acc = blankTile(r, MergeRule::Over);
+  std::vector<float> part(size_t(r.pixels()) * 4, 0.25f);
+  double best = 1e30;
+  for (int i = 0; i < 5; ++i) {
+    const double t0 = now();
+    mergeBehind(MergeRule::Over, acc, r, part.data());
+    best = std::min(best, now() - t0);
+  }
+  c.gamma = best / double(r.pixels());
+  double v[3] = {c.alpha, c.beta, c.gamma};
+  MPI_Bcast(v, 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  return {v[0], v[1], v[2]};
+}
+
+double predict(const Costs& c, const std::vector<int64_t>& messages, const std::vector<int64_t>& sent,
+               const std::vector<int64_t>& received) {
+  double t = 0;
+  for (size_t r = 0; r < sent.size(); ++r)
+    t = std::max(t, double(messages[r]) * c.alpha + double(sent[r]) * 16.0 * c.beta + double(received[r]) * c.gamma);
+  return t;
+}
+
+std::vector<std::string> schemesFor(int p) {
+  std::vector<std::string> s;
+  if ((p & (p - 1)) == 0) s.push_back("binary-swap");
+  s.push_back("radix-k");
+  s.push_back("direct-send");
+  return s;
+}
+
+void appendCsv(const std::string& path, const std::string& header, const std::string& row) {
+  std::ifstream probe(path);
+  const bool fresh = !probe.good() || probe.peek() == std::ifstream::traits_type::eof();
+  std::ofstream out(path, std::ios::app);
+  if (fresh) out << header << "\n";
+  out << row << "\n";
+}
+
+int measure(const std::string& store, const std::string& size, int frames, const std::string& csv, bool quick) {
+  const int rank = worldRank(), p = worldSize();
+  Costs c;
+  if (p >= 2) c = measureCosts(rank, quick);
+  const Volume volume = Volume::open(store);
+  if (rank == 0 && p >= 2)
+    std::printf("P=%d costs: alpha %.3g s/message, beta %.3g s/byte (%.2f GB/s), gamma %.3g s/pixel\n", p, c.alpha,
+                c.beta, c.beta > 0 ? 1e-9 / c.beta : 0.0, c.gamma);
+  for (const std::string& scheme : schemesFor(p)) {
+    Stats st;
+    renderDistributed(volume, Options{{"size", size}, {"tf", "fire"}, {"frames", std::to_string(frames)},
+                                      {"composite", scheme}},
+                      &st);
+    if (rank != 0) continue;
+    const json j = json::parse(st.json);
+    double composite = 0, predicted = 0, max_sent = 0, mean_sent = 0, max_msgs = 0, total = 0;
+    for (const json& f : j["frames"]) {
+      composite += f["mpi"]["composite_s"].get<double>();
+      std::vector<int64_t> m, s, q;
+      for (const json& r : f["ranks"]) {
+        m.push_back(r["messages_sent"].get<int64_t>());
+        s.push_back(r["pixels_sent"].get<int64_t>());
+        q.push_back(r["pixels_received"].get<int64_t>());
+      }
+      predicted += predict(c, m, s, q);
+      max_sent += 16.0 * double(*std::max_element(s.begin(), s.end()));
+      double sum = 0;
+      for (const int64_t v : s) sum += double(v);
+      mean_sent += 16.0 * sum / p;
+      total += 16.0 * sum;
+      max_msgs += double(*std::max_element(m.begin(), m.end()));
+    }
+    const double n = double(j["frames"].size());
+    char row[512];
+    std::snprintf(row, sizeof row, "%d,%s,%s,%.6g,%.6g,%.0f,%.0f,%.1f,%.0f", p, scheme.c_str(), size.c_str(),
+                  composite / n, predicted / n, max_sent / n, mean_sent / n, max_msgs / n, total / n);
+    std::printf("measured %s\n", row);
+    appendCsv(csv, "ranks,scheme,size,composite_s,predicted_s,max_rank_bytes_sent,mean_rank_bytes_sent,max_rank_messages,bytes_exchanged", row);
+  }
+  return 0;
+}
+
+int model(const Costs& c, int w, int h, const std::string& csv, bool quick) {
+  const std::vector<int> counts = quick ? std::vector<int>{64, 96} : std::vector<int>{64, 96, 256, 384, 1024, 1536, 4096};
+  std::ofstream out(csv);
+  out << "ranks,scheme,size,rounds,max_rank_messages,max_rank_bytes_sent,bytes_exchanged,predicted_s\n";
+  for (const int p : counts) {
+    int g = 1;
+    while (g * g * g < 2 * p) ++g;  // at least two bricks per rank
+    const int64_t brick = 64;
+    const Index3 grid{g, g, g};
+    const RankPartition part = cutRanks(grid, brick, std::vector<double>(size_t(g) * g * g, 1.0),
+                                        std::vector<double>(size_t(p), 1.0));
+    VolumeInfo v;
+    v.dims = {g * brick, g * brick, g * brick};
+    const ResolvedCamera cam = resolveCamera(CameraSpec{}, v, w, h);
+    std::vector<PixelRect> fp(static_cast<size_t>(p));
+    for (int r = 0; r < p; ++r) {
+      const Box3& b = part.region(r);
+      if (b.empty()) continue;
+      glm::dvec3 lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = double(b.lo[a] * brick);
+        hi[a] = double(std::min(b.hi[a] * brick, v.dims[a] - 1));
+      }
+      const Footprint f = blockFootprint(cam, lo, hi);
+      fp[size_t(r)] = {f.x0, f.y0, f.w, f.h};
+    }
+    const std::vector<int> order = rankOrder(part, cam, v);
+    for (const std::string& name : schemesFor(p)) {
+      const CompositeScheme s = parseCompositeScheme(name);
+      const std::vector<int> factors = schemeFactors(s, p);
+      const CompositeSchedule sch = planComposite(w, h, order, fp, factors);
+      std::vector<int64_t> m(size_t(p), 0), sent = sch.pixels_sent, got = sch.pixels_received;
+      for (const CompositeRound& round : sch.rounds)
+        for (int r = 0; r < p; ++r) m[size_t(r)] += int64_t(round.sends[size_t(r)].size());
+      for (int r = 1; r < p; ++r)  // the gather, as exchangeAndMerge counts it
+        if (!sch.result[size_t(r)].empty()) {
+          m[size_t(r)]++;
+          sent[size_t(r)] += sch.result[size_t(r)].pixels();
+          got[0] += sch.result[size_t(r)].pixels();
+        }
+      int64_t total = 0;
+      for (const int64_t x : sent) total += x;
+      const double t = predict(c, m, sent, got);
+      char row[512];
+      std::snprintf(row, sizeof row, "%d,%s,%dx%d,%zu,%lld,%lld,%lld,%.6g", p, name.c_str(), w, h, factors.size(),
+                    (long long)*std::max_element(m.begin(), m.end()),
+                    (long long)(16 * *std::max_element(sent.begin(), sent.end())), (long long)(16 * total), t);
+      std::printf("model %s\n", row);
+      out << row << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> a(argv + 1, argv + argc);
+  const auto opt = [&](const std::string& name, const std::string& def) {
+    for (size_t i = 0; i + 1 < a.size(); ++i)
+      if (a[i] == name) return a[i + 1];
+    return def;
+  };
+  const bool quick = std::find(a.begin(), a.end(), "--quick") != a.end();
+  if (!a.empty() && a[0] == "model") {
+    Costs c{std::stod(opt("--alpha", "1e-6")), std::stod(opt("--beta", "1e-10")), std::stod(opt("--gamma", "2e-9"))};
+    const std::string size = opt("--size", quick ? "256x256" : "2048x2048");
+    const int w = std::stoi(size), h = std::stoi(size.substr(size.find('x') + 1));
+    return model(c, w, h, opt("--csv", "mpi_model.csv"), quick);
+  }
+  if (a.size() >= 2 && a[0] == "measure") {
+    MpiSession session(&argc, &argv);
+    if (!mpiActive()) {
+      std::fprintf(stderr, "mpi_bench measure: run it under mpirun\n");
+      return 2;
+    }
+    return measure(a[1], opt("--size", quick ? "64x64" : "512x512"), std::stoi(opt("--frames", quick ? "2" : "8")),
+                   opt("--csv", "mpi_bench.csv"), quick);
+  }
+  std::fprintf(stderr, "usage: mpirun -n P mpi_bench measure STORE [--size WxH] [--frames N] [--csv F] [--quick]\n"
+                       "       mpi_bench model --alpha A --beta B --gamma G [--size WxH] [--csv F] [--quick]\n");
+  return 2;
+}
