@@ -13,8 +13,10 @@
 //     bricks cut into P regions by the rank partition, seen from the default
 //     orbit; each scheme's schedule (the same code the ranks run) gives every
 //     rank's messages, bytes sent and pixels merged, and
-//       T = max over ranks of (messages * alpha + bytes * beta + pixels * gamma)
-//     with rank 0's gather of the final image counted as the ranks do.
+//       T = sum over rounds of the busiest rank's
+//           messages * alpha + max(bytes sent, received) * beta + pixels merged * gamma
+//     with rank 0's gather of the final image as the last round (rounds_s
+//     leaves it out).
 //   --quick (either mode): small sizes, for the ctest.
 #include <mpi.h>
 
@@ -30,6 +32,7 @@
 
 #include "clvr/clvr.h"
 #include "mpi/composite_schedule.h"
+#include "mpi/mpi_exchange.h"
 #include "mpi/mpi_render.h"
 #include "mpi/mpi_session.h"
 #include "mpi/rank_partition.h"
@@ -89,11 +92,24 @@ Costs measureCosts(int rank, bool quick) {
   return {v[0], v[1], v[2]};
 }
 
-double predict(const Costs& c, const std::vector<int64_t>& messages, const std::vector<int64_t>& sent,
-               const std::vector<int64_t>& received) {
+// traffic[r][i]: rank r's messages, pixels sent and received in round i (the
+// gather last). Rounds wait on each other, so a round takes as long as its
+// busiest rank: T = sum over rounds of max over ranks of
+//   messages * alpha + max(bytes sent, bytes received) * beta + pixels received * gamma.
+using Traffic = std::vector<std::vector<RoundTraffic>>;
+double predict(const Costs& c, const Traffic& traffic) {
   double t = 0;
-  for (size_t r = 0; r < sent.size(); ++r)
-    t = std::max(t, double(messages[r]) * c.alpha + double(sent[r]) * 16.0 * c.beta + double(received[r]) * c.gamma);
+  const size_t rounds = traffic.empty() ? 0 : traffic.front().size();
+  for (size_t i = 0; i < rounds; ++i) {
+    double slowest = 0;
+    for (const auto& rank : traffic) {
+      const RoundTraffic& x = rank[i];
+      slowest = std::max(slowest, double(x.messages) * c.alpha +
+                                      double(std::max(x.pixels_sent, x.pixels_received)) * 16.0 * c.beta +
+                                      double(x.pixels_received) * c.gamma);
+    }
+    t += slowest;
+  }
   return t;
 }
 
@@ -131,13 +147,16 @@ int measure(const std::string& store, const std::string& size, int frames, const
     double composite = 0, predicted = 0, max_sent = 0, mean_sent = 0, max_msgs = 0, total = 0;
     for (const json& f : j["frames"]) {
       composite += f["mpi"]["composite_s"].get<double>();
-      std::vector<int64_t> m, s, q;
+      std::vector<int64_t> m, s;
+      Traffic traffic;
       for (const json& r : f["ranks"]) {
         m.push_back(r["messages_sent"].get<int64_t>());
         s.push_back(r["pixels_sent"].get<int64_t>());
-        q.push_back(r["pixels_received"].get<int64_t>());
+        traffic.emplace_back();
+        for (const json& x : r["rounds"])
+          traffic.back().push_back({x[0].get<int>(), x[1].get<int64_t>(), x[2].get<int64_t>()});
       }
-      predicted += predict(c, m, s, q);
+      predicted += predict(c, traffic);
       max_sent += 16.0 * double(*std::max_element(s.begin(), s.end()));
       double sum = 0;
       for (const int64_t v : s) sum += double(v);
@@ -158,7 +177,7 @@ int measure(const std::string& store, const std::string& size, int frames, const
 int model(const Costs& c, int w, int h, const std::string& csv, bool quick) {
   const std::vector<int> counts = quick ? std::vector<int>{64, 96} : std::vector<int>{64, 96, 256, 384, 1024, 1536, 4096};
   std::ofstream out(csv);
-  out << "ranks,scheme,size,rounds,max_rank_messages,max_rank_bytes_sent,bytes_exchanged,predicted_s\n";
+  out << "ranks,scheme,size,rounds,max_rank_messages,max_rank_bytes_sent,bytes_exchanged,rounds_s,predicted_s\n";
   for (const int p : counts) {
     int g = 1;
     while (g * g * g < 2 * p) ++g;  // at least two bricks per rank
@@ -186,22 +205,37 @@ int model(const Costs& c, int w, int h, const std::string& csv, bool quick) {
       const CompositeScheme s = parseCompositeScheme(name);
       const std::vector<int> factors = schemeFactors(s, p);
       const CompositeSchedule sch = planComposite(w, h, order, fp, factors);
-      std::vector<int64_t> m(size_t(p), 0), sent = sch.pixels_sent, got = sch.pixels_received;
-      for (const CompositeRound& round : sch.rounds)
-        for (int r = 0; r < p; ++r) m[size_t(r)] += int64_t(round.sends[size_t(r)].size());
+      Traffic traffic(static_cast<size_t>(p), std::vector<RoundTraffic>(sch.rounds.size() + 1));
+      for (size_t i = 0; i < sch.rounds.size(); ++i)
+        for (int r = 0; r < p; ++r) {
+          RoundTraffic& x = traffic[size_t(r)][i];
+          for (const PixelTransfer& t : sch.rounds[i].sends[size_t(r)]) x.messages++, x.pixels_sent += t.rect.pixels();
+          for (const PixelTransfer& t : sch.rounds[i].parts[size_t(r)])
+            if (t.peer != r) x.pixels_received += t.rect.pixels();
+        }
       for (int r = 1; r < p; ++r)  // the gather, as exchangeAndMerge counts it
         if (!sch.result[size_t(r)].empty()) {
-          m[size_t(r)]++;
-          sent[size_t(r)] += sch.result[size_t(r)].pixels();
-          got[0] += sch.result[size_t(r)].pixels();
+          traffic[size_t(r)].back().messages++;
+          traffic[size_t(r)].back().pixels_sent += sch.result[size_t(r)].pixels();
+          traffic[0].back().pixels_received += sch.result[size_t(r)].pixels();
         }
+      std::vector<int64_t> m(size_t(p), 0), sent(size_t(p), 0);
       int64_t total = 0;
-      for (const int64_t x : sent) total += x;
-      const double t = predict(c, m, sent, got);
+      for (int r = 0; r < p; ++r)
+        for (const RoundTraffic& x : traffic[size_t(r)]) {
+          m[size_t(r)] += x.messages;
+          sent[size_t(r)] += x.pixels_sent;
+          total += x.pixels_sent;
+        }
+      const double t = predict(c, traffic);
+      Traffic rounds_only = traffic;
+      for (auto& rank : rounds_only) rank.pop_back();
+      const double t_rounds = predict(c, rounds_only);
       char row[512];
-      std::snprintf(row, sizeof row, "%d,%s,%dx%d,%zu,%lld,%lld,%lld,%.6g", p, name.c_str(), w, h, factors.size(),
-                    (long long)*std::max_element(m.begin(), m.end()),
-                    (long long)(16 * *std::max_element(sent.begin(), sent.end())), (long long)(16 * total), t);
+      std::snprintf(row, sizeof row, "%d,%s,%dx%d,%zu,%lld,%lld,%lld,%.6g,%.6g", p, name.c_str(), w, h,
+                    factors.size(), (long long)*std::max_element(m.begin(), m.end()),
+                    (long long)(16 * *std::max_element(sent.begin(), sent.end())), (long long)(16 * total), t_rounds,
+                    t);
       std::printf("model %s\n", row);
       out << row << "\n";
     }

@@ -21,6 +21,7 @@ ImageRGBA exchangeAndMerge(const CompositeSchedule& s, Tile mine, MergeRule rule
   ExchangeStats st;
   int tag = 0;
   for (const CompositeRound& round : s.rounds) {
+    RoundTraffic traffic;
     const auto& parts = round.parts[size_t(rank)];
     const auto& sends = round.sends[size_t(rank)];
     std::vector<std::vector<float>> in(parts.size()), out(sends.size());
@@ -30,15 +31,16 @@ ImageRGBA exchangeAndMerge(const CompositeSchedule& s, Tile mine, MergeRule rule
       in[i].resize(size_t(parts[i].rect.pixels()) * 4);
       reqs.emplace_back();
       MPI_Irecv(in[i].data(), int(in[i].size()), MPI_FLOAT, parts[i].peer, tag, MPI_COMM_WORLD, &reqs.back());
-      st.pixels_received += parts[i].rect.pixels();
+      traffic.pixels_received += parts[i].rect.pixels();
     }
     for (size_t i = 0; i < sends.size(); ++i) {
       out[i] = extract(mine, sends[i].rect);
       reqs.emplace_back();
       MPI_Isend(out[i].data(), int(out[i].size()), MPI_FLOAT, sends[i].peer, tag, MPI_COMM_WORLD, &reqs.back());
-      st.pixels_sent += sends[i].rect.pixels();
-      st.messages_sent++;
+      traffic.pixels_sent += sends[i].rect.pixels();
+      traffic.messages++;
     }
+    st.rounds.push_back(traffic);
     MPI_Waitall(int(reqs.size()), reqs.data(), MPI_STATUSES_IGNORE);
     Tile next = blankTile(round.valid[size_t(rank)], rule);
     for (size_t i = 0; i < parts.size(); ++i) {
@@ -54,6 +56,7 @@ ImageRGBA exchangeAndMerge(const CompositeSchedule& s, Tile mine, MergeRule rule
   }
   clearIdentity(rule, mine);
   ImageRGBA img;
+  RoundTraffic gather;
   const PixelRect& result = s.result[size_t(rank)];
   if (rank == 0) {
     img = ImageRGBA(width, height);
@@ -65,7 +68,7 @@ ImageRGBA exchangeAndMerge(const CompositeSchedule& s, Tile mine, MergeRule rule
       in[size_t(r)].resize(size_t(s.result[size_t(r)].pixels()) * 4);
       reqs.emplace_back();
       MPI_Irecv(in[size_t(r)].data(), int(in[size_t(r)].size()), MPI_FLOAT, r, tag, MPI_COMM_WORLD, &reqs.back());
-      st.pixels_received += s.result[size_t(r)].pixels();
+      gather.pixels_received += s.result[size_t(r)].pixels();
     }
     MPI_Waitall(int(reqs.size()), reqs.data(), MPI_STATUSES_IGNORE);
     for (int r = 1; r < size; ++r)
@@ -73,8 +76,14 @@ ImageRGBA exchangeAndMerge(const CompositeSchedule& s, Tile mine, MergeRule rule
   } else if (!result.empty()) {
     CLVR_CHECK(mine.rect == result);
     MPI_Send(mine.rgba.data(), int(mine.rgba.size()), MPI_FLOAT, 0, tag, MPI_COMM_WORLD);
-    st.pixels_sent += result.pixels();
-    st.messages_sent++;
+    gather.pixels_sent += result.pixels();
+    gather.messages++;
+  }
+  st.rounds.push_back(gather);
+  for (const RoundTraffic& t : st.rounds) {
+    st.pixels_sent += t.pixels_sent;
+    st.pixels_received += t.pixels_received;
+    st.messages_sent += t.messages;
   }
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (stats) *stats = st;

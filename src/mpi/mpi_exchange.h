@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "mpi/composite_schedule.h"
 #include "mpi/tile_merge.h"
@@ -12,10 +13,17 @@
 
 namespace clvr {
 
+/// What one rank moved in one round (the gather to rank 0 is the last).
+struct RoundTraffic {
+  int messages = 0;  ///< sent
+  int64_t pixels_sent = 0, pixels_received = 0;
+};
+
 struct ExchangeStats {
   double seconds = 0.0;  ///< rounds and gather, on this rank
   int64_t pixels_sent = 0, pixels_received = 0;  ///< rounds and gather
   int messages_sent = 0;
+  std::vector<RoundTraffic> rounds;  ///< per round, then the gather
 };
 
 /// Composites every rank's `mine` (over schedule.initial[rank]) by `rule`;

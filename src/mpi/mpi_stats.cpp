@@ -54,7 +54,10 @@ json rankFrameJson(int rank, const std::string& device, const Box3& region, cons
                    const ExchangeStats& ex, double frame_s) {
   json s = st.toJson();
   s["blocks"].erase("times");  // per block: too much to gather every frame
-  return {{"rank", rank},
+  json rounds = json::array();  // [messages, pixels sent, pixels received] per round, the gather last
+  for (const RoundTraffic& t : ex.rounds) rounds.push_back({t.messages, t.pixels_sent, t.pixels_received});
+  return {{"rounds", rounds},
+          {"rank", rank},
           {"device", device},
           {"region", {{"lo", region.lo}, {"hi", region.hi}}},
           {"stats", s},
@@ -99,6 +102,7 @@ json combineRanks(const std::vector<json>& ranks, const std::string& scheme) {
                         {"pixels_sent", r["pixels_sent"]},
                         {"pixels_received", r["pixels_received"]},
                         {"messages_sent", r["messages_sent"]},
+                        {"rounds", r["rounds"]},
                         {"device_mem_peak", s["device_mem_peak"]},
                         {"host_mem_peak", s["host_mem_peak"]}});
   }
