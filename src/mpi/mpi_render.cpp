@@ -73,12 +73,14 @@ RankPartition agreeOnRegions(const BrickSource& src, const ViewCosts& mine, int 
   std::vector<double> totals(static_cast<size_t>(size));
   MPI_Allgather(&mine.total, 1, MPI_DOUBLE, totals.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
   std::vector<int64_t> data;
-  if (rank == 0) {
+  // Rank 0 alone cuts: the others must not wait in the broadcast if it fails.
+  collectively([&] {
+    if (rank != 0) return;
     std::vector<double> speed(static_cast<size_t>(size), 1.0);
     for (int r = 0; r < size; ++r)
       if (totals[0] > 0.0 && totals[size_t(r)] > 0.0) speed[size_t(r)] = totals[0] / totals[size_t(r)];
     data = serializeRanks(cutRanks(src.brickGrid(), src.brickSize(), mine.bricks, speed));
-  }
+  });
   int64_t n = int64_t(data.size());
   MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
   data.resize(size_t(n));
