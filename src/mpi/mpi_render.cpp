@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <memory>
 #include <optional>
 
@@ -36,11 +38,16 @@ double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Test hook (README, "MPI"): CLVR_TEST_FAIL_RANK=R gives rank R a
+/// Test hook (README, "MPI"): CLVR_TEST_FAIL_RANK=R[:budget] gives rank R a
 /// --device-mem of 1 KiB, too small for any frame, so that rank alone fails
-/// in planning as a real budget error would.
-void applyTestHooks(int rank, RenderSettings& s) {
-  if (const char* v = std::getenv("CLVR_TEST_FAIL_RANK"); v && std::atoi(v) == rank) s.device_mem = 1024;
+/// in planning as a real budget error would; R:device makes rank R open a
+/// device that does not exist.
+void applyTestHooks(int rank, RenderSettings& s, int& device) {
+  const char* v = std::getenv("CLVR_TEST_FAIL_RANK");
+  if (!v || std::atoi(v) != rank) return;
+  const std::string what = std::strchr(v, ':') ? std::strchr(v, ':') + 1 : "budget";
+  if (what == "device") device = 1000000;
+  else s.device_mem = 1024;
 }
 
 /// What a rank's share of one view costs: the bricks' work under the cost
@@ -135,8 +142,9 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
     factors = schemeFactors(scheme, size);
     const uint64_t held = vol.input.memory_bytes;
     r.settings.host_mem = r.settings.host_mem > held ? r.settings.host_mem - held : r.settings.host_mem / 2;
-    applyTestHooks(rank, r.settings);
-    dev.emplace(deviceForRank(r.device, localRank(), r.device >= 0 ? std::vector<int>{} : gpuIndices()));
+    int device = deviceForRank(r.device, localRank(), r.device >= 0 ? std::vector<int>{} : gpuIndices());
+    applyTestHooks(rank, r.settings, device);
+    dev.emplace(device);
     RenderSettings first = r.settings;
     first.camera = cams.front();
     costs = viewCosts(src, *dev, first);
