@@ -17,6 +17,17 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
   return out;
 }
 
+void markOutsideEmpty(const Index3& grid, const Box3& region, std::vector<uint8_t>& empty) {
+  CLVR_CHECK(int64_t(empty.size()) == grid[0] * grid[1] * grid[2]);
+  for (int64_t z = 0; z < grid[2]; ++z)
+    for (int64_t y = 0; y < grid[1]; ++y)
+      for (int64_t x = 0; x < grid[0]; ++x) {
+        const bool inside = x >= region.lo[0] && x < region.hi[0] && y >= region.lo[1] && y < region.hi[1] &&
+                            z >= region.lo[2] && z < region.hi[2];
+        if (!inside) empty[size_t((z * grid[1] + y) * grid[0] + x)] = 1;
+      }
+}
+
 std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table) {
   std::vector<float> f(size_t(src.brickCount()), 1.0f);
   const bool in_memory = dynamic_cast<const MemorySource*>(&src) != nullptr;
@@ -34,17 +45,6 @@ std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint
     if (!r.lo.empty()) f[size_t(i)] = float(double(kept) / double(r.lo.size()));
   }
   return f;
-}
-
-void markOutsideEmpty(const Index3& grid, const Box3& region, std::vector<uint8_t>& empty) {
-  CLVR_CHECK(int64_t(empty.size()) == grid[0] * grid[1] * grid[2]);
-  for (int64_t z = 0; z < grid[2]; ++z)
-    for (int64_t y = 0; y < grid[1]; ++y)
-      for (int64_t x = 0; x < grid[0]; ++x) {
-        const bool inside = x >= region.lo[0] && x < region.hi[0] && y >= region.lo[1] && y < region.hi[1] &&
-                            z >= region.lo[2] && z < region.hi[2];
-        if (!inside) empty[size_t((z * grid[1] + y) * grid[0] + x)] = 1;
-      }
 }
 
 }  // namespace clvr
