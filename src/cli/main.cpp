@@ -334,6 +334,10 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
   if (render->parsed()) return runRender(rc);
+#ifdef CLVR_WITH_MPI
+  // Under mpirun only render is distributed; the other commands run once, on rank 0.
+  if (mpiActive() && worldRank() != 0) return 0;
+#endif
   if (info->parsed()) return runInfo(info_path, info_raw, info_scan, info_json);
   if (verify->parsed()) return runVerify(verify_path);
   if (convert->parsed()) return runConvert(cc);

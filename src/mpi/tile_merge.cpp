@@ -36,7 +36,7 @@ Tile cutTile(const ImageRGBA& frame, const PixelRect& rect) {
 }
 
 std::vector<float> extract(const Tile& t, const PixelRect& r) {
-  CLVR_CHECK(intersect(t.rect, r) == r);
+  CLVR_CHECK(r.empty() || intersect(t.rect, r) == r);
   std::vector<float> out(size_t(r.pixels()) * 4);
   for (int y = 0; y < r.h; ++y)
     std::copy_n(&t.rgba[(size_t(r.y0 - t.rect.y0 + y) * size_t(t.rect.w) + size_t(r.x0 - t.rect.x0)) * 4],
@@ -49,7 +49,7 @@ Tile blankTile(const PixelRect& rect, MergeRule rule) {
 }
 
 void mergeBehind(MergeRule rule, Tile& acc, const PixelRect& r, const float* part) {
-  CLVR_CHECK(intersect(acc.rect, r) == r);
+  CLVR_CHECK(r.empty() || intersect(acc.rect, r) == r);
   for (int y = 0; y < r.h; ++y) {
     float* a = &acc.rgba[(size_t(r.y0 - acc.rect.y0 + y) * size_t(acc.rect.w) + size_t(r.x0 - acc.rect.x0)) * 4];
     const float* b = part + size_t(y) * size_t(r.w) * 4;
