@@ -44,8 +44,9 @@ struct Scene {
 };
 
 Options base() {
-  // Many blocks: a 230 KiB device budget holds the 64x64 frame and a few 16^3 bricks.
-  return Options{{"size", "64x64"}, {"tf", "fire"}, {"device-mem", "230K"}};
+  // Many blocks: a 212 KiB device budget holds the 64x64 frame and about two
+  // 16^3 bricks, so one process renders 13 blocks of 9 sizes.
+  return Options{{"size", "64x64"}, {"tf", "fire"}, {"device-mem", "212K"}};
 }
 
 std::vector<Scene> scenes() {
