@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "api/api_errors.h"
+#include "api/distributed_render.h"
 #include "api/render_flags.h"
 #include "api/volume_impl.h"
 #include "cl/device_context.h"
@@ -14,6 +15,11 @@
 
 namespace clvr {
 namespace {
+
+DistributedRender& distributed() {
+  static DistributedRender render;
+  return render;
+}
 
 Stats toStats(const RenderStats& st, nlohmann::json json) {
   Stats s;
@@ -93,8 +99,37 @@ Image render(const Volume& volume, const Options& settings, Stats* stats, const 
   });
 }
 
+Stats statsFromJson(const nlohmann::json& j) {
+  Stats s;
+  s.total_s = j["time_s"]["total"];
+  s.blocks_total = j["blocks"]["total"];
+  s.blocks_rendered = j["blocks"]["rendered"];
+  s.bytes_read = j["bytes_read"];
+  s.device_mem_peak = j["device_mem_peak"];
+  s.samples = j["samples"];
+  s.device = j["device"];
+  s.warnings = j["warnings"].get<std::vector<std::string>>();
+  s.json = j.dump(2);
+  return s;
+}
+
+void setDistributedRender(DistributedRender render) { distributed() = std::move(render); }
+
 std::vector<Image> renderSequence(const Volume& volume, const Options& settings, std::vector<Stats>* frame_stats,
                                   Stats* total, const ProgressCallback& progress) {
+  // Under mpirun (src/mpi): its failures reach every rank together as they
+  // are (mpi_failure.h), not as this rank's clvr::Error.
+  if (distributed()) {
+    Stats all;
+    std::vector<Image> images = distributed()(volume, settings, &all);
+    if (frame_stats && !all.json.empty()) {  // rank 0: each frame's object
+      const nlohmann::json j = nlohmann::json::parse(all.json);
+      for (const nlohmann::json& f : j.contains("frames") ? j["frames"] : nlohmann::json::array({j}))
+        frame_stats->push_back(statsFromJson(f));
+    }
+    if (total) *total = std::move(all);
+    return images;
+  }
   return translateErrors(
       [&] { return renderCameras(volume.impl(), settings, nullptr, frame_stats, total, progress); });
 }

@@ -25,6 +25,7 @@
 #ifdef CLVR_WITH_MPI
 #include <mpi.h>
 
+#include "api/distributed_render.h"
 #include "mpi/mpi_failure.h"
 #include "mpi/mpi_render.h"
 #include "mpi/mpi_session.h"
@@ -165,8 +166,9 @@ int runRender(const RenderCommand& c) {
     const bool root = worldRank() == 0;
     if (root && !c.verbosity.quiet)
       for (const std::string& n : volume->notes()) std::cerr << "clvr: note: " << n << "\n";
+    setDistributedRender(renderDistributed);  // renderSequence now renders across the ranks
     Stats total;
-    const std::vector<Image> images = renderDistributed(*volume, settings, &total);
+    const std::vector<Image> images = renderSequence(*volume, settings, nullptr, &total);
     return root ? writeRender(c, settings, sequence, images, total) : 0;
   }
 #endif

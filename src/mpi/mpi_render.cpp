@@ -11,6 +11,7 @@
 
 #include <mpi.h>
 
+#include "api/distributed_render.h"
 #include "api/render_flags.h"
 #include "api/volume_impl.h"
 #include "cache/page_residency.h"
@@ -192,18 +193,7 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
   }
   const bool sequence = r.sequence();
   const std::string json = run.gather(sequence, vol.input.mode, vol.input.bytesDecoded());
-  if (rank == 0 && total) {
-    const nlohmann::json j = nlohmann::json::parse(json);
-    total->total_s = j["time_s"]["total"];
-    total->blocks_total = j["blocks"]["total"];
-    total->blocks_rendered = j["blocks"]["rendered"];
-    total->bytes_read = j["bytes_read"];
-    total->device_mem_peak = j["device_mem_peak"];
-    total->samples = j["samples"];
-    total->device = j["device"];
-    total->warnings = j["warnings"].get<std::vector<std::string>>();
-    total->json = j.dump(2);
-  }
+  if (rank == 0 && total) *total = statsFromJson(nlohmann::json::parse(json));
   return images;
 }
 

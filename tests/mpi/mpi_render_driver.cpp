@@ -3,8 +3,8 @@
 // (and once alone as `mpi_render_driver --make-store STORE` to write the
 // 48^3 store of 16^3 bricks they share). Under mpirun, rank 0 renders each
 // scene in one process first (the public API's single-process path), then
-// every rank renders it distributed (renderDistributed, the path of
-// `mpirun clvr render`) with each compositing scheme that runs on P ranks;
+// every rank renders it distributed (renderSequence with renderDistributed
+// installed, the path of `mpirun clvr render`) with each compositing scheme that runs on P ranks;
 // rank 0 checks, printing each measured maximum:
 //  - every pixel equals the single-process render within 1/255 (perspective,
 //    orthographic, an eye inside the volume, an eye deep inside one rank's
@@ -26,6 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/distributed_render.h"
 #include "clvr/clvr.h"
 #include "mpi/mpi_render.h"
 #include "mpi/mpi_session.h"
@@ -137,8 +138,17 @@ int main(int argc, char** argv) {
       Options flags = scene.flags;
       flags.set("composite", scheme);
       clvr::Stats st;
-      const std::vector<Image> images = clvr::renderDistributed(volume, flags, &st);
+      std::vector<clvr::Stats> per_frame;
+      // Through the public API, as `clvr render` under mpirun goes.
+      clvr::setDistributedRender(clvr::renderDistributed);
+      const std::vector<Image> images = clvr::renderSequence(volume, flags, &per_frame, &st);
+      clvr::setDistributedRender({});
       if (rank != 0) continue;
+      if (per_frame.size() != single.size()) {
+        std::printf("P=%d %s: %zu frame stats for %zu frames (FAIL)\n", size, scene.name.c_str(), per_frame.size(),
+                    single.size());
+        ok = false;
+      }
       float m = 0.0f;
       for (size_t k = 0; k < single.size(); ++k) m = std::max(m, k < images.size() ? maxDiff(images[k], single[k]) : INFINITY);
       const json j = json::parse(st.json);
