@@ -54,7 +54,6 @@ ImageRGBA exchangeAndMerge(const CompositeSchedule& s, Tile mine, MergeRule rule
     mine = std::move(next);
     ++tag;
   }
-  clearIdentity(rule, mine);
   ImageRGBA img;
   RoundTraffic gather;
   const PixelRect& result = s.result[size_t(rank)];

@@ -19,12 +19,12 @@ MergeRule mergeRuleFor(RenderMode mode) {
   return MergeRule::Over;
 }
 
-float mergeIdentity(MergeRule rule) {
-  switch (rule) {
-    case MergeRule::Max: return -std::numeric_limits<float>::infinity();
-    case MergeRule::Min: return std::numeric_limits<float>::infinity();
-    default: return 0.0f;
-  }
+void mergeIdentity(MergeRule rule, float* px) {
+  // As clvr_project_identity: v starts below (mip) or above (minip) any sample.
+  px[0] = rule == MergeRule::Max   ? -std::numeric_limits<float>::infinity()
+          : rule == MergeRule::Min ? std::numeric_limits<float>::infinity()
+                                   : 0.0f;
+  px[1] = px[2] = px[3] = 0.0f;
 }
 
 Tile cutTile(const ImageRGBA& frame, const PixelRect& rect) {
@@ -45,7 +45,9 @@ std::vector<float> extract(const Tile& t, const PixelRect& r) {
 }
 
 Tile blankTile(const PixelRect& rect, MergeRule rule) {
-  return Tile{rect, std::vector<float>(size_t(rect.pixels()) * 4, mergeIdentity(rule))};
+  Tile t{rect, std::vector<float>(size_t(rect.pixels()) * 4)};
+  for (size_t i = 0; i < t.rgba.size(); i += 4) mergeIdentity(rule, &t.rgba[i]);
+  return t;
 }
 
 void mergeBehind(MergeRule rule, Tile& acc, const PixelRect& r, const float* part) {
@@ -61,25 +63,22 @@ void mergeBehind(MergeRule rule, Tile& acc, const PixelRect& r, const float* par
           for (int c = 0; c < 4; ++c) a[c] += t * b[c];
           break;
         }
+        // The projections' accumulators (v, n), as clvr_project_merge.
         case MergeRule::Max:
-          for (int c = 0; c < 4; ++c) a[c] = std::max(a[c], b[c]);
+          a[0] = std::max(a[0], b[0]);
+          a[1] += b[1];
           break;
         case MergeRule::Min:
-          for (int c = 0; c < 4; ++c) a[c] = std::min(a[c], b[c]);
+          a[0] = std::min(a[0], b[0]);
+          a[1] += b[1];
           break;
         case MergeRule::SumCount:
-          for (int c = 0; c < 4; ++c) a[c] += b[c];
+          a[0] += b[0];
+          a[1] += b[1];
           break;
       }
     }
   }
-}
-
-void clearIdentity(MergeRule rule, Tile& t) {
-  if (rule != MergeRule::Max && rule != MergeRule::Min) return;
-  const float id = mergeIdentity(rule);
-  for (float& v : t.rgba)
-    if (v == id) v = 0.0f;
 }
 
 void pasteTile(const Tile& t, ImageRGBA& frame) {
@@ -103,10 +102,7 @@ ImageRGBA compositeInMemory(const CompositeSchedule& s, const std::vector<Tile>&
     held = std::move(next);
   }
   ImageRGBA img(width, height);
-  for (Tile& t : held) {
-    clearIdentity(rule, t);
-    pasteTile(t, img);
-  }
+  for (const Tile& t : held) pasteTile(t, img);
   return img;
 }
 

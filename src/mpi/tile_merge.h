@@ -1,9 +1,12 @@
-// Partial images as tiles (a rectangle of premultiplied RGBA) and the merge
+// Partial images as tiles (a rectangle of a frame's pixels) and the merge
 // rule of each render mode, pluggable into every compositing scheme:
-// composite and iso merge by 'over' in visibility order (an iso hit is
-// opaque, so the front-most hit wins), mip and minip by max and min, and
-// average by (sum, count), all three independent of order. The schedules
-// (composite_schedule.h) hand each rule its parts front to back either way.
+// composite and iso merge premultiplied RGBA by 'over' in visibility order
+// (an iso hit is opaque, so the front-most hit wins); mip, minip and average
+// merge the projection accumulators (v, n, 0, 0) of kernels/shared/projection.h
+// (v the max, min or sum of the samples, n their count) by max, min or sum of
+// v and the sum of n, independent of order, exactly as the kernels merge
+// blocks. The schedules (composite_schedule.h) hand each rule its parts
+// front to back either way.
 #pragma once
 
 #include <vector>
@@ -22,13 +25,11 @@ struct Tile {
 
 enum class MergeRule { Over, Max, Min, SumCount };
 /// The rule that merges partial images of `mode` (CONVENTIONS.md, "Shading
-/// and render modes"). Max, Min and SumCount act per channel on the frame a
-/// rank renders before its values go through the transfer function; until
-/// the Renderer hands out such frames for mip, minip and average, the MPI
-/// path renders composite and iso only (mpi_render.cpp says so).
+/// and render modes").
 MergeRule mergeRuleFor(RenderMode mode);
-/// The value of a pixel no part covers, before the first merge.
-float mergeIdentity(MergeRule rule);
+/// A pixel no part covers, before the first merge: 0 for 'over', the
+/// accumulator (identity, 0, 0, 0) for the projections.
+void mergeIdentity(MergeRule rule, float* pixel);
 
 /// `frame`'s pixels in `rect`.
 Tile cutTile(const ImageRGBA& frame, const PixelRect& rect);
@@ -39,8 +40,6 @@ Tile blankTile(const PixelRect& rect, MergeRule rule);
 /// Merges `part` (packed pixels of `part_rect`, inside acc.rect) behind what
 /// `acc` holds so far: acc = acc (front) merged with part (back).
 void mergeBehind(MergeRule rule, Tile& acc, const PixelRect& part_rect, const float* part);
-/// Pixels that still hold the identity become 0 (no sample: CONVENTIONS.md).
-void clearIdentity(MergeRule rule, Tile& t);
 /// Copies `t` into `frame`.
 void pasteTile(const Tile& t, ImageRGBA& frame);
 

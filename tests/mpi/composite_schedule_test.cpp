@@ -1,8 +1,8 @@
 // The compositing schedules without MPI: each scheme's rounds, run in one
 // process on random partial images, give exactly the sequential front-to-
 // back 'over' of the ranks in visibility order, for any P and any order;
-// only overlapping pixels move; and the merge rules of the other modes are
-// independent of order.
+// only overlapping pixels move; and the projections' accumulators merge as
+// the kernels merge blocks, in any order.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,7 +38,6 @@ Tile randomTile(std::mt19937& rng, int W, int H, bool empty) {
 ImageRGBA sequential(const std::vector<Tile>& tiles, const std::vector<int>& order, MergeRule rule, int W, int H) {
   Tile acc = blankTile({0, 0, W, H}, rule);
   for (const int r : order) mergeBehind(rule, acc, tiles[size_t(r)].rect, tiles[size_t(r)].rgba.data());
-  clearIdentity(rule, acc);
   ImageRGBA img(W, H);
   pasteTile(acc, img);
   return img;
@@ -71,21 +70,51 @@ TEST(CompositeSchedule, EverySchemeEqualsSequentialOverInVisibilityOrder) {
   std::printf("  largest difference from sequential over: %.3g\n", double(worst));
 }
 
-TEST(CompositeSchedule, OrderFreeRulesMergeByMaxMinAndSum) {
-  const int W = 16, H = 16;
+TEST(CompositeSchedule, ProjectionsMergeTheirAccumulatorsInAnyOrder) {
+  // mip, minip and average frames hold (v, n, 0, 0) per pixel
+  // (kernels/shared/projection.h): whatever the order and scheme, the result
+  // is max / min / sum of v and the sum of n over the ranks covering a pixel,
+  // computed here pixel by pixel; a pixel no rank covers has n = 0: no sample.
+  const int W = 16, H = 12;
   std::mt19937 rng(3);
-  for (const MergeRule rule : {MergeRule::Max, MergeRule::Min, MergeRule::SumCount}) {
-    std::vector<Tile> tiles;
-    std::vector<PixelRect> fp;
-    for (int r = 0; r < 6; ++r) {
-      tiles.push_back(randomTile(rng, W, H, false));
-      fp.push_back(tiles.back().rect);
+  std::uniform_real_distribution<float> u(-50.0f, 50.0f);
+  for (const MergeRule rule : {MergeRule::Max, MergeRule::Min, MergeRule::SumCount})
+    for (const CompositeScheme scheme : {CompositeScheme::RadixK, CompositeScheme::DirectSend}) {
+      std::vector<Tile> tiles;
+      std::vector<PixelRect> fp;
+      for (int r = 0; r < 6; ++r) {
+        Tile t = randomTile(rng, W, H, r == 5);
+        for (size_t i = 0; i < t.rgba.size(); i += 4) {
+          t.rgba[i] = u(rng);
+          t.rgba[i + 1] = float(rng() % 4);  // samples along this rank's part of the ray
+          t.rgba[i + 2] = t.rgba[i + 3] = 0.0f;
+        }
+        tiles.push_back(t);
+        fp.push_back(t.rect);
+      }
+      const CompositeSchedule sch = planComposite(W, H, {3, 1, 0, 5, 2, 4}, fp, schemeFactors(scheme, 6));
+      const ImageRGBA got = compositeInMemory(sch, tiles, rule, W, H);
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          float v = 0.0f, n = 0.0f;
+          bool any = false;
+          for (const Tile& t : tiles) {
+            const PixelRect& r = t.rect;
+            if (x < r.x0 || y < r.y0 || x >= r.x0 + r.w || y >= r.y0 + r.h) continue;
+            const float* p = &t.rgba[(size_t(y - r.y0) * size_t(r.w) + size_t(x - r.x0)) * 4];
+            v = !any ? p[0] : rule == MergeRule::Max ? std::max(v, p[0]) : rule == MergeRule::Min ? std::min(v, p[0]) : v + p[0];
+            n += p[1];
+            any = true;
+          }
+          const float* g = got.at(x, y);
+          ASSERT_EQ(g[1], n) << x << "," << y;
+          // (Where no rank has a sample, n = 0 says so, whatever v holds.)
+          if (any) {
+            ASSERT_NEAR(g[0], v, 1e-4f) << x << "," << y << " rule " << int(rule);
+          }
+          ASSERT_EQ(g[2], 0.0f);
+        }
     }
-    const std::vector<int> order{3, 1, 0, 5, 2, 4}, other{0, 1, 2, 3, 4, 5};
-    const CompositeSchedule sch = planComposite(W, H, order, fp, schemeFactors(CompositeScheme::RadixK, 6));
-    const ImageRGBA got = compositeInMemory(sch, tiles, rule, W, H);
-    EXPECT_LE(maxAbsDifference(got, sequential(tiles, other, rule, W, H)), 1e-5f) << int(rule);
-  }
 }
 
 TEST(CompositeSchedule, OnlyOverlappingPixelsMove) {
