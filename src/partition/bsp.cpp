@@ -229,7 +229,10 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
     for (int64_t y = 1; y <= g[1]; ++y)
       for (int64_t x = 1; x <= g[0]; ++x) {
         const int64_t i = ((z - 1) * g[1] + (y - 1)) * g[0] + (x - 1);
-        const int64_t e = brick_empty.empty() ? 0 : brick_empty[size_t(i)];
+        const Box3* r = limits.region;
+        const bool outside = r && (x - 1 < r->lo[0] || x - 1 >= r->hi[0] || y - 1 < r->lo[1] || y - 1 >= r->hi[1] ||
+                                   z - 1 < r->lo[2] || z - 1 >= r->hi[2]);
+        const int64_t e = outside || (!brick_empty.empty() && brick_empty[size_t(i)]) ? 1 : 0;
         b.empty_prefix[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)] =
             e + b.prefixAt(x - 1, y, z) + b.prefixAt(x, y - 1, z) + b.prefixAt(x, y, z - 1) -
             b.prefixAt(x - 1, y - 1, z) - b.prefixAt(x - 1, y, z - 1) - b.prefixAt(x, y - 1, z - 1) +

@@ -44,9 +44,10 @@ struct PartitionLimits {
   /// terms alone decide (a partition independent of the view).
   const ViewWork* view = nullptr;
   /// Under MPI, this process's region (a box of bricks, mpi/rank_partition.h):
-  /// a node that straddles it is cut at its faces before anything else, so
-  /// no leaf mixes this rank's bricks with another's (the caller marks the
-  /// bricks outside empty). Null: the whole grid is this process's.
+  /// the bricks outside it are other ranks' and count as empty (culled
+  /// unread), and a node that straddles it is cut at its faces before
+  /// anything else, so no leaf mixes this rank's bricks with another's.
+  /// Null: the whole grid is this process's.
   const Box3* region = nullptr;
 };
 

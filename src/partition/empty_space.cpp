@@ -3,7 +3,6 @@
 
 #include "store/cell_ranges.h"
 #include "store/memory_source.h"
-#include "util/error.h"
 
 namespace clvr {
 
@@ -15,17 +14,6 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
   std::vector<uint8_t> out(size_t(src.brickCount()));
   for (int64_t i = 0; i < src.brickCount(); ++i) out[size_t(i)] = brickTransparent(src.brick(i), table);
   return out;
-}
-
-void markOutsideEmpty(const Index3& grid, const Box3& region, std::vector<uint8_t>& empty) {
-  CLVR_CHECK(int64_t(empty.size()) == grid[0] * grid[1] * grid[2]);
-  for (int64_t z = 0; z < grid[2]; ++z)
-    for (int64_t y = 0; y < grid[1]; ++y)
-      for (int64_t x = 0; x < grid[0]; ++x) {
-        const bool inside = x >= region.lo[0] && x < region.hi[0] && y >= region.lo[1] && y < region.hi[1] &&
-                            z >= region.lo[2] && z < region.hi[2];
-        if (!inside) empty[size_t((z * grid[1] + y) * grid[0] + x)] = 1;
-      }
 }
 
 std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table) {

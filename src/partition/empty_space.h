@@ -21,10 +21,6 @@ bool brickTransparent(const BrickInfo& b, const TfTable& table);
 /// brickTransparent for every brick of `src`, by brick index.
 std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& table);
 
-/// Marks every brick outside `region` (a box of the brick grid `grid`) as
-/// empty in `empty` (by brick index): under MPI they are other ranks' bricks.
-void markOutsideEmpty(const Index3& grid, const Box3& region, std::vector<uint8_t>& empty);
-
 /// For the cost model, the fraction of each brick's samples the renderer
 /// takes rather than skips: 0 for a transparent brick (`empty[i]`), else the
 /// fraction of its macro-cells `table` keeps when the source has the cells'

@@ -7,7 +7,6 @@
 
 #include "mpi/rank_device.h"
 #include "mpi/rank_partition.h"
-#include "partition/empty_space.h"
 #include "support/scenes.h"
 
 namespace clvr {
@@ -70,11 +69,9 @@ TEST(RankPartition, SurvivesSerialization) {
 TEST(RankPartition, EachRanksBspStaysInsideItsRegion) {
   auto src = test::fieldVolume("smooth", 64, DType::U8, 16);  // 4^3 bricks
   const Box3 region{{1, 0, 0}, {3, 4, 2}};
-  std::vector<uint8_t> empty(64, 0);
-  markOutsideEmpty(src->brickGrid(), region, empty);
   PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
   lim.region = &region;
-  const BspTree t = buildBsp(*src, lim, empty);
+  const BspTree t = buildBsp(*src, lim, {});  // no brick transparent: only the region decides
   int inside = 0;
   for (const BspLeaf& l : t.leaves) {
     const Box3 in = intersect(l.bricks, region);

@@ -66,9 +66,8 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
                           minimum - plan.fixed_bytes, "; use at least ", minimum));
   const uint64_t block_budget = plan.device_mem - plan.fixed_bytes;
 
-  std::vector<uint8_t> empty =
+  const std::vector<uint8_t> empty =
       s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
-  if (s.region) markOutsideEmpty(src.brickGrid(), *s.region, empty);
 
   PartitionLimits pl;
   if (s.region) {
