@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "render/scene/projection.h"
+#include "mpi/composite_schedule.h"
 #include "render/scene/camera_path.h"
 #include "render/opencl/kernel_variant.h"
 #include "render/scene/shading.h"
@@ -160,7 +161,8 @@ const std::vector<std::string>& renderFlagList() {
       "size",   "eye",    "center", "up",         "orbit",     "fov",       "ortho",        "tf",
       "step",   "ert",    "device-mem", "host-mem", "storage", "filter",    "classify",     "background",
       "device", "reference", "lod", "lod-pixels", "partition", "skip-corrupt", "no-cull", "kernel",
-      "frames", "camera-path", "mode", "iso", "iso-color", "shading", "material", "tf-name", "window"};
+      "frames", "camera-path", "mode", "iso", "iso-color", "shading", "material", "tf-name", "window",
+      "composite"};
   return names;
 }
 
@@ -223,6 +225,7 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
     else if (name == "material") s.material = parseMaterial(v);
     else if (name == "tf-name") r.tf_name = v;
     else if (name == "window") parseWindow(v, r);
+    else if (name == "composite") r.composite = compositeSchemeName(parseCompositeScheme(v));
     else if (name == "background") s.background = parseVec3(v, flag);
     else if (name == "device") r.device = int(parseInteger(v, flag));
     else if (name == "reference") r.reference = parseSwitch(v, flag);

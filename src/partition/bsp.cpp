@@ -123,6 +123,10 @@ struct Builder {
     const int64_t n = bricks.count();
     const int64_t empties = emptyCount(bricks);
     const bool fits_here = fits(bricks);
+    if (limits.region && empties < n)
+      for (int a = 0; a < 3; ++a)
+        for (const int64_t plane : {limits.region->lo[a], limits.region->hi[a]})
+          if (bricks.lo[a] < plane && plane < bricks.hi[a]) return cut(id, bricks, a, plane);
     const auto make_leaf = [&] {
       BspLeaf leaf{bricks, coreOf(bricks), dataOf(bricks), bytesOf(bricks), empties == n};
       if (!leaf.empty) {
@@ -167,14 +171,19 @@ struct Builder {
     }
     CLVR_CHECK(best_axis >= 0);
     if (fits_here && best[0] >= asIs(bricks) * (1.0 - 1e-9)) return make_leaf();
+    return cut(id, bricks, best_axis, best_split);
+  }
+
+  // Makes node `id` an inner node cut at brick `split` on `axis`.
+  int cut(int id, const Box3& bricks, int axis, int64_t split) {
     Box3 lo = bricks, hi = bricks;
-    lo.hi[best_axis] = best_split;
-    hi.lo[best_axis] = best_split;
+    lo.hi[axis] = split;
+    hi.lo[axis] = split;
     const int l = build(lo);
     const int h = build(hi);
     BspNode& node = tree.nodes[size_t(id)];
-    node.axis = best_axis;
-    node.split = best_split;
+    node.axis = axis;
+    node.split = split;
     node.child[0] = l;
     node.child[1] = h;
     return id;
@@ -220,7 +229,10 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
     for (int64_t y = 1; y <= g[1]; ++y)
       for (int64_t x = 1; x <= g[0]; ++x) {
         const int64_t i = ((z - 1) * g[1] + (y - 1)) * g[0] + (x - 1);
-        const int64_t e = brick_empty.empty() ? 0 : brick_empty[size_t(i)];
+        const Box3* r = limits.region;
+        const bool outside = r && (x - 1 < r->lo[0] || x - 1 >= r->hi[0] || y - 1 < r->lo[1] || y - 1 >= r->hi[1] ||
+                                   z - 1 < r->lo[2] || z - 1 >= r->hi[2]);
+        const int64_t e = outside || (!brick_empty.empty() && brick_empty[size_t(i)]) ? 1 : 0;
         b.empty_prefix[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)] =
             e + b.prefixAt(x - 1, y, z) + b.prefixAt(x, y - 1, z) + b.prefixAt(x, y, z - 1) -
             b.prefixAt(x - 1, y - 1, z) - b.prefixAt(x - 1, y, z - 1) - b.prefixAt(x, y - 1, z - 1) +

@@ -43,6 +43,12 @@ struct PartitionLimits {
   /// The view's work per brick (samples, rays); null: the bytes and block
   /// terms alone decide (a partition independent of the view).
   const ViewWork* view = nullptr;
+  /// Under MPI, this process's region (a box of bricks, mpi/rank_partition.h):
+  /// the bricks outside it are other ranks' and count as empty (culled
+  /// unread), and a node that straddles it is cut at its faces before
+  /// anything else, so no leaf mixes this rank's bricks with another's.
+  /// Null: the whole grid is this process's.
+  const Box3* region = nullptr;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.

@@ -82,6 +82,11 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     empty = transparentBricks(src, table);
 
   PartitionLimits pl;
+  if (s.region) {
+    if (s.partition != "semi")
+      throw InputError(fmt("--partition ", s.partition, ": under MPI only 'semi' (the ranks' regions cut its BSP)"));
+    pl.region = &*s.region;
+  }
   // A block is staged in host memory on its way to the device, and the
   // read-ahead wants at least two staging buffers with room left for bricks:
   // blocks stay within a quarter of --host-mem (or one brick).

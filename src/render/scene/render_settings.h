@@ -87,6 +87,10 @@ struct RenderSettings {
   /// distance along the ray (world units) in r, g, b; 2 the unit gradient
   /// there (kernels/shared/shading.h, clvr_iso_out). Opacity stays 1.
   int iso_out = 0;
+  /// Under MPI, the bricks (a box of the brick grid) this rank renders
+  /// (mpi/rank_partition.h); the rest of the volume is other ranks' and is
+  /// neither read nor cast. Unset: the whole volume.
+  std::optional<Box3> region;
   int preint_table_size = 256;  ///< entries per axis of the pre-integrated table
   /// Called with (BSP leaves visited, leaves) as the frame's blocks are
   /// visited (culled ones count too); empty: no reports.
