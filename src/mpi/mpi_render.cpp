@@ -29,6 +29,8 @@
 #include "render/opencl/footprint.h"
 #include "render/opencl/renderer.h"
 #include "render/scene/preintegration.h"
+#include "render/scene/projection.h"
+#include "shared/projection.h"
 #include "util/byte_size.h"
 #include "util/error.h"
 
@@ -61,8 +63,10 @@ struct ViewCosts {
 ViewCosts viewCosts(const BrickSource& src, DeviceContext& dev, const RenderSettings& s) {
   const double step = s.stepFor(src.info().spacing);
   const TfTable table = classificationTable(s, step);
-  const std::vector<uint8_t> empty =
-      s.cull ? transparentBricks(src, table) : std::vector<uint8_t>(size_t(src.brickCount()), 0);
+  // As planRender: the projections count every sample, transparent or not.
+  const std::vector<uint8_t> empty = s.cull && !isProjection(s.mode)
+                                         ? transparentBricks(src, table)
+                                         : std::vector<uint8_t>(size_t(src.brickCount()), 0);
   PartitionLimits pl;
   const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
   pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s);
@@ -114,6 +118,19 @@ int leavesElsewhere(const RenderPlan& plan, const Box3& region) {
   return n;
 }
 
+/// The composited accumulators (v, n) of a projection as colours, as the
+/// Renderer's resolve pass would have made them on one device.
+void resolveProjection(const RenderSettings& s, const BrickSource& src, ImageRGBA& img) {
+  const TfTable table = classificationTable(s, s.stepFor(src.info().spacing));
+  const int mode = projectionKernelMode(s.mode);
+  for (size_t i = 0; i < img.rgba.size(); i += 4) {
+    float rgba[4];
+    clvr_project_resolve(mode, table.entries.data(), table.size, table.lo, table.scale, img.rgba[i], img.rgba[i + 1],
+                         rgba);
+    std::copy(rgba, rgba + 4, &img.rgba[i]);
+  }
+}
+
 }  // namespace
 
 std::vector<Image> renderDistributed(const Volume& volume, const Options& settings, Stats* total) {
@@ -133,9 +150,6 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
     r = parseRenderFlags(settings.items());
     resolveForVolume(r, src, vol.demo);
     if (r.reference) throw InputError("--reference: not under MPI (the reference renders the whole volume in one process)");
-    if (r.settings.mode == RenderMode::Mip || r.settings.mode == RenderMode::Minip ||
-        r.settings.mode == RenderMode::Average)
-      throw InputError("--mode: mip, minip and average do not run under MPI yet (src/mpi/tile_merge.h has their merge rules)");
     cams = r.cameras();
     scheme = !r.composite.empty() ? parseCompositeScheme(r.composite)
              : (size & (size - 1)) == 0 ? CompositeScheme::BinarySwap
@@ -186,6 +200,7 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
     Tile mine = renderer ? cutTile(frame, own) : blankTile(own, rule);
     ExchangeStats ex;
     ImageRGBA img = exchangeAndMerge(schedule, std::move(mine), rule, r.settings.width, r.settings.height, &ex);
+    if (rank == 0 && isProjection(r.settings.mode)) resolveProjection(r.settings, src, img);
     st.blocks_total -= elsewhere;
     if (st.blocks_culled.count("empty")) st.blocks_culled["empty"] -= elsewhere;
     run.addFrame(st, render_s, ex, since(t0));

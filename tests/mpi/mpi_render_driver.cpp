@@ -63,6 +63,11 @@ std::vector<Scene> scenes() {
                false});
   s.push_back({"light-tf-bytes",
                base().set("tf", "[[0,0,0,0,0],[255,1,0.8,0.5,0.04]]").set("orbit", "200,40"), false, true});
+  s.push_back({"mip", base().set("mode", "mip").set("orbit", "60,30"), true, false});
+  s.push_back({"minip", base().set("mode", "minip").set("orbit", "-40,10").set("ortho", "30"), false, false});
+  s.push_back({"average", base().set("mode", "average").set("eye", "5,6,7").set("center", "40,40,40"), false, false});
+  s.push_back({"shaded", base().set("shading", "true").set("orbit", "-70,25"), false, false});
+  s.push_back({"iso", base().set("mode", "iso").set("iso", "120").set("orbit", "150,-20"), true, false});
   s.push_back({"turntable", Options{{"size", "64x64"}, {"tf", "fire"}, {"device-mem", "8M"}, {"frames", "3"}},
                false, false});
   return s;

@@ -533,7 +533,10 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   cl::CommandQueue& q = dev.queue();
   const size_t leaves = plan.tree.leaves.size();
   ImageRGBA img(s.width, s.height);
-  if (projection) projection->resolve(frame.get(), uint64_t(s.width) * uint64_t(s.height), tf.get(), table);
+  // Under MPI (a region) the frame stays accumulators (v, n): rank 0 resolves
+  // them after compositing (mpi/mpi_render.cpp).
+  if (projection && !s.region)
+    projection->resolve(frame.get(), uint64_t(s.width) * uint64_t(s.height), tf.get(), table);
   q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
   std::vector<cl_uint> counts(kCounters), contrib(leaves);
   q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
