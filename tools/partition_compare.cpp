@@ -109,6 +109,10 @@ double predictedSamples(const RenderStats& st) {
 
 /// Each rendered block's prediction against its measured parts.
 void printBlocks(const RenderStats& st) {
+  std::printf("    frame %.1f ms: partition %.1f, blocks measured %.1f (kernel %.1f, composite %.1f, upload %.1f), "
+              "waits for read-ahead %.1f, assembly %.1f, macro-cells %.1f\n",
+              st.total_s * 1e3, st.partition_s * 1e3, measuredBlocks(st) * 1e3, st.kernel_s * 1e3,
+              st.composite_s * 1e3, st.upload_s * 1e3, st.fetch_wait_s * 1e3, st.assemble_s * 1e3, st.cells_s * 1e3);
   std::printf("    %5s %9s %9s %9s %9s %9s %9s %11s %11s %11s\n", "leaf", "pred us", "meas us", "kernel us", "io us",
               "upload us", "rays", "samples", "skipped", "bytes");
   for (const BlockTiming& b : st.block_times)
@@ -271,19 +275,29 @@ int main(int argc, char** argv) {
       warm.device_mem = 256ull << 20;
       renderOpenCL(*sc.src, dev, warm, nullptr);
     }
-    for (const std::string& p : partitions) {
+    // Rounds over all partitions in turn, so that load that comes and goes
+    // falls on every partition alike (machines here are shared and noisy).
+    const auto settingsFor = [&](const std::string& p) {
       RenderSettings s;
       s.width = s.height = 256;
       s.tf = sc.tf;
       s.camera = sc.camera;
       s.partition = p;
       s.device_mem = 256ull << 20;
-      std::vector<double> times;
-      RenderStats st;
-      for (int r = 0; r < repeats; ++r) {
-        renderOpenCL(*sc.src, dev, s, &st);
-        times.push_back(st.total_s);
+      return s;
+    };
+    std::vector<std::vector<double>> round_times(partitions.size());
+    std::vector<RenderStats> last(partitions.size());
+    for (int r = 0; r < repeats; ++r)
+      for (size_t k = 0; k < partitions.size(); ++k) {
+        renderOpenCL(*sc.src, dev, settingsFor(partitions[k]), &last[k]);
+        round_times[k].push_back(last[k].total_s);
       }
+    for (size_t k = 0; k < partitions.size(); ++k) {
+      const std::string& p = partitions[k];
+      const RenderSettings s = settingsFor(p);
+      const RenderStats& st = last[k];
+      std::vector<double>& times = round_times[k];
       std::sort(times.begin(), times.end());
       // Ghost overhead: stored bytes of the rendered blocks over their owned bytes.
       const RenderPlan plan = planRender(*sc.src, dev, s, buildTfTable(s.tf, s.stepFor(sc.src->info().spacing)));

@@ -134,7 +134,7 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   for (BlockTiming& b : blocks) {
     b.rays = 1000, b.samples = 100000, b.skipped = 50000;
     const double var = b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
-    b.kernel_s = used.block_s + 2.0 * var - 1e-5;
+    b.kernel_s = 2.0 * var - 1e-5;
     b.composite_s = 1e-5;
     b.bytes_cached = 200000, b.bytes_uploaded = 400000;
     b.io_s = 1e-9 * double(b.bytes_cached);

@@ -87,12 +87,18 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       throw InputError(fmt("--partition ", s.partition, ": under MPI only 'semi' (the ranks' regions cut its BSP)"));
     pl.region = &*s.region;
   }
-  // A block is staged in host memory on its way to the device, and the
-  // read-ahead wants at least two staging buffers with room left for bricks:
-  // blocks stay within a quarter of --host-mem (or one brick).
+  // A block is staged in host memory on its way to the device, next to a
+  // brick cache of at least one brick: at level 0 alone blocks stay within
+  // --host-mem less the largest brick (or one brick); the read-ahead
+  // double-buffers blocks up to half of --host-mem and assembles larger ones
+  // one at a time. With pyramid levels in use every level keeps a brick
+  // cache, so blocks stay within a quarter.
   uint64_t largest_brick = 0;
   for (int64_t i = 0; i < src.brickCount(); ++i) largest_brick = std::max(largest_brick, src.brick(i).bytes);
-  pl.max_block_bytes = std::min({block_budget, lim.max_alloc, std::max(s.host_mem / 4, largest_brick),
+  const uint64_t staging_room = s.lod != 0                          ? std::max(s.host_mem / 4, largest_brick)
+                                : s.host_mem > 2 * largest_brick ? s.host_mem - largest_brick
+                                                                   : largest_brick;
+  pl.max_block_bytes = std::min({block_budget, lim.max_alloc, staging_room,
                                  maxBlockVoxels(plan.kernel) * uint64_t(dtypeBytes(v.dtype))});
   // The cost model: fixed by the caller, the block term alone (tests: the
   // view-independent model of blocks and bytes), or measured on the device

@@ -44,8 +44,16 @@ struct Probe {
   int image = 64;
 };
 
-/// Kernel seconds (device events, best of `runs`) and samples of a probe.
-void runProbe(DeviceContext& dev, const RenderSettings& base, const Probe& p, double& kernel_s, double& samples) {
+/// What a probe measured: kernel seconds (device events) and frame seconds,
+/// each the best of 3 runs, samples and the blocks rendered.
+struct ProbeRun {
+  double kernel_s = 1e300, total_s = 1e300, samples = 0;
+  int blocks = 0;
+};
+
+/// Renders probe `p` in bricks of `brick` samples, partitioned by `partition`.
+ProbeRun runProbe(DeviceContext& dev, const RenderSettings& base, const Probe& p, int64_t brick = 64,
+                  const std::string& partition = "semi") {
   VolumeInfo v;
   v.dims = {p.nx, p.ny, p.nz};
   v.dtype = DType::U8;
@@ -53,8 +61,9 @@ void runProbe(DeviceContext& dev, const RenderSettings& base, const Probe& p, do
   for (int z = 0; z < p.spot; ++z)
     for (int y = 0; y < p.spot; ++y)
       for (int x = 0; x < p.spot; ++x) data[size_t((z * p.ny + y) * p.nx + x)] = std::byte(255);
-  const MemorySource src(std::move(data), v, 64, 2);
+  const MemorySource src(std::move(data), v, brick, 2);
   RenderSettings s = base;
+  s.partition = partition;
   s.width = s.height = p.image;
   s.cost = CostModel{};  // fixed: no recursion into calibration
   s.mode = RenderMode::Composite;
@@ -75,13 +84,16 @@ void runProbe(DeviceContext& dev, const RenderSettings& base, const Probe& p, do
   s.camera.center = glm::dvec3(cx, cy, 0.0);
   s.camera.up = glm::dvec3(0.0, 1.0, 0.0);
   s.camera.ortho_half_height = 0.5 * double(std::max(p.nx, p.ny) - 1);
-  kernel_s = 1e300;
+  ProbeRun r;
   for (int run = 0; run < 3; ++run) {
     RenderStats st;
     renderOpenCL(src, dev, s, &st);
-    kernel_s = std::min(kernel_s, st.kernel_s);
-    samples = double(st.samples);
+    r.kernel_s = std::min(r.kernel_s, st.kernel_s);
+    r.total_s = std::min(r.total_s, st.total_s);
+    r.samples = double(st.samples);
+    r.blocks = st.blocks_rendered;
   }
+  return r;
 }
 
 double uploadByteSeconds(DeviceContext& dev) {
@@ -104,15 +116,26 @@ CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s) {
   c.block_s = dev.blockOverheadSeconds();
   // Thick and thin blocks over the same rays separate the per-sample from the
   // per-ray term; a block empty but for one corner cell gives the skip term.
-  double t_thick = 0, n_thick = 0, t_thin = 0, n_thin = 0, t_skip = 0, n_skip = 0;
-  runProbe(dev, s, Probe{64, 64, 64, 100, 0, 64}, t_thick, n_thick);
-  runProbe(dev, s, Probe{64, 64, 4, 100, 0, 64}, t_thin, n_thin);
-  runProbe(dev, s, Probe{64, 64, 64, 0, 2, 64}, t_skip, n_skip);
+  const ProbeRun thick = runProbe(dev, s, Probe{64, 64, 64, 100, 0, 64});
+  const ProbeRun thin = runProbe(dev, s, Probe{64, 64, 4, 100, 0, 64});
+  const ProbeRun skip = runProbe(dev, s, Probe{64, 64, 64, 0, 2, 64});
   const double rays = 64.0 * 64.0;
-  c.sample_s = n_thick > n_thin ? std::max(0.0, (t_thick - t_thin) / (n_thick - n_thin)) : 0.0;
-  c.ray_s = std::max(0.0, (t_thin - c.sample_s * n_thin) / rays);
-  const double skipped = std::max(0.0, n_thick - n_skip);
-  c.skip_s = skipped > 0 ? std::max(0.0, (t_skip - c.ray_s * rays - c.sample_s * n_skip) / skipped) : 0.0;
+  c.sample_s = thick.samples > thin.samples
+                   ? std::max(0.0, (thick.kernel_s - thin.kernel_s) / (thick.samples - thin.samples))
+                   : 0.0;
+  c.ray_s = std::max(0.0, (thin.kernel_s - c.sample_s * thin.samples) / rays);
+  const double skipped = std::max(0.0, thick.samples - skip.samples);
+  c.skip_s = skipped > 0 ? std::max(0.0, (skip.kernel_s - c.ray_s * rays - c.sample_s * skip.samples) / skipped) : 0.0;
+  // What one more block costs a frame, end to end: the thick probe as 64
+  // blocks against one. Launches alone (block_s above) leave out the host's
+  // share -- staging, assembly set-up, residency, arguments, the read-ahead's
+  // hand-over -- which on a CPU device competes with the kernels for the
+  // same cores; the extra rays and ghost bytes of 64 blocks are a few
+  // microseconds a block and are left in.
+  const ProbeRun many = runProbe(dev, s, Probe{64, 64, 64, 100, 0, 64}, 16, "uniform:16");
+  const ProbeRun one = runProbe(dev, s, Probe{64, 64, 64, 100, 0, 64}, 16, "uniform:64");
+  if (many.blocks > one.blocks)
+    c.block_s = std::max(c.block_s, (many.total_s - one.total_s) / double(many.blocks - one.blocks));
   c.upload_byte_s = uploadByteSeconds(dev);
   c.cache_byte_s = measureCacheByteSeconds();
   c.read_byte_s = c.cache_byte_s;  // until a store's disk is measured
@@ -321,7 +344,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // What the frame measured against what `used` predicted, per group of terms.
   double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, up = 0, up_bytes = 0;
   for (const BlockTiming& b : blocks) {
-    compute_meas += b.kernel_s + b.composite_s - used.block_s;
+    compute_meas += b.kernel_s + b.composite_s;
     compute_var += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
     if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0) {
       io += b.io_s;
@@ -336,7 +359,8 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   };
   // One factor for the per-ray, per-sample and per-skip terms: a frame's
   // blocks rarely separate them, and the probes fix their proportions.
-  // block_s stays as DeviceContext measured it. Frames with under 0.1 ms of
+  // The device events hold the block's launches too; block_s, the host's
+  // share of a block measured end to end by the probes, stays. Frames with under 0.1 ms of
   // a kind of work are too short to time it.
   if (compute_var > 1e-4 && compute_meas > 0.0) {
     const double k = compute_meas / compute_var;

@@ -554,7 +554,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
     b.t.kernel_s = eventSeconds(f.kernels[b.kernel]);
     b.t.composite_s = eventSeconds(f.composites[b.composite]);
     b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
-    b.t.measured_s = b.t.kernel_s + b.t.composite_s + b.t.io_s + b.t.upload_s;
+    b.t.measured_s = b.t.kernel_s + b.t.composite_s + b.t.io_s + b.t.upload_s + b.t.host_s;
     st.predicted_s += b.t.predicted_s;
     st.block_times.push_back(b.t);
   }
@@ -626,10 +626,12 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
       try {
         if (b.error) std::rethrow_exception(b.error);
         const size_t uploads_before = f.uploads.size();
+        const auto host0 = std::chrono::steady_clock::now();
         cl::Memory& mem = r.uploadBlock(f, t, b, &upload);
         r.castBlock(f, t, mem, *r.cells.at(t.key));
         r.compositeBlock(f, t);
         r.timeBlock(f, t, b, f.uploads.size() > uploads_before);
+        f.timed.back().t.host_s = seconds(host0);
         f.st.blocks_by_lod[t.level]++;
         f.st.blocks_rendered++;
       } catch (const CorruptDataError& e) {
