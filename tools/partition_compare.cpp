@@ -12,7 +12,7 @@
 // of the store: first-frame and turntable time, bytes read and uploaded.
 // With --blocks it also prints every rendered block's predicted and measured
 // terms for the semi-adaptive partition (where the model errs).
-//   partition_compare [--size N] [--repeats R] [--quick] [--blocks]
+//   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]
 //                     [--ooc DIR [--real FILE] [--frames F] [--csv FILE]]
 #include <algorithm>
 #include <chrono>
@@ -249,6 +249,9 @@ int main(int argc, char** argv) {
     else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
   }
   if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, csv);
+  std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
+  if (csv_file)
+    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err\n");
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
               dev.limits().name.c_str(), (long long)n, repeats);
@@ -312,6 +315,10 @@ int main(int argc, char** argv) {
                   owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples, predictedSamples(st),
                   times[times.size() / 2] * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
                   100.0 * medianBlockError(st));
+      if (csv_file)
+        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f\n", sc.name.c_str(), p.c_str(),
+                     st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples,
+                     times[times.size() / 2], st.predicted_s, measuredBlocks(st), medianBlockError(st));
       if (print_blocks && p == "semi") printBlocks(st);
     }
     std::printf("\n");
