@@ -37,13 +37,15 @@ mkdir -p "$out"
 # The view and colour map of each volume and mode, as `clvr render` flags.
 # Colin27 is uint8 with a zero background and brain at 50..130: --window auto
 # (1st to 99th percentile) spans the brain; inferno keeps grey and white
-# matter apart. The demo keeps its own preset.
+# matter apart. Its MIP is seen from the front through an opaque grey ramp
+# over 70..140 (docs/gallery/colin27-mip-tf.json): the brightest white
+# matter along each ray. The demo keeps its own preset.
 declare -A input=([demo]="--demo" [colin27]="$colin")
 declare -A look=(
   [demo:unshaded]="" [demo:shaded]="--shading" [demo:mip]="--mode mip --tf grayscale"
   [demo:iso]="--mode iso --iso 150"
   [colin27:unshaded]="--tf inferno --window auto" [colin27:shaded]="--tf inferno --window auto --shading"
-  [colin27:mip]="--mode mip --tf grayscale --window auto" [colin27:iso]="--mode iso --iso 70 --tf inferno --window auto"
+  [colin27:mip]="--mode mip --tf docs/gallery/colin27-mip-tf.json --orbit 90,0" [colin27:iso]="--mode iso --iso 70 --tf inferno --window auto"
 )
 
 IFS=, read -r -a want <<<"$modes"
