@@ -134,7 +134,7 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   for (BlockTiming& b : blocks) {
     b.rays = 1000, b.samples = 100000, b.skipped = 50000;
     const double var = b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
-    b.kernel_s = 2.0 * var - 1e-5;
+    b.kernel_s = used.block_s + 2.0 * var - 1e-5;
     b.composite_s = 1e-5;
     b.bytes_cached = 200000, b.bytes_uploaded = 400000;
     b.io_s = 1e-9 * double(b.bytes_cached);
@@ -157,6 +157,28 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   const CostModel from_disk = refinedCostModel(used, used, blocks, 1.0, &disk);
   EXPECT_EQ(from_disk.cache_byte_s, used.cache_byte_s);
   EXPECT_NEAR(disk, 1e-9, 1e-21);
+}
+
+TEST(CostModel, RefinementFitsTheBlockTermFromBlocksOfDifferentWork) {
+  const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
+  // Blocks costing exactly 3e-4 s each plus 1.5x their predicted variable
+  // work: the relative least-squares line recovers both.
+  std::vector<BlockTiming> blocks;
+  for (const double samples : {1e4, 1e5, 1e6, 3e6}) {
+    BlockTiming b;
+    b.rays = 500, b.samples = samples, b.skipped = samples / 4;
+    const double var = b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+    b.host_s = 1e-4;
+    b.kernel_s = 3e-4 + 1.5 * var - b.host_s;
+    blocks.push_back(b);
+  }
+  const CostModel c = refinedCostModel(used, used, blocks, 1.0);
+  EXPECT_NEAR(c.block_s, 3e-4, 1e-12);
+  EXPECT_NEAR(c.sample_s, 1.5 * used.sample_s, 1e-18);
+  EXPECT_NEAR(c.ray_s, 1.5 * used.ray_s, 1e-18);
+  // Two blocks do not determine the line: block_s stays, k is the ratio.
+  blocks.resize(2);
+  EXPECT_EQ(refinedCostModel(used, used, blocks, 1.0).block_s, used.block_s);
 }
 
 /// Occupied x-bricks 0, 3 and 4 (the face), empty 1 and 2: the choice is

@@ -339,13 +339,41 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s) {
   return e.model;
 }
 
+namespace {
+
+/// y = a + k x by least squares weighted 1 / y^2, i.e. in relative error
+/// (what the prediction is judged by: a 0.2 ms block counts as much as a
+/// 50 ms one). False when the points do not determine a line with a >= 0,
+/// k > 0.
+bool fitRelative(const std::vector<double>& x, const std::vector<double>& y, double& a, double& k) {
+  double W = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (!(y[i] > 0.0)) continue;
+    const double w = 1.0 / (y[i] * y[i]);
+    W += w, Sx += w * x[i], Sy += w * y[i], Sxx += w * x[i] * x[i], Sxy += w * x[i] * y[i];
+  }
+  const double det = W * Sxx - Sx * Sx;
+  if (x.size() < 3 || !(det > 1e-9 * W * Sxx)) return false;
+  k = (W * Sxy - Sx * Sy) / det;
+  a = (Sy - k * Sx) / W;
+  return std::isfinite(a) && std::isfinite(k) && a >= 0.0 && k > 0.0;
+}
+
+}  // namespace
+
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit) {
-  // What the frame measured against what `used` predicted, per group of terms.
+  // What the frame measured against what `used` predicted, per group of terms:
+  // per block the cast loop's own time plus its kernel and composite events
+  // against the per-ray, per-sample and per-skip prediction; the reads; the
+  // uploads.
+  std::vector<double> var, compute;
   double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, up = 0, up_bytes = 0;
   for (const BlockTiming& b : blocks) {
-    compute_meas += b.kernel_s + b.composite_s;
-    compute_var += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+    compute.push_back(b.kernel_s + b.composite_s + b.host_s);
+    var.push_back(b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s);
+    compute_meas += compute.back() - used.block_s;
+    compute_var += var.back();
     if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0) {
       io += b.io_s;
       cached += double(b.bytes_cached);
@@ -357,16 +385,22 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   const auto blend = [&](double& term, double fit) {
     if (std::isfinite(fit) && fit > 0.0) term = (1.0 - weight) * term + weight * fit;
   };
-  // One factor for the per-ray, per-sample and per-skip terms: a frame's
-  // blocks rarely separate them, and the probes fix their proportions.
-  // The device events hold the block's launches too; block_s, the host's
-  // share of a block measured end to end by the probes, stays. Frames with under 0.1 ms of
-  // a kind of work are too short to time it.
-  if (compute_var > 1e-4 && compute_meas > 0.0) {
-    const double k = compute_meas / compute_var;
-    blend(c.ray_s, used.ray_s * k);
-    blend(c.sample_s, used.sample_s * k);
-    blend(c.skip_s, used.skip_s * k);
+  // One factor k for the per-ray, per-sample and per-skip terms (a frame's
+  // blocks rarely separate them, and the probes fix their proportions) and,
+  // where three or more blocks of different work determine it, the per-block
+  // term as the intercept; else block_s stays and k is the ratio of sums.
+  // Frames with under 0.1 ms of a kind of work are too short to time it.
+  if (compute_var > 1e-4) {
+    double a = used.block_s, k = 0.0;
+    if (fitRelative(var, compute, a, k))
+      blend(c.block_s, a);
+    else
+      k = compute_meas > 0.0 ? compute_meas / compute_var : 0.0;
+    if (k > 0.0) {
+      blend(c.ray_s, used.ray_s * k);
+      blend(c.sample_s, used.sample_s * k);
+      blend(c.skip_s, used.skip_s * k);
+    }
   }
   if (read == 0.0 && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
   if (disk_fit) *disk_fit = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) / read : 0.0;
