@@ -123,23 +123,30 @@ bool agree(const char* what, const Run& cpu, const Run& gpu) {
 
 double rate(const Run& r, double s) { return double(r.samples) / s * 1e-6; }
 
+/// The CPU and GPU variants and the C++ reference on the same frame, each the
+/// best of `repeats` after one untimed render per variant (which builds or
+/// loads its kernel).
+void timeVariantsAndReference(const BrickSource& src, const std::vector<float>& whole, DeviceContext& dev,
+                              const RenderSettings& s, int repeats, Run& cpu, Run& gpu, Run& ref) {
+  renderVariant(src, dev, s, KernelChoice::Cpu, Run{});
+  renderVariant(src, dev, s, KernelChoice::Gpu, Run{});
+  for (int r = 0; r < repeats; ++r) {
+    cpu = renderVariant(src, dev, s, KernelChoice::Cpu, std::move(cpu));
+    gpu = renderVariant(src, dev, s, KernelChoice::Gpu, std::move(gpu));
+    RenderStats st;
+    const double cpu0 = cpuSeconds();
+    ImageRGBA img = renderReference(whole, src.info(), s, &st);
+    st.total_s = st.kernel_s;
+    keepBest(ref, st, std::move(img), cpuSeconds() - cpu0);
+  }
+}
+
 bool dense(DeviceContext& dev, int64_t n, int image, int repeats) {
   const auto src = volume(n, denseField);
   const std::vector<float> whole = readWholeVolume(*src, 4ull << 30);
   const RenderSettings s = settingsFor(image, faint(), false);
   Run cpu, gpu, ref;
-  // One untimed render per variant builds (or loads) its kernel.
-  renderVariant(*src, dev, s, KernelChoice::Cpu, Run{});
-  renderVariant(*src, dev, s, KernelChoice::Gpu, Run{});
-  for (int r = 0; r < repeats; ++r) {
-    cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
-    gpu = renderVariant(*src, dev, s, KernelChoice::Gpu, std::move(gpu));
-    RenderStats st;
-    const double cpu0 = cpuSeconds();
-    ImageRGBA img = renderReference(whole, src->info(), s, &st);
-    st.total_s = st.kernel_s;
-    keepBest(ref, st, std::move(img), cpuSeconds() - cpu0);
-  }
+  timeVariantsAndReference(*src, whole, dev, s, repeats, cpu, gpu, ref);
   std::printf("dense %lld^3 uint8 into %dx%d (best of %d)\n", (long long)n, image, image, repeats);
   std::printf("  %-10s %12s %9s %9s %9s %11s %11s %11s %9s %9s\n", "variant", "samples", "kernel s", "wall s", "cpu s",
               "Ms/s kernel", "Ms/s wall", "Ms/cpu-s", "vs ref", "vs ref cpu");
@@ -230,17 +237,7 @@ bool projectionRates(DeviceContext& dev, int64_t n, int image, int repeats) {
     RenderSettings s = settingsFor(image, loadTransferFunction("fire", 0, 255), false);
     s.mode = m;
     Run cpu, gpu, ref;
-    renderVariant(*src, dev, s, KernelChoice::Cpu, Run{});
-    renderVariant(*src, dev, s, KernelChoice::Gpu, Run{});
-    for (int r = 0; r < repeats; ++r) {
-      cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
-      gpu = renderVariant(*src, dev, s, KernelChoice::Gpu, std::move(gpu));
-      RenderStats st;
-      const double cpu0 = cpuSeconds();
-      ImageRGBA img = renderReference(whole, src->info(), s, &st);
-      st.total_s = st.kernel_s;
-      keepBest(ref, st, std::move(img), cpuSeconds() - cpu0);
-    }
+    timeVariantsAndReference(*src, whole, dev, s, repeats, cpu, gpu, ref);
     std::printf("  %-8s cpu %10llu samples %8.4f s (%7.1f Msamples/s, %7.1f per cpu-s)   gpu %8.4f s (%7.1f "
                 "Msamples/s)   reference %8.4f s (%7.1f Msamples/s, %7.1f per cpu-s)\n",
                 projectionName(m), (unsigned long long)cpu.samples, cpu.kernel_s, rate(cpu, cpu.kernel_s),

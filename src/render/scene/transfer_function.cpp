@@ -115,16 +115,20 @@ TransferFunction loadTransferFunction(const std::string& arg, double vlo, double
   return loadTransferFunction(arg, "", std::nullopt, vlo, vhi);
 }
 
-TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
-  CLVR_CHECK(size >= 2 && !tf.points.empty() && step > 0.0);
+namespace {
+
+/// The table of `size` entries from lo() to hi(): premultiplied colour at
+/// the opacity `alpha(a)` makes of each value's opacity a.
+template <typename Alpha>
+TfTable sampledTable(const TransferFunction& tf, int size, Alpha alpha) {
   TfTable t;
   t.entries.resize(size_t(size));
   const double lo = tf.lo(), hi = tf.hi();
   for (int i = 0; i < size; ++i) {
     const double v = hi > lo ? lo + (hi - lo) * double(i) / double(size - 1) : lo;
     const auto c = tf.evaluate(v);
-    const double alpha = 1.0 - std::pow(1.0 - c[3], step / tf.unit_distance);
-    t.entries[size_t(i)] = {float(c[0] * alpha), float(c[1] * alpha), float(c[2] * alpha), float(alpha)};
+    const double a = alpha(c[3]);
+    t.entries[size_t(i)] = {float(c[0] * a), float(c[1] * a), float(c[2] * a), float(a)};
   }
   t.lo = float(lo);
   t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
@@ -133,21 +137,16 @@ TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
   return t;
 }
 
+}  // namespace
+
+TfTable buildTfTable(const TransferFunction& tf, double step, int size) {
+  CLVR_CHECK(size >= 2 && !tf.points.empty() && step > 0.0);
+  return sampledTable(tf, size, [&](double a) { return 1.0 - std::pow(1.0 - a, step / tf.unit_distance); });
+}
+
 TfTable buildUncorrectedTfTable(const TransferFunction& tf, int size) {
   CLVR_CHECK(size >= 2 && !tf.points.empty());
-  TfTable t;
-  t.entries.resize(size_t(size));
-  const double lo = tf.lo(), hi = tf.hi();
-  for (int i = 0; i < size; ++i) {
-    const double v = hi > lo ? lo + (hi - lo) * double(i) / double(size - 1) : lo;
-    const auto c = tf.evaluate(v);
-    t.entries[size_t(i)] = {float(c[0] * c[3]), float(c[1] * c[3]), float(c[2] * c[3]), float(c[3])};
-  }
-  t.lo = float(lo);
-  t.scale = hi > lo ? float(double(size - 1) / (hi - lo)) : 0.0f;
-  t.size = size;
-  t.indexOpacity();
-  return t;
+  return sampledTable(tf, size, [](double a) { return a; });
 }
 
 // Prefix counts: out[k] = number of non-zero flags among the first k.
