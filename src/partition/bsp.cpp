@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "partition/alternatives.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -40,6 +41,10 @@ void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits&
 }
 
 namespace {
+
+// Regular grids with more blocks than this are not priced against the tree
+// (pricing is linear in blocks; grids that fine are never the cheapest).
+constexpr int64_t kMaxGridCandidateBlocks = 4096;
 
 struct Builder {
   const BrickSource& src;
@@ -239,6 +244,32 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
             b.prefixAt(x - 1, y - 1, z - 1);
       }
   b.build(Box3{{0, 0, 0}, g});
+  if (!limits.region) {
+    // Regular grids are BSP trees too: where the model prices one below the
+    // greedy tree (dense data whose best cut is no empty space, only smaller
+    // blocks), the grid is the partition.
+    const auto total = [](const BspTree& t) {
+      double sum = 0.0;
+      for (const BspLeaf& l : t.leaves) sum += l.predicted_s;
+      return sum;
+    };
+    double best = total(tree);
+    const int64_t longest = std::max({g[0], g[1], g[2]});
+    for (int64_t per = 1; per < longest; per *= 2) {
+      if ((g[0] + per - 1) / per * ((g[1] + per - 1) / per) * ((g[2] + per - 1) / per) > kMaxGridCandidateBlocks)
+        continue;
+      BspTree grid = buildUniform(src, per * src.brickSize(), brick_empty);
+      if (!std::all_of(grid.leaves.begin(), grid.leaves.end(),
+                       [&](const BspLeaf& l) { return l.empty || b.fits(l.bricks); }))
+        continue;
+      predictLeaves(grid, src, limits);
+      const double cost = total(grid);
+      if (cost < best * (1.0 - 1e-9)) {
+        best = cost;
+        tree = std::move(grid);
+      }
+    }
+  }
   return tree;
 }
 

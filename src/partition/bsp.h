@@ -22,7 +22,11 @@
 // at its best plane; a node that fits is cut only when its best plane's
 // potential is below the node's own cost as one block - when it separates
 // enough empty space to pay for more blocks. A wholly
-// empty node is a culled leaf.
+// empty node is a culled leaf. Last, the finished tree is priced against the
+// regular grids of 2^k bricks per block edge that fit the limits (they are
+// BSP trees too, and where the data is dense the greedy planes, which look
+// for empty space, can miss the smaller blocks a grid gives): the cheapest
+// by the model is the partition.
 #pragma once
 
 #include <cstdint>

@@ -4,6 +4,7 @@
 // its leaves equal to the hand-computed ones.
 #include <gtest/gtest.h>
 
+#include "partition/alternatives.h"
 #include "partition/bsp.h"
 #include "partition/cost_model.h"
 #include "partition/empty_space.h"
@@ -255,6 +256,74 @@ TEST(CostModel, TheBspPicksThePartitionAHandComputationPicks) {
   t = buildBsp(*s.src, lim, s.empty);
   EXPECT_EQ(renderedLeaves(t, &predicted), 1);
   EXPECT_NEAR(predicted, h.one_block, 1e-9 * h.one_block);
+}
+
+double predictedTotal(const BspTree& t) {
+  double sum = 0.0;
+  for (const BspLeaf& l : t.leaves) sum += l.predicted_s;
+  return sum;
+}
+
+TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
+  // Random scenes (blobs of occupied bricks in an 8^3 grid), random costs and
+  // block limits: whatever the model, the tree it picks is predicted no
+  // dearer than the whole volume as one block (where that fits) or any
+  // regular grid of 2^k bricks per block edge that fits the limits. (The
+  // greedy tree alone loses to a grid in 3 of these 400 scenes, by up to 7%.)
+  VolumeInfo v;
+  v.dims = {128, 128, 128};
+  const MemorySource src(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 16, 2);
+  CameraSpec spec;
+  spec.eye = glm::dvec3(-150, -220, 260);
+  spec.center = glm::dvec3(63.5, 63.5, 63.5);
+  spec.up = glm::dvec3(0, 0, 1);
+  const ResolvedCamera cam = resolveCamera(spec, v, 128, 128);
+  uint64_t rng = 12345;
+  const auto uniform01 = [&] {
+    rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+    return double(rng >> 11) * 0x1.0p-53;
+  };
+  const Index3 g = src.brickGrid();
+  int grids_priced = 0, cut_scenes = 0;
+  for (int scene = 0; scene < 400; ++scene) {
+    std::vector<uint8_t> empty(size_t(src.brickCount()), 1);
+    std::vector<float> occupied(size_t(src.brickCount()), 0.0f);
+    const int blobs = 1 + int(uniform01() * 4);
+    for (int k = 0; k < blobs; ++k) {
+      const glm::dvec3 c(uniform01() * 8, uniform01() * 8, uniform01() * 8);
+      const double r = 0.8 + uniform01() * 3.0;
+      for (int64_t z = 0; z < g[2]; ++z)
+        for (int64_t y = 0; y < g[1]; ++y)
+          for (int64_t x = 0; x < g[0]; ++x)
+            if (glm::length(glm::dvec3(x + 0.5, y + 0.5, z + 0.5) - c) < r) {
+              empty[size_t(src.brickIndex({x, y, z}))] = 0;
+              occupied[size_t(src.brickIndex({x, y, z}))] = float(0.2 + 0.8 * uniform01());
+            }
+    }
+    const ViewWork w(src, cam, 0.5, occupied);
+    PartitionLimits lim{uint64_t((0.1 + uniform01()) * double(v.voxelCount())), {1 << 20, 1 << 20, 1 << 20}};
+    lim.view = &w;
+    const auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, uniform01()); };
+    lim.cost = CostModel{log_uniform(1e-6, 1e-2), log_uniform(1e-10, 1e-6), log_uniform(1e-10, 1e-7),
+                         log_uniform(1e-11, 1e-8), 0.0, log_uniform(1e-11, 1e-8), log_uniform(1e-11, 1e-8)};
+    const BspTree tree = buildBsp(src, lim, empty);
+    const double chosen = predictedTotal(tree);
+    int rendered = 0;
+    for (const BspLeaf& l : tree.leaves) rendered += l.empty ? 0 : 1;
+    cut_scenes += rendered > 1 ? 1 : 0;
+    for (int64_t per = 1; per <= 8; per *= 2) {
+      BspTree grid = buildUniform(src, per * 16, empty);
+      bool fits = true;
+      for (const BspLeaf& l : grid.leaves) fits = fits && (l.empty || l.bytes <= lim.max_block_bytes);
+      if (!fits) continue;
+      ++grids_priced;
+      predictLeaves(grid, src, lim);
+      EXPECT_LE(chosen, predictedTotal(grid) * (1.0 + 1e-9)) << "scene " << scene << ", grid of " << per << "^3 bricks";
+    }
+  }
+  // The scenes must exercise the rule: grids priced, trees that cut.
+  EXPECT_GT(grids_priced, 40);
+  EXPECT_GT(cut_scenes, 10);
 }
 
 }  // namespace

@@ -30,6 +30,9 @@
 namespace clvr {
 namespace {
 
+/// The least weight a frame gets in the running mean of refinements.
+constexpr double kMinRefitWeight = 0.1;
+
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -417,8 +420,12 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   if (it == m.by_key.end()) return;
   Models::Entry& e = it->second;
   // The probes' figures are idealised (one block, nothing else running):
-  // the first frame replaces them, later frames average in.
-  const double w = e.refits == 0 ? 1.0 : 0.5;
+  // the first frame replaces them; later frames make a running mean (weight
+  // 1/(n+1) for frame n), down to a floor that still follows a change of
+  // load. A heavier weight let single noisy frames swing the model by tens
+  // of percent, so the same scene was partitioned differently from one
+  // render to the next.
+  const double w = e.refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(e.refits + 1));
   double disk_fit = 0.0;
   e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit);
   if (src && disk_fit > 0.0) {
