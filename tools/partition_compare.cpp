@@ -9,7 +9,8 @@
 // converted once) as a store under DIR and renders an 8-frame turntable per
 // partition from disk with a cold page cache (caches dropped before each
 // partition when /proc/sys/vm/drop_caches is writable), --host-mem a quarter
-// of the store: first-frame and turntable time, bytes read and uploaded.
+// of the store: first-frame and turntable time (medians of --repeats rounds,
+// 1 unless given, each round every partition in turn), bytes read and uploaded.
 // With --blocks it also prints every rendered block's predicted and measured
 // terms for the semi-adaptive partition (where the model errs).
 //   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]
@@ -141,7 +142,8 @@ std::unique_ptr<StoreSource> storeOf(const std::string& dir, const RegionReader&
 
 /// The out-of-core comparison: each scene from disk, every partition, an
 /// F-frame turntable, cold page cache per partition.
-int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int frames, const std::string& csv_path) {
+int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int frames, int repeats,
+                 const std::string& csv_path) {
   DeviceContext dev;
   std::filesystem::create_directories(dir);
   struct OocScene {
@@ -170,7 +172,8 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
   if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,predicted_s,measured_s\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
-              "quarter of the store, --device-mem half\n\n", cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames);
+              "quarter of the store, --device-mem half; medians of %d rounds\n\n",
+              cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
   std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s\n", "scene", "partition", "blocks", "first s", "turntable s",
               "bytes read", "uploaded", "pred s", "meas s");
   std::vector<std::string> partitions{"semi", "octree"};
@@ -184,44 +187,74 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     StoreSource store(scenes.front().store->path());
     Renderer(std::vector<const BrickSource*>{&store}, dev, s).render(s.camera, nullptr);
   }
-  for (const OocScene& sc : scenes) {
+  // One turntable of partition p on scene sc from a cold page cache.
+  struct Run {
+    bool ok = false;
+    std::string error;
+    int blocks = 0;
+    double first = 0, all = 0, pred = 0, meas = 0;
+    uint64_t read = 0, uploaded = 0;
+  };
+  const auto turntableRun = [&](const OocScene& sc, const std::string& p) {
     const uint64_t bytes = sc.store->info().bytes();
+    RenderSettings s;
+    s.width = s.height = 256;
+    s.tf = sc.tf;
+    s.partition = p;
+    s.camera.azimuth = 35;
+    s.camera.elevation = 25;
+    s.host_mem = std::max<uint64_t>(bytes / 4, 4u << 20);
+    s.device_mem = std::max<uint64_t>(bytes / 2, 8u << 20);
+    const std::vector<CameraSpec> cams = turntable(s.camera, frames);
+    if (cold) dropCaches();
+    StoreSource store(sc.store->path());  // a fresh source: no ranges kept from the last run
+    Run run;
+    try {
+      Renderer r({&store}, dev, s);
+      for (size_t k = 0; k < cams.size(); ++k) {
+        RenderStats st;
+        r.render(cams[k], &st);
+        if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.predicted_s,
+                    run.meas = measuredBlocks(st);
+        run.all += st.total_s;
+        run.read += st.bytes_read;
+        run.uploaded += st.bytes_uploaded;
+      }
+      run.ok = true;
+    } catch (const std::exception& e) {
+      run.error = e.what();
+    }
+    return run;
+  };
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  for (const OocScene& sc : scenes) {
     // The disk's speed is measured (or read from the cache) on a store's first
     // plan: do it now, so that it is not charged to the first partition run.
     sourceDiskByteSeconds(*sc.store, 0.0);
-    for (const std::string& p : partitions) {
-      RenderSettings s;
-      s.width = s.height = 256;
-      s.tf = sc.tf;
-      s.partition = p;
-      s.camera.azimuth = 35;
-      s.camera.elevation = 25;
-      s.host_mem = std::max<uint64_t>(bytes / 4, 4u << 20);
-      s.device_mem = std::max<uint64_t>(bytes / 2, 8u << 20);
-      const std::vector<CameraSpec> cams = turntable(s.camera, frames);
-      if (cold) dropCaches();
-      StoreSource store(sc.store->path());  // a fresh source: no ranges kept from the last run
-      try {
-        Renderer r({&store}, dev, s);
-        double first = 0, all = 0, pred = 0, meas = 0;
-        uint64_t read = 0, uploaded = 0;
-        int blocks = 0;
-        for (size_t k = 0; k < cams.size(); ++k) {
-          RenderStats st;
-          r.render(cams[k], &st);
-          if (k == 0) first = st.total_s, blocks = st.blocks_rendered, pred = st.predicted_s, meas = measuredBlocks(st);
-          all += st.total_s;
-          read += st.bytes_read;
-          uploaded += st.bytes_uploaded;
-        }
-        std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f\n", sc.name.c_str(), p.c_str(), blocks, first,
-                    all, (unsigned long long)read, (unsigned long long)uploaded, pred, meas);
-        if (csv)
-          std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f\n", sc.name.c_str(), p.c_str(), blocks, first, all,
-                       (unsigned long long)read, (unsigned long long)uploaded, pred, meas);
-      } catch (const std::exception& e) {
-        std::printf("%-16s %-12s %s\n", sc.name.c_str(), p.c_str(), e.what());
+    // Rounds over all partitions in turn (as in core): load that comes and
+    // goes falls on every partition alike; each time is the median of rounds.
+    std::vector<std::vector<Run>> runs(partitions.size());
+    for (int round = 0; round < repeats; ++round)
+      for (size_t k = 0; k < partitions.size(); ++k) runs[k].push_back(turntableRun(sc, partitions[k]));
+    for (size_t k = 0; k < partitions.size(); ++k) {
+      const std::string& p = partitions[k];
+      const Run& last = runs[k].back();
+      if (!last.ok) {
+        std::printf("%-16s %-12s %s\n", sc.name.c_str(), p.c_str(), last.error.c_str());
+        continue;
       }
+      std::vector<double> first, all;
+      for (const Run& r : runs[k]) first.push_back(r.first), all.push_back(r.all);
+      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f\n", sc.name.c_str(), p.c_str(), last.blocks,
+                  median(first), median(all), (unsigned long long)last.read, (unsigned long long)last.uploaded,
+                  last.pred, last.meas);
+      if (csv)
+        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f\n", sc.name.c_str(), p.c_str(), last.blocks,
+                     median(first), median(all), (unsigned long long)last.read, (unsigned long long)last.uploaded,
+                     last.pred, last.meas);
       std::fflush(stdout);
     }
     std::printf("\n");
@@ -234,7 +267,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
 
 int main(int argc, char** argv) {
   int64_t n = 256;
-  int repeats = 3, frames = 8;
+  int repeats = 3, frames = 8, ooc_repeats = 0;
   bool print_blocks = false;
   std::string ooc, real, csv;
   for (int i = 1; i < argc; ++i) {
@@ -242,13 +275,13 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--quick")) n = 64, repeats = 1, frames = 2;
     else if (!std::strcmp(argv[i], "--blocks")) print_blocks = true;
     else if (has && !std::strcmp(argv[i], "--size")) n = std::atoll(argv[++i]);
-    else if (has && !std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[++i]);
+    else if (has && !std::strcmp(argv[i], "--repeats")) repeats = ooc_repeats = std::atoi(argv[++i]);
     else if (has && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
     else if (has && !std::strcmp(argv[i], "--ooc")) ooc = argv[++i];
     else if (has && !std::strcmp(argv[i], "--real")) real = argv[++i];
     else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
   }
-  if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, csv);
+  if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv);
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
     std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err\n");

@@ -69,7 +69,7 @@ ViewCosts viewCosts(const BrickSource& src, DeviceContext& dev, const RenderSett
                                          : std::vector<uint8_t>(size_t(src.brickCount()), 0);
   PartitionLimits pl;
   const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
-  pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s);
+  pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s, &src);
   const ViewWork view(src, resolveCamera(s.camera, src.info(), s.width, s.height), step,
                       brickOccupancy(src, empty, table), brickBytesOnDisk(src));
   pl.view = &view;

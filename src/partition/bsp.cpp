@@ -28,6 +28,7 @@ BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const
     w.skipped = limits.view->skipped(bricks);
     w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
     w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
+    w.disk_reads = limits.view->diskReads(bricks);
   }
   return w;
 }

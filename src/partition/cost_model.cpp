@@ -14,18 +14,19 @@ namespace clvr {
 double predictSeconds(const CostModel& c, const BlockWork& w) {
   return c.block_s + w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s +
          double(w.bytes_read) * c.read_byte_s + double(w.bytes_cached) * c.cache_byte_s +
-         double(w.bytes_uploaded) * c.upload_byte_s;
+         double(w.bytes_uploaded) * c.upload_byte_s + w.disk_reads * c.read_op_s;
 }
 
 nlohmann::json costModelJson(const CostModel& c) {
   return {{"block_s", c.block_s},         {"ray_s", c.ray_s},           {"sample_s", c.sample_s},
           {"skip_s", c.skip_s},           {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
-          {"upload_byte_s", c.upload_byte_s}};
+          {"upload_byte_s", c.upload_byte_s}, {"read_op_s", c.read_op_s}};
 }
 
 CostModel costModelFromJson(const nlohmann::json& j) {
-  return CostModel{j.at("block_s"),     j.at("ray_s"),        j.at("sample_s"),     j.at("skip_s"),
-                   j.at("read_byte_s"), j.at("cache_byte_s"), j.at("upload_byte_s")};
+  // read_op_s came later: models cached before it have none (0: no latency term).
+  return CostModel{j.at("block_s"),     j.at("ray_s"),        j.at("sample_s"),      j.at("skip_s"),
+                   j.at("read_byte_s"), j.at("cache_byte_s"), j.at("upload_byte_s"), j.value("read_op_s", 0.0)};
 }
 
 void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi) {
@@ -115,7 +116,7 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
   CLVR_CHECK(!attenuation || int64_t(attenuation->extinction.size()) == g[0] * g[1] * g[2]);
   CLVR_CHECK(on_disk.empty() || int64_t(on_disk.size()) == g[0] * g[1] * g[2]);
   const size_t n = size_t((g[0] + 1) * (g[1] + 1) * (g[2] + 1));
-  for (auto* p : {&taken_, &skipped_, &disk_, &cached_}) p->assign(n, 0.0);
+  for (auto* p : {&taken_, &skipped_, &disk_, &cached_, &reads_}) p->assign(n, 0.0);
   const auto at = [&](std::vector<double>& p, int64_t x, int64_t y, int64_t z) -> double& {
     return p[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)];
   };
@@ -130,10 +131,10 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
                          (attenuation ? aliveFraction(src, cam, *attenuation, b.lo) : 1.0);
         const double f = occupied.empty() ? 1.0 : double(occupied[i]);
         const double bytes = double(src.brick(int64_t(i)).bytes), d = on_disk.empty() ? 0.0 : double(on_disk[i]);
-        const double own4[4] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d)};
+        const double own5[5] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d), d > 0.0 ? 1.0 : 0.0};
         int k = 0;
-        for (auto* p : {&taken_, &skipped_, &disk_, &cached_}) {
-          const double own = own4[k++];
+        for (auto* p : {&taken_, &skipped_, &disk_, &cached_, &reads_}) {
+          const double own = own5[k++];
           at(*p, x, y, z) = own + at(*p, x - 1, y, z) + at(*p, x, y - 1, z) + at(*p, x, y, z - 1) -
                             at(*p, x - 1, y - 1, z) - at(*p, x - 1, y, z - 1) - at(*p, x, y - 1, z - 1) +
                             at(*p, x - 1, y - 1, z - 1);

@@ -7,6 +7,7 @@
 // + bytes_read * read_byte_s       bytes read from disk
 // + bytes_cached * cache_byte_s    bytes read from the page cache
 // + bytes_uploaded * upload_byte_s bytes copied to the device
+// + disk_reads * read_op_s         bricks read from disk (each read's latency)
 // and the per-view estimate of a block's work that the terms multiply. The
 // BSP (bsp.h) chooses its planes and its number of blocks by this cost.
 #pragma once
@@ -32,6 +33,9 @@ struct CostModel {
   double read_byte_s = 1e-9;
   double cache_byte_s = 1e-9;
   double upload_byte_s = 0.0;
+  /// Per brick read from disk: the latency a cold read pays over its bytes
+  /// (a block of one small brick is latency, a large one bandwidth).
+  double read_op_s = 0.0;
 };
 
 /// The work one block does for one view.
@@ -42,6 +46,7 @@ struct BlockWork {
   uint64_t bytes_read = 0;    ///< from disk
   uint64_t bytes_cached = 0;  ///< from the page cache
   uint64_t bytes_uploaded = 0;
+  double disk_reads = 0.0;    ///< bricks with bytes on disk (one read each)
 };
 
 /// The model as JSON (--stats' cost.model, the calibration cache) and back;
@@ -89,13 +94,15 @@ class ViewWork {
   /// Bytes of the bricks in `bricks` (ghosts included) on disk, and in the page cache.
   double diskBytes(const Box3& bricks) const { return sum(disk_, bricks); }
   double cachedBytes(const Box3& bricks) const { return sum(cached_, bricks); }
+  /// Bricks in `bricks` with any bytes on disk.
+  double diskReads(const Box3& bricks) const { return sum(reads_, bricks); }
 
  private:
   double sum(const std::vector<double>& prefix, const Box3& b) const;
   const BrickSource& src_;
   ResolvedCamera cam_;
   Index3 grid_;
-  std::vector<double> taken_, skipped_, disk_, cached_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
+  std::vector<double> taken_, skipped_, disk_, cached_, reads_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
 };
 
 /// The world box [lo, hi] of the samples a block of `bricks` owns (the upper

@@ -36,7 +36,8 @@ nlohmann::json RenderStats::toJson() const {
   for (const BlockTiming& b : block_times) {
     times.push_back({{"leaf", b.leaf}, {"predicted_s", b.predicted_s}, {"measured_s", b.measured_s}, {"host_s", b.host_s},
                      {"kernel_s", b.kernel_s}, {"io_s", b.io_s}, {"upload_s", b.upload_s}, {"rays", b.rays},
-                     {"samples", b.samples}, {"skipped", b.skipped}, {"bytes", b.bytes}});
+                     {"samples", b.samples}, {"skipped", b.skipped}, {"disk_reads", b.disk_reads},
+                     {"bytes", b.bytes}});
     measured += b.measured_s;
   }
   j["blocks"]["times"] = times;

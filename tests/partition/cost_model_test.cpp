@@ -40,10 +40,12 @@ ResolvedCamera orthoView(const VolumeInfo& v, const glm::dvec3& offset, const gl
 ResolvedCamera topView(const VolumeInfo& v) { return orthoView(v, {0, 0, 100}, {0, 1, 0}, 256); }
 
 TEST(CostModel, PredictsTheWeightedSumOfTheWork) {
-  const CostModel c{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0};
+  const CostModel c{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
   BlockWork w;
   w.rays = 10, w.samples = 100, w.skipped = 1000, w.bytes_read = 7, w.bytes_cached = 11, w.bytes_uploaded = 13;
-  EXPECT_DOUBLE_EQ(predictSeconds(c, w), 1 + 2 * 10 + 3 * 100 + 4 * 1000 + 5 * 7 + 6 * 11 + 7 * 13);
+  w.disk_reads = 3;
+  EXPECT_DOUBLE_EQ(predictSeconds(c, w), 1 + 2 * 10 + 3 * 100 + 4 * 1000 + 5 * 7 + 6 * 11 + 7 * 13 + 8 * 3);
+  EXPECT_DOUBLE_EQ(costModelFromJson(costModelJson(c)).read_op_s, 8.0);
 }
 
 TEST(CostModel, ParallelSamplesAreTheVolumeOverStepTimesPixelArea) {
@@ -127,6 +129,25 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
   EXPECT_NEAR(r[0], exact, 1e-4);
 }
 
+TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {
+  const auto src = slabVolume();
+  const ResolvedCamera cam = topView(src->info());
+  // Brick 0 wholly on disk, brick 1 half (part of it in the page cache), the rest cached.
+  std::vector<float> on_disk(size_t(src->brickCount()), 0.0f);
+  on_disk[size_t(src->brickIndex({0, 0, 0}))] = 1.0f;
+  on_disk[size_t(src->brickIndex({1, 0, 0}))] = 0.5f;
+  const ViewWork w(*src, cam, 0.5, {}, on_disk);
+  const Box3 all{{0, 0, 0}, src->brickGrid()};
+  const double b0 = double(src->brick(src->brickIndex({0, 0, 0})).bytes);
+  const double b1 = double(src->brick(src->brickIndex({1, 0, 0})).bytes);
+  EXPECT_DOUBLE_EQ(w.diskReads(all), 2.0);
+  EXPECT_DOUBLE_EQ(w.diskBytes(all), b0 + 0.5 * b1);
+  EXPECT_DOUBLE_EQ(w.diskReads(Box3{{2, 0, 0}, src->brickGrid()}), 0.0);
+  PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
+  lim.view = &w;
+  EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 1, 1}}).disk_reads, 2.0);
+}
+
 TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
   // Two blocks whose kernels took twice the variable terms' prediction,
@@ -158,6 +179,13 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   const CostModel from_disk = refinedCostModel(used, used, blocks, 1.0, &disk);
   EXPECT_EQ(from_disk.cache_byte_s, used.cache_byte_s);
   EXPECT_NEAR(disk, 1e-9, 1e-21);
+  // Reads counted: the bandwidth stays `used`'s, the rest is latency per read
+  // (200000 bytes took 2e-4 s, of which 1e-9 s per byte is bandwidth).
+  for (BlockTiming& b : blocks) b.disk_reads = 4, b.io_s = 2e-4 + 3.2e-4;
+  const CostModel counted = refinedCostModel(used, used, blocks, 1.0, &disk);
+  EXPECT_EQ(disk, 0.0);
+  EXPECT_NEAR(counted.read_op_s, 8e-5, 1e-15);
+  EXPECT_EQ(counted.read_byte_s, used.read_byte_s);
 }
 
 TEST(CostModel, RefinementFitsTheBlockTermFromBlocksOfDifferentWork) {

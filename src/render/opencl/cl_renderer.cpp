@@ -104,7 +104,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   // view-independent model of blocks and bytes), or measured on the device
   // with the view's work per brick.
   const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
-  pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s);
+  pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s, &src);
   std::unique_ptr<ViewWork> view;
   if (!blocks_only) {
     const std::vector<float> on_disk = brickBytesOnDisk(src);

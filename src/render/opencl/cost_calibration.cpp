@@ -254,11 +254,17 @@ Models& models() {
   return m;
 }
 
-std::string modelKey(DeviceContext& dev, const RenderSettings& s) {
+std::string modelKey(DeviceContext& dev, const RenderSettings& s, const BrickSource* src) {
   // Each mode (and shading) keeps its own model: they start from the same
-  // probes (composite, unshaded), and their frames refine them apart.
+  // probes (composite, unshaded), and their frames refine them apart. So do
+  // data in memory and data read from files: read-ahead threads that wait on
+  // the disk leave the kernels other cores than threads that copy memory, so
+  // the same block costs differently, and one model refined by both kinds of
+  // frame fitted neither.
+  const bool memory = dynamic_cast<const MemorySource*>(src) != nullptr;
   return fmt(dev.limits().name, "|", dev.limits().platform, "|", int(s.storage), "|", int(s.filter), "|",
-             int(s.classify), "|", int(s.kernel), "|", int(s.mode), "|", int(s.shading));
+             int(s.classify), "|", int(s.kernel), "|", int(s.mode), "|", int(s.shading), "|",
+             memory ? "memory" : "file");
 }
 
 std::string bricksPath(const BrickSource& src) {
@@ -268,9 +274,9 @@ std::string bricksPath(const BrickSource& src) {
 
 /// Whether any term moved by more than `rel` of itself.
 bool movedBy(const CostModel& a, const CostModel& b, double rel) {
-  const double ta[] = {a.block_s, a.ray_s, a.sample_s, a.skip_s, a.cache_byte_s, a.upload_byte_s};
-  const double tb[] = {b.block_s, b.ray_s, b.sample_s, b.skip_s, b.cache_byte_s, b.upload_byte_s};
-  for (int i = 0; i < 6; ++i)
+  const double ta[] = {a.block_s, a.ray_s, a.sample_s, a.skip_s, a.cache_byte_s, a.upload_byte_s, a.read_op_s};
+  const double tb[] = {b.block_s, b.ray_s, b.sample_s, b.skip_s, b.cache_byte_s, b.upload_byte_s, b.read_op_s};
+  for (int i = 0; i < 7; ++i)
     if (std::abs(ta[i] - tb[i]) > rel * std::max(std::abs(ta[i]), std::abs(tb[i]))) return true;
   return false;
 }
@@ -323,9 +329,9 @@ double sourceDiskByteSeconds(const BrickSource& src, double fallback) {
   return it->second > 0.0 ? it->second : fallback;
 }
 
-CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s) {
+CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const BrickSource* src) {
   Models& m = models();
-  const std::string key = modelKey(dev, s);
+  const std::string key = modelKey(dev, s, src);
   std::lock_guard<std::mutex> lock(m.mutex);
   const auto it = m.by_key.find(key);
   if (it != m.by_key.end()) return it->second.model;
@@ -371,7 +377,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // against the per-ray, per-sample and per-skip prediction; the reads; the
   // uploads.
   std::vector<double> var, compute;
-  double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, up = 0, up_bytes = 0;
+  double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, reads = 0, up = 0, up_bytes = 0;
   for (const BlockTiming& b : blocks) {
     compute.push_back(b.kernel_s + b.composite_s + b.host_s);
     var.push_back(b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s);
@@ -381,6 +387,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
       io += b.io_s;
       cached += double(b.bytes_cached);
       read += double(b.bytes_read);
+      reads += b.disk_reads;
     }
     if (b.upload_s > 0 && b.bytes_uploaded > 0) up += b.upload_s, up_bytes += double(b.bytes_uploaded);
   }
@@ -406,7 +413,16 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
     }
   }
   if (read == 0.0 && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
-  if (disk_fit) *disk_fit = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) / read : 0.0;
+  // From disk: where the frame counted its reads, the bandwidth stays what
+  // O_DIRECT measured on the store's filesystem (long reads time it well)
+  // and what the frame took beyond it is each read's latency; else all of
+  // it is the disk's seconds per byte.
+  const double from_disk = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) : 0.0;
+  if (from_disk > 0.0 && reads > 0.0) {
+    const double latency = std::max(0.0, from_disk - read * used.read_byte_s) / reads;
+    c.read_op_s = (1.0 - weight) * c.read_op_s + weight * latency;
+  }
+  if (disk_fit) *disk_fit = from_disk > 0.0 && !(reads > 0.0) ? from_disk / read : 0.0;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
   return c;
 }
@@ -414,7 +430,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src) {
   Models& m = models();
-  const std::string key = modelKey(dev, s);
+  const std::string key = modelKey(dev, s, src);
   std::lock_guard<std::mutex> lock(m.mutex);
   const auto it = m.by_key.find(key);
   if (it == m.by_key.end()) return;

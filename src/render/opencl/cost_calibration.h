@@ -20,22 +20,25 @@
 namespace clvr {
 
 /// The cost model of `dev` for renders with `s`'s storage, filter,
-/// classification and kernel, measured on first use and cached.
-CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s);
+/// classification, kernel and mode, of data in memory or (`src` anything but
+/// a MemorySource, or null) from files, measured on first use and cached.
+CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const BrickSource* src = nullptr);
 
 /// Refines the cached model of `dev` and `s` by one frame's measured blocks
 /// (`used`: the model that predicted them; `src`: the source read, for its
 /// disk speed): the per-ray, per-sample and per-skip terms by one factor, the
 /// page-cache, disk and upload terms by bytes over measured seconds. The
-/// first frame replaces the probes' figures, later ones average in (weight
-/// 1/2); the disk cache is rewritten when a term moves by more than 5%.
+/// first frame replaces the probes' figures, later ones make a running mean
+/// (weight 1/(n+1), at least 0.1); the disk cache is rewritten when a term
+/// moves by more than 5%.
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr);
 
 /// The refinement's arithmetic: `current` moved by `weight` (0..1) towards
 /// what `blocks` measured against `used`'s predictions; `disk_fit` (if
 /// given) receives the disk's seconds per byte the frame measured, 0 when it
-/// read nothing from disk.
+/// read nothing from disk or counted its reads (then what the reads took over
+/// the disk's bandwidth, `used.read_byte_s`, refits read_op_s per read).
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit = nullptr);
 

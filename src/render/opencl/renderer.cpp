@@ -417,12 +417,13 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   // and uploads nothing.
   const BspLeaf& leaf = plan.tree.leaves[size_t(t.leaf)];
   BlockWork w = leaf.work;
-  if (!uploaded) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0;
+  if (!uploaded) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0, w.disk_reads = 0.0;
   Frame::Timed timed;
   timed.t.leaf = t.leaf;
   timed.t.predicted_s = predictSeconds(plan.cost, w);
   timed.t.rays = w.rays, timed.t.samples = w.samples, timed.t.skipped = w.skipped;
   timed.t.bytes_read = w.bytes_read, timed.t.bytes_cached = w.bytes_cached, timed.t.bytes_uploaded = w.bytes_uploaded;
+  timed.t.disk_reads = w.disk_reads;
   timed.t.bytes = leaf.bytes;
   timed.t.io_s = uploaded ? b.assemble_s : 0.0;
   timed.kernel = f.kernels.size() - 1;
