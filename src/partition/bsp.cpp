@@ -38,6 +38,7 @@ void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits&
     if (l.empty) continue;
     l.work = blockWork(src, limits, l.bricks);
     l.predicted_s = predictSeconds(limits.cost, l.work);
+    l.reach = limits.view && limits.view->attenuated() ? limits.view->reach(l.bricks) : -1.0;
   }
 }
 

@@ -64,6 +64,10 @@ struct BspLeaf {
   bool empty = false;  ///< every brick transparent: never read
   BlockWork work;           ///< the cost model's estimate for the view it was built for
   double predicted_s = 0.0; ///< predictSeconds of `work` (0 for empty leaves)
+  /// ViewWork::reach of its bricks (the most light that arrives at any of
+  /// them) for the view it was built for; -1 where the view or its
+  /// attenuation is unknown.
+  double reach = -1.0;
 };
 
 struct BspNode {

@@ -72,7 +72,11 @@ double boxSamples(const ResolvedCamera& cam, double step, const glm::dvec3& lo, 
 
 /// The share of brick `i`'s samples that rays take before they stop (see
 /// ViewWork): 1 without attenuation.
-double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const Attenuation& att, const Index3& bi) {
+/// `front` receives the optical depth between the brick and the eye (at
+/// least stop_depth where rays stop before it).
+double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const Attenuation& att, const Index3& bi,
+                     double* front) {
+  *front = 0.0;
   const Index3 g = src.brickGrid();
   const VolumeInfo& v = src.info();
   const int64_t i = src.brickIndex(bi);
@@ -100,6 +104,7 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
       c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
     if (c == bi) continue;
     depth += double(att.extinction[size_t(src.brickIndex(c))]) * h;
+    *front = depth;
     if (depth >= att.stop_depth) return 0.0;
   }
   if (!(own_sigma > 0.0)) return 1.0;
@@ -110,13 +115,14 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
 
 ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double step, const std::vector<float>& occupied,
                    const std::vector<float>& on_disk, const Attenuation* attenuation)
-    : src_(src), cam_(cam), grid_(src.brickGrid()) {
+    : src_(src), cam_(cam), grid_(src.brickGrid()), attenuated_(attenuation != nullptr) {
   const Index3 g = grid_;
   CLVR_CHECK(occupied.empty() || int64_t(occupied.size()) == g[0] * g[1] * g[2]);
   CLVR_CHECK(!attenuation || int64_t(attenuation->extinction.size()) == g[0] * g[1] * g[2]);
   CLVR_CHECK(on_disk.empty() || int64_t(on_disk.size()) == g[0] * g[1] * g[2]);
   const size_t n = size_t((g[0] + 1) * (g[1] + 1) * (g[2] + 1));
   for (auto* p : {&taken_, &skipped_, &disk_, &cached_, &reads_}) p->assign(n, 0.0);
+  arrive_.assign(size_t(g[0] * g[1] * g[2]), 1.0f);
   const auto at = [&](std::vector<double>& p, int64_t x, int64_t y, int64_t z) -> double& {
     return p[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)];
   };
@@ -127,8 +133,10 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
         glm::dvec3 lo, hi;
         ownedWorldBox(src, b, lo, hi);
         const size_t i = size_t(src.brickIndex(b.lo));
+        double front = 0.0;
         const double s = boxSamples(cam, step, lo, hi) *
-                         (attenuation ? aliveFraction(src, cam, *attenuation, b.lo) : 1.0);
+                         (attenuation ? aliveFraction(src, cam, *attenuation, b.lo, &front) : 1.0);
+        arrive_[i] = attenuation && front < attenuation->stop_depth ? float(std::exp(-front)) : attenuation ? 0.0f : 1.0f;
         const double f = occupied.empty() ? 1.0 : double(occupied[i]);
         const double bytes = double(src.brick(int64_t(i)).bytes), d = on_disk.empty() ? 0.0 : double(on_disk[i]);
         const double own5[5] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d), d > 0.0 ? 1.0 : 0.0};
@@ -150,6 +158,15 @@ double ViewWork::sum(const std::vector<double>& p, const Box3& b) const {
   const auto& h = b.hi;
   return at(h[0], h[1], h[2]) - at(l[0], h[1], h[2]) - at(h[0], l[1], h[2]) - at(h[0], h[1], l[2]) +
          at(l[0], l[1], h[2]) + at(l[0], h[1], l[2]) + at(h[0], l[1], l[2]) - at(l[0], l[1], l[2]);
+}
+
+double ViewWork::reach(const Box3& bricks) const {
+  float most = 0.0f;
+  for (int64_t z = bricks.lo[2]; z < bricks.hi[2]; ++z)
+    for (int64_t y = bricks.lo[1]; y < bricks.hi[1]; ++y)
+      for (int64_t x = bricks.lo[0]; x < bricks.hi[0]; ++x)
+        most = std::max(most, arrive_[size_t(src_.brickIndex({x, y, z}))]);
+  return double(most);
 }
 
 double ViewWork::rays(const Box3& bricks) const {

@@ -96,13 +96,22 @@ class ViewWork {
   double cachedBytes(const Box3& bricks) const { return sum(cached_, bricks); }
   /// Bricks in `bricks` with any bytes on disk.
   double diskReads(const Box3& bricks) const { return sum(reads_, bricks); }
+  /// The most light that reaches any brick of `bricks` from the eye:
+  /// exp(-optical depth in front) by the attenuation's march, 0 where rays
+  /// stop before the brick (1 without attenuation). Near 0, the mean field
+  /// expects what lies in front to hide the block. O(bricks in the box).
+  double reach(const Box3& bricks) const;
+  /// Whether the estimate includes early termination (an Attenuation was given).
+  bool attenuated() const { return attenuated_; }
 
  private:
   double sum(const std::vector<double>& prefix, const Box3& b) const;
   const BrickSource& src_;
   ResolvedCamera cam_;
   Index3 grid_;
-  std::vector<double> taken_, skipped_, disk_, cached_, reads_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
+  std::vector<double> taken_, skipped_, disk_, cached_, reads_;
+  std::vector<float> arrive_;  ///< per brick: see reach()
+  bool attenuated_ = false;  ///< (gx+1)(gy+1)(gz+1) prefix sums
 };
 
 /// The world box [lo, hi] of the samples a block of `bricks` owns (the upper

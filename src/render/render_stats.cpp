@@ -20,7 +20,9 @@ nlohmann::json RenderStats::toJson() const {
   std::map<std::string, int> sizes;
   for (const auto& s : block_sizes) sizes[std::to_string(s[0]) + "x" + std::to_string(s[1]) + "x" + std::to_string(s[2])]++;
   j["blocks"] = {{"total", blocks_total}, {"rendered", blocks_rendered},
-                 {"contributing", blocks_contributing}, {"culled", culled}, {"lod", lod}, {"sizes", sizes}};
+                 {"contributing", blocks_contributing}, {"ungated", blocks_ungated},
+                 {"culled", culled},   {"lod", lod},
+                 {"sizes", sizes}};
   j["device_mem_peak"] = device_mem_peak;
   j["device_mem_limit"] = device_mem_limit;
   j["host_mem_peak"] = host_mem_peak;
@@ -55,6 +57,7 @@ nlohmann::json sequenceJson(const std::vector<RenderStats>& frames) {
     sum.bytes_contributing += f.bytes_contributing, sum.samples += f.samples;
     sum.blocks_total = f.blocks_total;
     sum.blocks_rendered += f.blocks_rendered, sum.blocks_contributing += f.blocks_contributing;
+    sum.blocks_ungated += f.blocks_ungated;
     for (const auto& [reason, n] : f.blocks_culled) sum.blocks_culled[reason] += n;
     for (const auto& [level, n] : f.blocks_by_lod) sum.blocks_by_lod[level] += n;
     sum.warnings.insert(sum.warnings.end(), f.warnings.begin(), f.warnings.end());

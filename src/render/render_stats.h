@@ -34,6 +34,7 @@ struct RenderStats {
   int blocks_total = 0;
   int blocks_rendered = 0;
   int blocks_contributing = 0;       ///< rendered blocks that gave some pixel opacity
+  int blocks_ungated = 0;            ///< blocks in front could hide them, but the model expects rays to reach them: read without waiting for an occlusion test
   uint64_t bytes_contributing = 0;   ///< data bytes (with ghosts) of those blocks
   std::map<std::string, int> blocks_culled;  ///< by reason: "empty", "frustum", "occluded"
   std::map<int, int> blocks_by_lod;

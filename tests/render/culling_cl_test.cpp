@@ -124,6 +124,52 @@ TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
   EXPECT_GT(test::meanAlpha(p.all), 0.99);
 }
 
+TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStillWait) {
+  // An opaque slab at x < 20 and, beyond it, small opaque beads in empty
+  // space, with the view-dependent cost model (fixed costs). Looking along
+  // +x, the blocks behind the slab are expected hidden (early termination
+  // stops rays in the slab), so they still wait for their occlusion test and
+  // are not read. Looking along -x, the slab lies behind the beads: their
+  // blocks can saturate a ray (a bead is opaque), so the slab's blocks could
+  // be hidden, but on average rays cross the beads' blocks, so the slab is
+  // read without waiting. Both images equal rendering everything.
+  VolumeInfo v;
+  v.dims = {128, 128, 128};
+  const auto field = [](double x, double y, double z) {
+    if (x < -1.0 + 2.0 * 20 / 127) return 1.0;
+    const auto lattice = [](double c) { return c - 0.5 * std::round(2.0 * c); };
+    return std::sqrt(lattice(x) * lattice(x) + lattice(y) * lattice(y) + lattice(z) * lattice(z)) < 0.09 ? 1.0 : 0.0;
+  };
+  MemorySource src(sampleField(v, field), v, 32, 2);
+  RenderSettings s = test::baseSettings(64, 64);
+  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+  s.block_cost_s = 0.0;
+  s.cost = CostModel{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-9, 1e-10};
+  s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
+  s.camera.up = glm::dvec3(0, 0, 1);
+  s.camera.ortho_half_height = 63.5;
+  s.device_mem = test::budgetForBlocks(src, s, 36 * 68 * 68 + 200);
+  const auto culledCount = [](const RenderStats& st, const char* why) {
+    return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0;
+  };
+
+  s.camera.eye = glm::dvec3(-400, 63.5, 63.5);  // the slab in front
+  Pair p = renderBoth(src, s);
+  std::printf("  slab in front: blocks %d, rendered %d, occluded %d, ungated %d\n", p.culled_stats.blocks_total,
+              p.culled_stats.blocks_rendered, culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_ungated);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_GE(culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_total / 2);
+  EXPECT_EQ(p.culled_stats.blocks_ungated, 0);
+
+  s.camera.eye = glm::dvec3(527, 63.5, 63.5);  // the slab behind
+  p = renderBoth(src, s);
+  std::printf("  slab behind: blocks %d, rendered %d, occluded %d, ungated %d\n", p.culled_stats.blocks_total,
+              p.culled_stats.blocks_rendered, culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_ungated);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_EQ(culledCount(p.culled_stats, "occluded"), 0);
+  EXPECT_GE(p.culled_stats.blocks_ungated, p.culled_stats.blocks_rendered / 2);
+}
+
 TEST(Culling, BlocksOutsideTheViewAreNeverRead) {
   auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 16);
   RenderSettings s = test::baseSettings(96, 96);

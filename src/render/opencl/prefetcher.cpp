@@ -8,15 +8,15 @@ namespace clvr {
 uint64_t StagingPool::allocatedBytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   uint64_t n = 0;
-  for (const auto& b : buffers_) n += b.size();
+  for (const auto& b : buffers_) n += b ? bytes_each_ : 0;
   return n;
 }
 
 std::byte* StagingPool::buffer(size_t i) {
   std::lock_guard<std::mutex> lock(mutex_);
   CLVR_CHECK(i < buffers_.size());
-  if (buffers_[i].empty()) buffers_[i].resize(bytes_each_);
-  return buffers_[i].data();
+  if (!buffers_[i]) buffers_[i].reset(new std::byte[bytes_each_]);  // default-initialised: not zeroed
+  return buffers_[i].get();
 }
 
 struct Prefetcher::Slot {

@@ -1,8 +1,9 @@
 // Reading blocks ahead: I/O threads assemble a frame's blocks, in traversal
 // order, into pooled staging buffers while the device casts earlier ones.
 // The pool is the bound (its buffers count in --host-mem); a block whose
-// occlusion depends on blocks still in flight waits for the device's answer
-// before it is read, so hidden blocks are not read ahead.
+// occlusion depends on blocks still in flight (and that the cost model does
+// not expect visible) waits for the device's answer before it is read, so
+// hidden blocks are not read ahead.
 #pragma once
 
 #include <condition_variable>
@@ -18,8 +19,13 @@
 
 namespace clvr {
 
-/// Host buffers of one size, allocated once and reused by every block and
-/// frame, so that no block first-touches fresh pages.
+/// Host buffers of one size (the largest block's), allocated once and reused
+/// by every block and frame. They are allocated on first use and not zeroed:
+/// a block writes its own data box only, and the pages past it stay
+/// untouched, where zeroing first touched all of every buffer (with blocks of
+/// very different sizes, as the semi-adaptive partition makes, that was up to
+/// 8 x the largest block's bytes, tens of milliseconds, in every frame of a
+/// renderer's first).
 class StagingPool {
  public:
   StagingPool(size_t count, size_t bytes_each) : buffers_(count), bytes_each_(bytes_each) {}
@@ -31,7 +37,7 @@ class StagingPool {
   std::byte* buffer(size_t i);
 
  private:
-  std::vector<std::vector<std::byte>> buffers_;
+  std::vector<std::unique_ptr<std::byte[]>> buffers_;
   size_t bytes_each_;
   mutable std::mutex mutex_;
 };

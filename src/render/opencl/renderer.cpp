@@ -28,6 +28,9 @@ namespace {
 
 constexpr int kCounters = kSampleCounters;
 constexpr int kReadThreads = 2;
+/// Blocks whose predicted share of reached samples (BspLeaf::reach) is at
+/// least this are read without waiting for an occlusion test.
+constexpr double kHiddenReach = 0.05;
 constexpr size_t kMaxStaging = 8;  // read-ahead depth in blocks at most
 
 double seconds(std::chrono::steady_clock::time_point since) {
@@ -351,7 +354,11 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   // device's answer after the last block in front of it that overlaps its
   // footprint and can saturate rays; blocks nothing in front can hide are
   // read ahead at once. A resident block is not tested: casting it costs one
-  // launch whose rays all return at once when it is hidden.
+  // launch whose rays all return at once when it is hidden. In composite
+  // mode, neither is a block the cost model expects rays to reach (its
+  // attenuated samples at least kHiddenReach of all): waiting serialises its
+  // read behind the blocks in front, and a large block's read then leaves
+  // the device idle, for a test that would only say "visible".
   const size_t n = f.tasks.size();
   f.tests_after.assign(n, {});
   f.visible.assign(n, 0);
@@ -359,10 +366,16 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   for (size_t k = 0; k < n; ++k) {
     BlockTask& t = f.tasks[k];
     if (!t.fetch) continue;
+    const bool expected_visible =
+        !projection && s.mode == RenderMode::Composite && plan.tree.leaves[size_t(t.leaf)].reach >= kHiddenReach;
     // A projection's test waits for every earlier block that can raise
     // (lower) the frame over the footprint: the last one that overlaps it.
     for (size_t j = k; j-- > 0;) {
       if ((projection || saturating[size_t(f.tasks[j].leaf)]) && overlaps(f.tasks[j].fp, t.fp)) {
+        if (expected_visible) {
+          f.st.blocks_ungated++;
+          break;
+        }
         t.gate = int(j);
         f.tests_after[j].push_back(k);
         break;
