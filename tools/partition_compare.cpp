@@ -169,13 +169,13 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
   }
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,predicted_s,measured_s\n");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,predicted_s,measured_s,block_err\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
               "quarter of the store, --device-mem half; medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
-  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s\n", "scene", "partition", "blocks", "first s", "turntable s",
-              "bytes read", "uploaded", "pred s", "meas s");
+  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s\n", "scene", "partition", "blocks", "first s",
+              "turntable s", "bytes read", "uploaded", "pred s", "meas s", "block err");
   std::vector<std::string> partitions{"semi", "octree"};
   for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
   {
@@ -192,7 +192,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     bool ok = false;
     std::string error;
     int blocks = 0;
-    double first = 0, all = 0, pred = 0, meas = 0;
+    double first = 0, all = 0, pred = 0, meas = 0, err = 0;
     uint64_t read = 0, uploaded = 0;
   };
   const auto turntableRun = [&](const OocScene& sc, const std::string& p) {
@@ -215,7 +215,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         RenderStats st;
         r.render(cams[k], &st);
         if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.predicted_s,
-                    run.meas = measuredBlocks(st);
+                    run.meas = measuredBlocks(st), run.err = medianBlockError(st);
         run.all += st.total_s;
         run.read += st.bytes_read;
         run.uploaded += st.bytes_uploaded;
@@ -246,15 +246,18 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         std::printf("%-16s %-12s %s\n", sc.name.c_str(), p.c_str(), last.error.c_str());
         continue;
       }
-      std::vector<double> first, all;
-      for (const Run& r : runs[k]) first.push_back(r.first), all.push_back(r.all);
-      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f\n", sc.name.c_str(), p.c_str(), last.blocks,
-                  median(first), median(all), (unsigned long long)last.read, (unsigned long long)last.uploaded,
-                  last.pred, last.meas);
+      // Medians over the rounds; pred, meas and block err are the first frame's.
+      std::vector<double> first, all, pred, meas, err;
+      for (const Run& r : runs[k])
+        first.push_back(r.first), all.push_back(r.all), pred.push_back(r.pred), meas.push_back(r.meas),
+            err.push_back(r.err);
+      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%%\n", sc.name.c_str(), p.c_str(),
+                  last.blocks, median(first), median(all), (unsigned long long)last.read,
+                  (unsigned long long)last.uploaded, median(pred), median(meas), 100.0 * median(err));
       if (csv)
-        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f\n", sc.name.c_str(), p.c_str(), last.blocks,
+        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f\n", sc.name.c_str(), p.c_str(), last.blocks,
                      median(first), median(all), (unsigned long long)last.read, (unsigned long long)last.uploaded,
-                     last.pred, last.meas);
+                     median(pred), median(meas), median(err));
       std::fflush(stdout);
     }
     std::printf("\n");

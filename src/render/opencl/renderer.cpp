@@ -572,7 +572,23 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
     st.predicted_s += b.t.predicted_s;
     st.block_times.push_back(b.t);
   }
-  if (!s.cost && !(s.block_cost_s > 0.0)) refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src);
+  // The model prices what frames take. The read-ahead assembles one block
+  // while the device casts another, so where the blocks' seconds add up to
+  // more than the frame took, each block's measured time is its share of the
+  // frame's (its parts scaled alike); refitted by the raw sums, the model
+  // priced overlap as cost, and most for the partitions that overlap best.
+  double raw = 0.0;
+  for (const BlockTiming& b : st.block_times) raw += b.measured_s;
+  const double frame_s = seconds(f.start);
+  const double share = raw > frame_s && frame_s > 0.0 ? frame_s / raw : 1.0;
+  std::vector<BlockTiming> shares = st.block_times;
+  for (size_t k = 0; k < shares.size(); ++k) {
+    BlockTiming& b = shares[k];
+    b.kernel_s *= share, b.composite_s *= share, b.io_s *= share, b.upload_s *= share, b.host_s *= share;
+    b.measured_s *= share;
+    st.block_times[k].measured_s = b.measured_s;
+  }
+  if (!s.cost && !(s.block_cost_s > 0.0)) refineDeviceCostModel(dev, s, plan.cost, shares, &src);
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
