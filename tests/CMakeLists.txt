@@ -120,7 +120,7 @@ if(CLVR_MPI)
   # The MPI benchmark's quick mode: measured on 1-3 ranks, then the model.
   if(CLVR_BUILD_TOOLS)
     add_test(NAME MpiBench.QuickRunMeasuresAndModels
-      COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/mpi_bench.sh --quick --build ${PROJECT_BINARY_DIR} --out mpi_bench_quick > mpi_bench_quick.txt && cat mpi_bench_quick.txt && test $(grep -c '^measured' mpi_bench_quick.txt) -eq 8 && test $(grep -c '^model' mpi_bench_quick.txt) -eq 5"
+      COMMAND sh -c "${PROJECT_SOURCE_DIR}/tools/mpi_bench.sh --quick --build ${PROJECT_BINARY_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/mpi_bench_quick > mpi_bench_quick.txt && cat mpi_bench_quick.txt && test $(grep -c '^measured' mpi_bench_quick.txt) -eq 8 && test $(grep -c '^model' mpi_bench_quick.txt) -eq 5"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(MpiBench.QuickRunMeasuresAndModels PROPERTIES LABELS mpi TIMEOUT 120 RUN_SERIAL ON)
   endif()
