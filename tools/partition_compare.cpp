@@ -169,13 +169,13 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
   }
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,predicted_s,measured_s,block_err\n");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
               "quarter of the store, --device-mem half; medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
   std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s\n", "scene", "partition", "blocks", "first s",
-              "turntable s", "bytes read", "uploaded", "pred s", "meas s", "block err");
+              "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err");
   std::vector<std::string> partitions{"semi", "octree"};
   for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
   {
@@ -214,7 +214,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
       for (size_t k = 0; k < cams.size(); ++k) {
         RenderStats st;
         r.render(cams[k], &st);
-        if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.predicted_s,
+        if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.frame_predicted_s,
                     run.meas = measuredBlocks(st), run.err = medianBlockError(st);
         run.all += st.total_s;
         run.read += st.bytes_read;
@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
   if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv);
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
-    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err\n");
+    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s\n");
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
               dev.limits().name.c_str(), (long long)n, repeats);
@@ -300,8 +300,11 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> partitions{"semi", "octree"};
   for (int64_t e = 32; e <= n; e *= 2) partitions.push_back("uniform:" + std::to_string(e));
-  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "of",
-              "bytes read", "ghost", "samples", "pred samples", "time ms", "pred ms", "meas ms", "block err");
+  // time ms: the frame (median); frame pred: the model's pipelined frame;
+  // blocks pred / meas: sums over the blocks; block err: median over blocks.
+  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "of",
+              "bytes read", "ghost", "samples", "pred samples", "time ms", "frame pred", "blk pred", "blk meas",
+              "block err");
   for (const Scene& sc : scenes) {
     {
       // One untimed render first: the scene's first render computes and keeps
@@ -346,15 +349,16 @@ int main(int argc, char** argv) {
           stored += double(l.bytes);
           owned += double(l.core.count());
         }
-      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %8.1f%%\n", sc.name.c_str(),
-                  p.c_str(), st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
+      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %9.1f %8.1f%%\n",
+                  sc.name.c_str(), p.c_str(), st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
                   owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples, predictedSamples(st),
-                  times[times.size() / 2] * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
-                  100.0 * medianBlockError(st));
+                  times[times.size() / 2] * 1e3, st.frame_predicted_s * 1e3, st.predicted_s * 1e3,
+                  measuredBlocks(st) * 1e3, 100.0 * medianBlockError(st));
       if (csv_file)
-        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f\n", sc.name.c_str(), p.c_str(),
+        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f\n", sc.name.c_str(), p.c_str(),
                      st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples,
-                     times[times.size() / 2], st.predicted_s, measuredBlocks(st), medianBlockError(st));
+                     times[times.size() / 2], st.predicted_s, measuredBlocks(st), medianBlockError(st),
+                     st.frame_predicted_s);
       if (print_blocks && p == "semi") printBlocks(st);
     }
     std::printf("\n");

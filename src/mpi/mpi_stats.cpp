@@ -79,7 +79,9 @@ json combineRanks(const std::vector<json>& ranks, const std::string& scheme) {
     add["blocks"] = {{"total", s["blocks"]["total"]},     {"rendered", s["blocks"]["rendered"]},
                      {"contributing", s["blocks"]["contributing"]}, {"culled", s["blocks"]["culled"]},
                      {"lod", s["blocks"]["lod"]},         {"sizes", s["blocks"]["sizes"]}};
-    add["cost"] = {{"predicted_s", s["cost"]["predicted_s"]}, {"measured_s", s["cost"]["measured_s"]}};
+    add["cost"] = {{"predicted_s", s["cost"]["predicted_s"]},
+                   {"frame_predicted_s", s["cost"]["frame_predicted_s"]},
+                   {"measured_s", s["cost"]["measured_s"]}};
     addNumbers(out, add);
     for (const char* k : {"device_mem_peak", "device_mem_limit", "host_mem_peak", "slots"})
       out[k] = std::max(num(out, k), num(s, k));

@@ -110,9 +110,7 @@ RankPartition cutRanks(const Index3& grid, int64_t brick_size, const std::vector
 }
 
 std::vector<int> rankOrder(const RankPartition& p, const ResolvedCamera& cam, const VolumeInfo& v) {
-  // As the Renderer orders its leaves (renderer.cpp, cull).
-  return cam.ortho() ? p.tree.frontToBackParallel(cam.forward / v.spacing)
-                     : p.tree.frontToBack((cam.eye - v.origin) / v.spacing);
+  return castOrder(p.tree, cam, v);  // as the Renderer orders its leaves
 }
 
 std::vector<int64_t> serializeRanks(const RankPartition& p) {

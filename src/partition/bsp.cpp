@@ -28,9 +28,34 @@ BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const
     w.skipped = limits.view->skipped(bricks);
     w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
     w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
-    w.disk_reads = limits.view->diskReads(bricks);
+    // Reads: one per run of bricks contiguous in the store's file (bricks
+    // are stored x fastest, then y, then z), for the share of them on disk.
+    if (const double on_disk = limits.view->diskReads(bricks); on_disk > 0.0) {
+      const Index3 g = src.brickGrid();
+      const double runs = bricks.extent(0) < g[0]   ? double(bricks.extent(1) * bricks.extent(2))
+                          : bricks.extent(1) < g[1] ? double(bricks.extent(2))
+                                                    : 1.0;
+      w.disk_reads = runs * on_disk / double(bricks.count());
+    }
   }
   return w;
+}
+
+std::vector<int> castOrder(const BspTree& tree, const ResolvedCamera& cam, const VolumeInfo& v) {
+  return cam.ortho() ? tree.frontToBackParallel(cam.forward / v.spacing)
+                     : tree.frontToBack((cam.eye - v.origin) / v.spacing);
+}
+
+double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const PartitionLimits& limits) {
+  if (!limits.view) {
+    double sum = 0.0;
+    for (const BspLeaf& l : tree.leaves) sum += l.predicted_s;
+    return sum;
+  }
+  std::vector<BlockWork> works;
+  for (const int i : castOrder(tree, limits.view->camera(), src.info()))
+    if (!tree.leaves[size_t(i)].empty) works.push_back(tree.leaves[size_t(i)].work);
+  return pipelinedSeconds(limits.cost, works);
 }
 
 void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits) {
@@ -247,15 +272,10 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
       }
   b.build(Box3{{0, 0, 0}, g});
   if (!limits.region) {
-    // Regular grids are BSP trees too: where the model prices one below the
-    // greedy tree (dense data whose best cut is no empty space, only smaller
-    // blocks), the grid is the partition.
-    const auto total = [](const BspTree& t) {
-      double sum = 0.0;
-      for (const BspLeaf& l : t.leaves) sum += l.predicted_s;
-      return sum;
-    };
-    double best = total(tree);
+    // Regular grids are BSP trees too: where the model prices one's frame
+    // below the greedy tree's, the grid is the partition (see bsp.h).
+    predictLeaves(tree, src, limits);
+    double best = predictedFrameSeconds(tree, src, limits);
     const int64_t longest = std::max({g[0], g[1], g[2]});
     for (int64_t per = 1; per < longest; per *= 2) {
       if ((g[0] + per - 1) / per * ((g[1] + per - 1) / per) * ((g[2] + per - 1) / per) > kMaxGridCandidateBlocks)
@@ -265,7 +285,7 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
                        [&](const BspLeaf& l) { return l.empty || b.fits(l.bricks); }))
         continue;
       predictLeaves(grid, src, limits);
-      const double cost = total(grid);
+      const double cost = predictedFrameSeconds(grid, src, limits);
       if (cost < best * (1.0 - 1e-9)) {
         best = cost;
         tree = std::move(grid);

@@ -22,11 +22,13 @@
 // at its best plane; a node that fits is cut only when its best plane's
 // potential is below the node's own cost as one block - when it separates
 // enough empty space to pay for more blocks. A wholly
-// empty node is a culled leaf. Last, the finished tree is priced against the
-// regular grids of 2^k bricks per block edge that fit the limits (they are
-// BSP trees too, and where the data is dense the greedy planes, which look
-// for empty space, can miss the smaller blocks a grid gives): the cheapest
-// by the model is the partition.
+// empty node is a culled leaf. Last, the finished tree is priced as a frame
+// (predictedFrameSeconds: the blocks' reads overlap the casts in front of
+// them) against the regular grids of 2^k bricks per block edge that fit the
+// limits (BSP trees too): the cheapest frame is the partition. The greedy
+// planes look for empty space and price blocks one by one; a grid's similar
+// blocks can overlap their reads better, and on dense data its smaller
+// blocks can be cheaper.
 #pragma once
 
 #include <cstdint>
@@ -94,6 +96,15 @@ class BspTree {
   template <typename NearLow>
   void visit(int node, const NearLow& near_low, std::vector<int>& out) const;
 };
+
+/// Leaves front to back for the view `cam` of `v` (a perspective eye or
+/// parallel rays), the order blocks are cast in.
+std::vector<int> castOrder(const BspTree& tree, const ResolvedCamera& cam, const VolumeInfo& v);
+
+/// The model's time for the frame the tree's rendered leaves make: with
+/// limits.view, pipelinedSeconds over them in the view's cast order; without
+/// a view (no order), the sum of their predictions. Leaves must be predicted.
+double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const PartitionLimits& limits);
 
 /// The cost model's work for a block of `bricks` (its bytes, and with
 /// limits.view its rays, samples and reads for that view).

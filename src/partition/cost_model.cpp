@@ -11,22 +11,46 @@
 
 namespace clvr {
 
-double predictSeconds(const CostModel& c, const BlockWork& w) {
+double readSeconds(const CostModel& c, const BlockWork& w) {
+  return double(w.bytes_read) * c.read_byte_s + double(w.bytes_cached) * c.cache_byte_s + w.disk_reads * c.read_op_s;
+}
+
+double castSeconds(const CostModel& c, const BlockWork& w) {
   return c.block_s + w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s +
-         double(w.bytes_read) * c.read_byte_s + double(w.bytes_cached) * c.cache_byte_s +
-         double(w.bytes_uploaded) * c.upload_byte_s + w.disk_reads * c.read_op_s;
+         double(w.bytes_uploaded) * c.upload_byte_s;
+}
+
+double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
+
+void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal) {
+  double read = 0.0, cast = 0.0, sum = 0.0;
+  for (const BlockWork& w : in_cast_order) {
+    const double r = readSeconds(c, w), k = castSeconds(c, w);
+    read += r;
+    cast = std::max(cast, read) + k;
+    sum += r + k;
+  }
+  *serial = sum;
+  *ideal = cast;
+}
+
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order) {
+  double serial = 0.0, ideal = 0.0;
+  frameBounds(c, in_cast_order, &serial, &ideal);
+  return serial - std::clamp(c.overlap, 0.0, 1.0) * (serial - ideal);
 }
 
 nlohmann::json costModelJson(const CostModel& c) {
   return {{"block_s", c.block_s},         {"ray_s", c.ray_s},           {"sample_s", c.sample_s},
           {"skip_s", c.skip_s},           {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
-          {"upload_byte_s", c.upload_byte_s}, {"read_op_s", c.read_op_s}};
+          {"upload_byte_s", c.upload_byte_s}, {"read_op_s", c.read_op_s}, {"overlap", c.overlap}};
 }
 
 CostModel costModelFromJson(const nlohmann::json& j) {
-  // read_op_s came later: models cached before it have none (0: no latency term).
-  return CostModel{j.at("block_s"),     j.at("ray_s"),        j.at("sample_s"),      j.at("skip_s"),
-                   j.at("read_byte_s"), j.at("cache_byte_s"), j.at("upload_byte_s"), j.value("read_op_s", 0.0)};
+  // read_op_s and overlap came later: models cached before them have none.
+  return CostModel{j.at("block_s"),      j.at("ray_s"),        j.at("sample_s"),
+                   j.at("skip_s"),       j.at("read_byte_s"),  j.at("cache_byte_s"),
+                   j.at("upload_byte_s"), j.value("read_op_s", 0.0), j.value("overlap", 0.5)};
 }
 
 void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi) {

@@ -7,7 +7,7 @@
 // + bytes_read * read_byte_s       bytes read from disk
 // + bytes_cached * cache_byte_s    bytes read from the page cache
 // + bytes_uploaded * upload_byte_s bytes copied to the device
-// + disk_reads * read_op_s         bricks read from disk (each read's latency)
+// + disk_reads * read_op_s         reads from disk: runs of bricks contiguous in the file (latency)
 // and the per-view estimate of a block's work that the terms multiply. The
 // BSP (bsp.h) chooses its planes and its number of blocks by this cost.
 #pragma once
@@ -33,9 +33,14 @@ struct CostModel {
   double read_byte_s = 1e-9;
   double cache_byte_s = 1e-9;
   double upload_byte_s = 0.0;
-  /// Per brick read from disk: the latency a cold read pays over its bytes
-  /// (a block of one small brick is latency, a large one bandwidth).
+  /// Per read from disk (a run of bricks contiguous in the store's file): the
+  /// latency a cold read pays over its bytes (a block of one small brick is
+  /// latency, a long run bandwidth).
   double read_op_s = 0.0;
+  /// How much of the read-cast overlap a frame gets, 0..1 (pipelinedSeconds):
+  /// 1 where reads and casts run on separate hardware, less where the
+  /// read-ahead threads and the kernels share the cores. Refitted by frames.
+  double overlap = 0.5;
 };
 
 /// The work one block does for one view.
@@ -46,7 +51,7 @@ struct BlockWork {
   uint64_t bytes_read = 0;    ///< from disk
   uint64_t bytes_cached = 0;  ///< from the page cache
   uint64_t bytes_uploaded = 0;
-  double disk_reads = 0.0;    ///< bricks with bytes on disk (one read each)
+  double disk_reads = 0.0;    ///< runs of contiguous bricks read from disk (x-rows, merged where the block spans the grid)
 };
 
 /// The model as JSON (--stats' cost.model, the calibration cache) and back;
@@ -54,8 +59,26 @@ struct BlockWork {
 nlohmann::json costModelJson(const CostModel& c);
 CostModel costModelFromJson(const nlohmann::json& j);
 
-/// The model's time for `w`.
+/// The model's time for `w`: readSeconds + castSeconds.
 double predictSeconds(const CostModel& c, const BlockWork& w);
+/// What the read-ahead threads do for `w`: disk and page-cache bytes, read latency.
+double readSeconds(const CostModel& c, const BlockWork& w);
+/// What the cast loop and the device do for `w`: the block term, rays,
+/// samples, skips and the upload.
+double castSeconds(const CostModel& c, const BlockWork& w);
+
+/// A frame's time for blocks in cast order, as the renderer runs them: the
+/// read-ahead reads blocks in order, one after another, while the device
+/// casts earlier ones, and a block is cast once it is read and the block
+/// before it is cast:
+///   R_i = R_{i-1} + read_i,   C_i = max(C_{i-1}, R_i) + cast_i,   ideal = C_n,
+/// and of the overlap (serial - ideal, serial = the sum of predictSeconds)
+/// the frame gets the share c.overlap:  frame = serial - overlap * (serial - ideal).
+/// A block's read hides behind the casts in front of it, so blocks of
+/// similar size overlap well and one large block after small ones does not.
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order);
+/// The serial and ideal (fully overlapped) frame of pipelinedSeconds.
+void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal);
 
 /// What stops rays early, for the sample estimate: each brick's mean
 /// extinction (per world unit, by brick index: the transfer function's
@@ -103,6 +126,7 @@ class ViewWork {
   double reach(const Box3& bricks) const;
   /// Whether the estimate includes early termination (an Attenuation was given).
   bool attenuated() const { return attenuated_; }
+  const ResolvedCamera& camera() const { return cam_; }
 
  private:
   double sum(const std::vector<double>& prefix, const Box3& b) const;

@@ -43,7 +43,10 @@ nlohmann::json RenderStats::toJson() const {
     measured += b.measured_s;
   }
   j["blocks"]["times"] = times;
-  j["cost"] = {{"model", cost_model}, {"predicted_s", predicted_s}, {"measured_s", measured}};
+  j["cost"] = {{"model", cost_model},
+               {"predicted_s", predicted_s},
+               {"frame_predicted_s", frame_predicted_s},
+               {"measured_s", measured}};
   return j;
 }
 

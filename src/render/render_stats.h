@@ -16,10 +16,7 @@ namespace clvr {
 struct BlockTiming {
   int leaf = 0;
   double predicted_s = 0.0;  ///< the model's total (compute, read, upload)
-  /// kernel + composite (device events) + io + upload + host of this block,
-  /// scaled (with every block of the frame) to the frame's wall time where
-  /// overlap makes the frame's sum exceed it: the block's share of the frame.
-  double measured_s = 0.0;
+  double measured_s = 0.0;   ///< kernel + composite (device events) + io + upload + host of this block
   double host_s = 0.0;       ///< the cast loop's own time on the block (staging hand-over, enqueues)
   double kernel_s = 0.0, composite_s = 0.0, io_s = 0.0, upload_s = 0.0;
   double rays = 0.0, samples = 0.0, skipped = 0.0;  ///< predicted work
@@ -56,6 +53,7 @@ struct RenderStats {
   std::vector<BlockTiming> block_times;             ///< every rendered block, in render order
   nlohmann::json cost_model;                        ///< the terms the partition used
   double predicted_s = 0.0;                         ///< sum of the rendered blocks' predictions
+  double frame_predicted_s = 0.0;  ///< pipelinedSeconds of the rendered blocks in cast order: the frame's prediction
 
   nlohmann::json toJson() const;
 };

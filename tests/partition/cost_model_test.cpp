@@ -46,6 +46,7 @@ TEST(CostModel, PredictsTheWeightedSumOfTheWork) {
   w.disk_reads = 3;
   EXPECT_DOUBLE_EQ(predictSeconds(c, w), 1 + 2 * 10 + 3 * 100 + 4 * 1000 + 5 * 7 + 6 * 11 + 7 * 13 + 8 * 3);
   EXPECT_DOUBLE_EQ(costModelFromJson(costModelJson(c)).read_op_s, 8.0);
+  EXPECT_DOUBLE_EQ(costModelFromJson(costModelJson(c)).overlap, c.overlap);
 }
 
 TEST(CostModel, ParallelSamplesAreTheVolumeOverStepTimesPixelArea) {
@@ -129,6 +130,41 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
   EXPECT_NEAR(r[0], exact, 1e-4);
 }
 
+TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
+  // Reads of 1, 4 and 1 ms (page-cache bytes at 1 ns), casts of 3, 2 and 5 ms
+  // (samples at 1 ns): reads end at 1, 5, 6 ms; casts at 4, max(4, 5) + 2 = 7
+  // and max(7, 6) + 5 = 12 ms. Serially the frame takes 16 ms.
+  CostModel c;
+  c.block_s = 0.0, c.cache_byte_s = 1e-9, c.sample_s = 1e-9, c.upload_byte_s = 0.0;
+  std::vector<BlockWork> blocks(3);
+  const double reads[] = {1e6, 4e6, 1e6}, casts[] = {3e6, 2e6, 5e6};
+  for (int i = 0; i < 3; ++i) blocks[size_t(i)].bytes_cached = uint64_t(reads[i]), blocks[size_t(i)].samples = casts[i];
+  double serial = 0.0, ideal = 0.0;
+  frameBounds(c, blocks, &serial, &ideal);
+  EXPECT_NEAR(serial, 16e-3, 1e-12);
+  EXPECT_NEAR(ideal, 12e-3, 1e-12);
+  c.overlap = 1.0;
+  EXPECT_NEAR(pipelinedSeconds(c, blocks), 12e-3, 1e-12);
+  c.overlap = 0.25;
+  EXPECT_NEAR(pipelinedSeconds(c, blocks), 15e-3, 1e-12);
+  // One large read after small casts is not hidden: 10 ms of reads behind 1 ms of casts.
+  std::vector<BlockWork> late(2);
+  late[0].bytes_cached = 0, late[0].samples = 1e6;
+  late[1].bytes_cached = 10000000, late[1].samples = 5e6;
+  frameBounds(c, late, &serial, &ideal);
+  EXPECT_NEAR(ideal, 15e-3, 1e-12);  // max(1, 10) + 5
+  EXPECT_NEAR(serial, 16e-3, 1e-12);
+
+  // The refit: the same blocks measured so, in a frame of 13 ms, got
+  // (16 - 13) / (16 - 12) = 3/4 of the overlap they could have had.
+  std::vector<BlockTiming> measured(3);
+  for (int i = 0; i < 3; ++i) measured[size_t(i)].io_s = reads[i] * 1e-9, measured[size_t(i)].kernel_s = casts[i] * 1e-9;
+  EXPECT_NEAR(refinedCostModel(c, c, measured, 1.0, nullptr, 13e-3).overlap, 0.75, 1e-12);
+  EXPECT_NEAR(refinedCostModel(c, c, measured, 0.5, nullptr, 13e-3).overlap, 0.5, 1e-12);
+  EXPECT_EQ(refinedCostModel(c, c, measured, 1.0, nullptr, 20e-3).overlap, 0.0);  // slower than serial: none
+  EXPECT_EQ(refinedCostModel(c, c, measured, 1.0).overlap, c.overlap);           // no frame time: unchanged
+}
+
 TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {
   const auto src = slabVolume();
   const ResolvedCamera cam = topView(src->info());
@@ -145,7 +181,12 @@ TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {
   EXPECT_DOUBLE_EQ(w.diskReads(Box3{{2, 0, 0}, src->brickGrid()}), 0.0);
   PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
   lim.view = &w;
-  EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 1, 1}}).disk_reads, 2.0);
+  // Reads are runs of bricks contiguous in the file (x fastest): bricks 0
+  // and 1 are one run; the 2 x 2 x 2 box's four x-rows are four runs, for
+  // the 2 of its 8 bricks on disk; the whole grid is one run.
+  EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 1, 1}}).disk_reads, 1.0);
+  EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 2, 2}}).disk_reads, 4.0 * 2.0 / 8.0);
+  EXPECT_DOUBLE_EQ(blockWork(*src, lim, all).disk_reads, 1.0 * 2.0 / double(all.count()));
 }
 
 TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
@@ -294,10 +335,11 @@ double predictedTotal(const BspTree& t) {
 
 TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
   // Random scenes (blobs of occupied bricks in an 8^3 grid), random costs and
-  // block limits: whatever the model, the tree it picks is predicted no
-  // dearer than the whole volume as one block (where that fits) or any
-  // regular grid of 2^k bricks per block edge that fits the limits. (The
-  // greedy tree alone loses to a grid in 3 of these 400 scenes, by up to 7%.)
+  // block limits: whatever the model, the tree it picks is predicted (as a
+  // frame, reads overlapping casts) no dearer than the whole volume as one
+  // block (where that fits) or any regular grid of 2^k bricks per block edge
+  // that fits the limits. (The greedy tree alone loses to a grid in some of
+  // these 400 scenes.)
   VolumeInfo v;
   v.dims = {128, 128, 128};
   const MemorySource src(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 16, 2);
@@ -335,7 +377,7 @@ TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
     lim.cost = CostModel{log_uniform(1e-6, 1e-2), log_uniform(1e-10, 1e-6), log_uniform(1e-10, 1e-7),
                          log_uniform(1e-11, 1e-8), 0.0, log_uniform(1e-11, 1e-8), log_uniform(1e-11, 1e-8)};
     const BspTree tree = buildBsp(src, lim, empty);
-    const double chosen = predictedTotal(tree);
+    const double chosen = predictedFrameSeconds(tree, src, lim);
     int rendered = 0;
     for (const BspLeaf& l : tree.leaves) rendered += l.empty ? 0 : 1;
     cut_scenes += rendered > 1 ? 1 : 0;
@@ -346,7 +388,8 @@ TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
       if (!fits) continue;
       ++grids_priced;
       predictLeaves(grid, src, lim);
-      EXPECT_LE(chosen, predictedTotal(grid) * (1.0 + 1e-9)) << "scene " << scene << ", grid of " << per << "^3 bricks";
+      EXPECT_LE(chosen, predictedFrameSeconds(grid, src, lim) * (1.0 + 1e-9))
+          << "scene " << scene << ", grid of " << per << "^3 bricks";
     }
   }
   // The scenes must exercise the rule: grids priced, trees that cut.

@@ -274,9 +274,9 @@ std::string bricksPath(const BrickSource& src) {
 
 /// Whether any term moved by more than `rel` of itself.
 bool movedBy(const CostModel& a, const CostModel& b, double rel) {
-  const double ta[] = {a.block_s, a.ray_s, a.sample_s, a.skip_s, a.cache_byte_s, a.upload_byte_s, a.read_op_s};
-  const double tb[] = {b.block_s, b.ray_s, b.sample_s, b.skip_s, b.cache_byte_s, b.upload_byte_s, b.read_op_s};
-  for (int i = 0; i < 7; ++i)
+  const double ta[] = {a.block_s, a.ray_s, a.sample_s, a.skip_s, a.cache_byte_s, a.upload_byte_s, a.read_op_s, a.overlap};
+  const double tb[] = {b.block_s, b.ray_s, b.sample_s, b.skip_s, b.cache_byte_s, b.upload_byte_s, b.read_op_s, b.overlap};
+  for (int i = 0; i < 8; ++i)
     if (std::abs(ta[i] - tb[i]) > rel * std::max(std::abs(ta[i]), std::abs(tb[i]))) return true;
   return false;
 }
@@ -371,7 +371,7 @@ bool fitRelative(const std::vector<double>& x, const std::vector<double>& y, dou
 }  // namespace
 
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
-                           double weight, double* disk_fit) {
+                           double weight, double* disk_fit, double frame_s) {
   // What the frame measured against what `used` predicted, per group of terms:
   // per block the cast loop's own time plus its kernel and composite events
   // against the per-ray, per-sample and per-skip prediction; the reads; the
@@ -424,11 +424,24 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   }
   if (disk_fit) *disk_fit = from_disk > 0.0 && !(reads > 0.0) ? from_disk / read : 0.0;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
+  if (frame_s > 0.0 && blocks.size() >= 2) {
+    // The frame as pipelinedSeconds sees it, from what the blocks measured.
+    double ready = 0.0, cast = 0.0, serial = 0.0;
+    for (const BlockTiming& b : blocks) {
+      const double k = b.kernel_s + b.composite_s + b.upload_s + b.host_s;
+      ready += b.io_s;
+      cast = std::max(cast, ready) + k;
+      serial += b.io_s + k;
+    }
+    const double possible = serial - cast;
+    if (possible > 0.05 * serial)
+      c.overlap = (1.0 - weight) * c.overlap + weight * std::clamp((serial - frame_s) / possible, 0.0, 1.0);
+  }
   return c;
 }
 
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
-                           const std::vector<BlockTiming>& blocks, const BrickSource* src) {
+                           const std::vector<BlockTiming>& blocks, const BrickSource* src, double frame_s) {
   Models& m = models();
   const std::string key = modelKey(dev, s, src);
   std::lock_guard<std::mutex> lock(m.mutex);
@@ -443,7 +456,7 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   // render to the next.
   const double w = e.refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(e.refits + 1));
   double disk_fit = 0.0;
-  e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit);
+  e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit, frame_s);
   if (src && disk_fit > 0.0) {
     const auto d = m.disk_by_store.find(bricksPath(*src));
     if (d != m.disk_by_store.end()) d->second = d->second > 0.0 ? (1.0 - w) * d->second + w * disk_fit : disk_fit;

@@ -31,16 +31,22 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 /// first frame replaces the probes' figures, later ones make a running mean
 /// (weight 1/(n+1), at least 0.1); the disk cache is rewritten when a term
 /// moves by more than 5%.
+/// `frame_s` (0: unknown) is the frame's wall time, for the overlap term.
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
-                           const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr);
+                           const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr,
+                           double frame_s = 0.0);
 
 /// The refinement's arithmetic: `current` moved by `weight` (0..1) towards
 /// what `blocks` measured against `used`'s predictions; `disk_fit` (if
 /// given) receives the disk's seconds per byte the frame measured, 0 when it
 /// read nothing from disk or counted its reads (then what the reads took over
 /// the disk's bandwidth, `used.read_byte_s`, refits read_op_s per read).
+/// With `frame_s` > 0, the overlap term moves towards the share of the
+/// frame's possible overlap it got, by the blocks' measured reads (io_s)
+/// and casts (the rest): (serial - frame) / (serial - ideal), clamped to 0..1,
+/// where that possible overlap is at least 5% of the serial sum.
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
-                           double weight, double* disk_fit = nullptr);
+                           double weight, double* disk_fit = nullptr, double frame_s = 0.0);
 
 /// The compute terms alone (block, ray, sample, skip, upload), measured now.
 CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s);

@@ -266,10 +266,7 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera) {
 
 void Renderer::Impl::cull(Frame& f) {
   const VolumeInfo& v = src.info();
-  const glm::dvec3 eye_voxel = (f.rc.eye - v.origin) / v.spacing;
-  const std::vector<int> order = f.rc.ortho() ? plan.tree.frontToBackParallel(f.rc.forward / v.spacing)
-                                              : plan.tree.frontToBack(eye_voxel);
-  for (const int id : order) {
+  for (const int id : castOrder(plan.tree, f.rc, v)) {
     const BspLeaf& leaf = plan.tree.leaves[size_t(id)];
     f.st.block_sizes.push_back({leaf.data.extent(0), leaf.data.extent(1), leaf.data.extent(2)});
     BlockTask t;
@@ -572,23 +569,16 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
     st.predicted_s += b.t.predicted_s;
     st.block_times.push_back(b.t);
   }
-  // The model prices what frames take. The read-ahead assembles one block
-  // while the device casts another, so where the blocks' seconds add up to
-  // more than the frame took, each block's measured time is its share of the
-  // frame's (its parts scaled alike); refitted by the raw sums, the model
-  // priced overlap as cost, and most for the partitions that overlap best.
-  double raw = 0.0;
-  for (const BlockTiming& b : st.block_times) raw += b.measured_s;
-  const double frame_s = seconds(f.start);
-  const double share = raw > frame_s && frame_s > 0.0 ? frame_s / raw : 1.0;
-  std::vector<BlockTiming> shares = st.block_times;
-  for (size_t k = 0; k < shares.size(); ++k) {
-    BlockTiming& b = shares[k];
-    b.kernel_s *= share, b.composite_s *= share, b.io_s *= share, b.upload_s *= share, b.host_s *= share;
-    b.measured_s *= share;
-    st.block_times[k].measured_s = b.measured_s;
+  std::vector<BlockWork> works;
+  for (const BlockTiming& b : st.block_times) {
+    BlockWork w;
+    w.rays = b.rays, w.samples = b.samples, w.skipped = b.skipped, w.disk_reads = b.disk_reads;
+    w.bytes_read = b.bytes_read, w.bytes_cached = b.bytes_cached, w.bytes_uploaded = b.bytes_uploaded;
+    works.push_back(w);
   }
-  if (!s.cost && !(s.block_cost_s > 0.0)) refineDeviceCostModel(dev, s, plan.cost, shares, &src);
+  st.frame_predicted_s = pipelinedSeconds(plan.cost, works);
+  if (!s.cost && !(s.block_cost_s > 0.0))
+    refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start));
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
