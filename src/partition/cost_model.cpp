@@ -37,20 +37,21 @@ void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order
 double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order) {
   double serial = 0.0, ideal = 0.0;
   frameBounds(c, in_cast_order, &serial, &ideal);
-  return serial - std::clamp(c.overlap, 0.0, 1.0) * (serial - ideal);
+  return c.frame_s + serial - std::clamp(c.overlap, 0.0, 1.0) * (serial - ideal);
 }
 
 nlohmann::json costModelJson(const CostModel& c) {
   return {{"block_s", c.block_s},         {"ray_s", c.ray_s},           {"sample_s", c.sample_s},
           {"skip_s", c.skip_s},           {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
-          {"upload_byte_s", c.upload_byte_s}, {"read_op_s", c.read_op_s}, {"overlap", c.overlap}};
+          {"upload_byte_s", c.upload_byte_s}, {"read_op_s", c.read_op_s}, {"overlap", c.overlap}, {"frame_s", c.frame_s}};
 }
 
 CostModel costModelFromJson(const nlohmann::json& j) {
-  // read_op_s and overlap came later: models cached before them have none.
-  return CostModel{j.at("block_s"),      j.at("ray_s"),        j.at("sample_s"),
-                   j.at("skip_s"),       j.at("read_byte_s"),  j.at("cache_byte_s"),
-                   j.at("upload_byte_s"), j.value("read_op_s", 0.0), j.value("overlap", 0.5)};
+  // read_op_s, overlap and frame_s came later: models cached before them have none.
+  return CostModel{j.at("block_s"),       j.at("ray_s"),        j.at("sample_s"),
+                   j.at("skip_s"),        j.at("read_byte_s"),  j.at("cache_byte_s"),
+                   j.at("upload_byte_s"), j.value("read_op_s", 0.0), j.value("overlap", 0.5),
+                   j.value("frame_s", 0.0)};
 }
 
 void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi) {

@@ -41,6 +41,9 @@ struct CostModel {
   /// 1 where reads and casts run on separate hardware, less where the
   /// read-ahead threads and the kernels share the cores. Refitted by frames.
   double overlap = 0.5;
+  /// What a frame costs outside its blocks (set-up, culling, the image's
+  /// read-back): the same for every partition, so it never decides one.
+  double frame_s = 0.0;
 };
 
 /// The work one block does for one view.
@@ -73,7 +76,8 @@ double castSeconds(const CostModel& c, const BlockWork& w);
 /// before it is cast:
 ///   R_i = R_{i-1} + read_i,   C_i = max(C_{i-1}, R_i) + cast_i,   ideal = C_n,
 /// and of the overlap (serial - ideal, serial = the sum of predictSeconds)
-/// the frame gets the share c.overlap:  frame = serial - overlap * (serial - ideal).
+/// the frame gets the share c.overlap:
+///   frame = frame_s + serial - overlap * (serial - ideal).
 /// A block's read hides behind the casts in front of it, so blocks of
 /// similar size overlap well and one large block after small ones does not.
 double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order);

@@ -163,6 +163,16 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   EXPECT_NEAR(refinedCostModel(c, c, measured, 0.5, nullptr, 13e-3).overlap, 0.5, 1e-12);
   EXPECT_EQ(refinedCostModel(c, c, measured, 1.0, nullptr, 20e-3).overlap, 0.0);  // slower than serial: none
   EXPECT_EQ(refinedCostModel(c, c, measured, 1.0).overlap, c.overlap);           // no frame time: unchanged
+  // A frame that could not overlap (one block) fits the frame's fixed cost;
+  // with it known, the overlap is what remains: (16 + 1 - 14) / 4.
+  const std::vector<BlockTiming> one(measured.begin(), measured.begin() + 1);
+  const CostModel fixed = refinedCostModel(c, c, one, 1.0, nullptr, 5e-3);
+  EXPECT_NEAR(fixed.frame_s, 1e-3, 1e-12);
+  EXPECT_EQ(fixed.overlap, c.overlap);
+  EXPECT_NEAR(refinedCostModel(fixed, fixed, measured, 1.0, nullptr, 14e-3).overlap, 0.75, 1e-12);
+  CostModel with_fixed = c;
+  with_fixed.frame_s = 1e-3;
+  EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 16e-3, 1e-12);  // 1 + 15
 }
 
 TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {

@@ -274,9 +274,11 @@ std::string bricksPath(const BrickSource& src) {
 
 /// Whether any term moved by more than `rel` of itself.
 bool movedBy(const CostModel& a, const CostModel& b, double rel) {
-  const double ta[] = {a.block_s, a.ray_s, a.sample_s, a.skip_s, a.cache_byte_s, a.upload_byte_s, a.read_op_s, a.overlap};
-  const double tb[] = {b.block_s, b.ray_s, b.sample_s, b.skip_s, b.cache_byte_s, b.upload_byte_s, b.read_op_s, b.overlap};
-  for (int i = 0; i < 8; ++i)
+  const double ta[] = {a.block_s,       a.ray_s,     a.sample_s, a.skip_s, a.cache_byte_s,
+                       a.upload_byte_s, a.read_op_s, a.overlap,  a.frame_s};
+  const double tb[] = {b.block_s,       b.ray_s,     b.sample_s, b.skip_s, b.cache_byte_s,
+                       b.upload_byte_s, b.read_op_s, b.overlap,  b.frame_s};
+  for (int i = 0; i < 9; ++i)
     if (std::abs(ta[i] - tb[i]) > rel * std::max(std::abs(ta[i]), std::abs(tb[i]))) return true;
   return false;
 }
@@ -424,7 +426,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   }
   if (disk_fit) *disk_fit = from_disk > 0.0 && !(reads > 0.0) ? from_disk / read : 0.0;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
-  if (frame_s > 0.0 && blocks.size() >= 2) {
+  if (frame_s > 0.0 && !blocks.empty()) {
     // The frame as pipelinedSeconds sees it, from what the blocks measured.
     double ready = 0.0, cast = 0.0, serial = 0.0;
     for (const BlockTiming& b : blocks) {
@@ -433,9 +435,14 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
       cast = std::max(cast, ready) + k;
       serial += b.io_s + k;
     }
+    // Where the blocks could not overlap, what the frame took beyond them is
+    // its fixed cost; elsewhere that cost (as known) is taken off first.
     const double possible = serial - cast;
     if (possible > 0.05 * serial)
-      c.overlap = (1.0 - weight) * c.overlap + weight * std::clamp((serial - frame_s) / possible, 0.0, 1.0);
+      c.overlap = (1.0 - weight) * c.overlap +
+                  weight * std::clamp((serial + c.frame_s - frame_s) / possible, 0.0, 1.0);
+    else
+      c.frame_s = (1.0 - weight) * c.frame_s + weight * std::max(0.0, frame_s - serial);
   }
   return c;
 }

@@ -41,10 +41,12 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
 /// given) receives the disk's seconds per byte the frame measured, 0 when it
 /// read nothing from disk or counted its reads (then what the reads took over
 /// the disk's bandwidth, `used.read_byte_s`, refits read_op_s per read).
-/// With `frame_s` > 0, the overlap term moves towards the share of the
-/// frame's possible overlap it got, by the blocks' measured reads (io_s)
-/// and casts (the rest): (serial - frame) / (serial - ideal), clamped to 0..1,
-/// where that possible overlap is at least 5% of the serial sum.
+/// With `frame_s` > 0 (the frame's wall time), by the blocks' measured
+/// reads (io_s) and casts (the rest): where the possible overlap (serial -
+/// ideal) is at least 5% of the serial sum, the overlap term moves towards
+/// the share of it the frame got, (serial + current.frame_s - frame) /
+/// (serial - ideal) clamped to 0..1; elsewhere the frame's fixed cost moves
+/// towards what it took beyond its blocks, max(0, frame - serial).
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit = nullptr, double frame_s = 0.0);
 
