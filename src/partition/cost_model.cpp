@@ -22,16 +22,27 @@ double castSeconds(const CostModel& c, const BlockWork& w) {
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
 
+double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers) {
+  std::vector<double> free(size_t(std::max(readers, 1)), 0.0);  // when each reader is next free
+  double cast = 0.0;
+  for (size_t i = 0; i < reads.size(); ++i) {
+    double& reader = *std::min_element(free.begin(), free.end());
+    reader += reads[i];
+    cast = std::max(cast, reader) + casts[i];
+  }
+  return cast;
+}
+
 void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal) {
-  double read = 0.0, cast = 0.0, sum = 0.0;
+  std::vector<double> reads, casts;
+  double sum = 0.0;
   for (const BlockWork& w : in_cast_order) {
-    const double r = readSeconds(c, w), k = castSeconds(c, w);
-    read += r;
-    cast = std::max(cast, read) + k;
-    sum += r + k;
+    reads.push_back(readSeconds(c, w));
+    casts.push_back(castSeconds(c, w));
+    sum += reads.back() + casts.back();
   }
   *serial = sum;
-  *ideal = cast;
+  *ideal = pipelineEnd(reads, casts, kReadAheadThreads);
 }
 
 double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order) {

@@ -70,11 +70,20 @@ double readSeconds(const CostModel& c, const BlockWork& w);
 /// samples, skips and the upload.
 double castSeconds(const CostModel& c, const BlockWork& w);
 
-/// A frame's time for blocks in cast order, as the renderer runs them: the
-/// read-ahead reads blocks in order, one after another, while the device
-/// casts earlier ones, and a block is cast once it is read and the block
-/// before it is cast:
-///   R_i = R_{i-1} + read_i,   C_i = max(C_{i-1}, R_i) + cast_i,   ideal = C_n,
+/// The renderer's read-ahead threads (render/opencl/prefetcher.h), which the
+/// frame's pipeline below assumes.
+constexpr int kReadAheadThreads = 2;
+
+/// The end of a pipeline of blocks in cast order (read and cast seconds
+/// each): `readers` threads read blocks in order, each taking the next block
+/// when it is free, while the device casts earlier ones; a block is cast
+/// once it is read and the block before it is cast:
+///   R_i = (the earliest a reader is free) + read_i,   C_i = max(C_{i-1}, R_i) + cast_i.
+double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers);
+
+/// A frame's time for blocks in cast order, as the renderer runs them:
+/// ideal = pipelineEnd over the blocks' readSeconds and castSeconds with
+/// kReadAheadThreads readers,
 /// and of the overlap (serial - ideal, serial = the sum of predictSeconds)
 /// the frame gets the share c.overlap:
 ///   frame = frame_s + serial - overlap * (serial - ideal).

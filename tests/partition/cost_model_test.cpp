@@ -132,8 +132,13 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
 
 TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   // Reads of 1, 4 and 1 ms (page-cache bytes at 1 ns), casts of 3, 2 and 5 ms
-  // (samples at 1 ns): reads end at 1, 5, 6 ms; casts at 4, max(4, 5) + 2 = 7
-  // and max(7, 6) + 5 = 12 ms. Serially the frame takes 16 ms.
+  // (samples at 1 ns). One reader: reads end at 1, 5, 6 ms; casts at 4,
+  // max(4, 5) + 2 = 7 and max(7, 6) + 5 = 12 ms. Two readers (the renderer's):
+  // reads end at 1, 4 and 1 + 1 = 2 ms; casts at 4, max(4, 4) + 2 = 6 and
+  // max(6, 2) + 5 = 11 ms. Serially the frame takes 16 ms.
+  ASSERT_EQ(kReadAheadThreads, 2);
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 1), 12.0, 1e-12);
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2), 11.0, 1e-12);
   CostModel c;
   c.block_s = 0.0, c.cache_byte_s = 1e-9, c.sample_s = 1e-9, c.upload_byte_s = 0.0;
   std::vector<BlockWork> blocks(3);
@@ -142,11 +147,11 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   double serial = 0.0, ideal = 0.0;
   frameBounds(c, blocks, &serial, &ideal);
   EXPECT_NEAR(serial, 16e-3, 1e-12);
-  EXPECT_NEAR(ideal, 12e-3, 1e-12);
+  EXPECT_NEAR(ideal, 11e-3, 1e-12);
   c.overlap = 1.0;
-  EXPECT_NEAR(pipelinedSeconds(c, blocks), 12e-3, 1e-12);
+  EXPECT_NEAR(pipelinedSeconds(c, blocks), 11e-3, 1e-12);
   c.overlap = 0.25;
-  EXPECT_NEAR(pipelinedSeconds(c, blocks), 15e-3, 1e-12);
+  EXPECT_NEAR(pipelinedSeconds(c, blocks), 16e-3 - 0.25 * 5e-3, 1e-12);
   // One large read after small casts is not hidden: 10 ms of reads behind 1 ms of casts.
   std::vector<BlockWork> late(2);
   late[0].bytes_cached = 0, late[0].samples = 1e6;
@@ -156,23 +161,23 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   EXPECT_NEAR(serial, 16e-3, 1e-12);
 
   // The refit: the same blocks measured so, in a frame of 13 ms, got
-  // (16 - 13) / (16 - 12) = 3/4 of the overlap they could have had.
+  // (16 - 13) / (16 - 11) = 3/5 of the overlap they could have had.
   std::vector<BlockTiming> measured(3);
   for (int i = 0; i < 3; ++i) measured[size_t(i)].io_s = reads[i] * 1e-9, measured[size_t(i)].kernel_s = casts[i] * 1e-9;
-  EXPECT_NEAR(refinedCostModel(c, c, measured, 1.0, nullptr, 13e-3).overlap, 0.75, 1e-12);
-  EXPECT_NEAR(refinedCostModel(c, c, measured, 0.5, nullptr, 13e-3).overlap, 0.5, 1e-12);
+  EXPECT_NEAR(refinedCostModel(c, c, measured, 1.0, nullptr, 13e-3).overlap, 0.6, 1e-12);
+  EXPECT_NEAR(refinedCostModel(c, c, measured, 0.5, nullptr, 13e-3).overlap, 0.5 * 0.25 + 0.5 * 0.6, 1e-12);
   EXPECT_EQ(refinedCostModel(c, c, measured, 1.0, nullptr, 20e-3).overlap, 0.0);  // slower than serial: none
   EXPECT_EQ(refinedCostModel(c, c, measured, 1.0).overlap, c.overlap);           // no frame time: unchanged
   // A frame that could not overlap (one block) fits the frame's fixed cost;
-  // with it known, the overlap is what remains: (16 + 1 - 14) / 4.
+  // with it known, the overlap is what remains: (16 + 1 - 14) / 5.
   const std::vector<BlockTiming> one(measured.begin(), measured.begin() + 1);
   const CostModel fixed = refinedCostModel(c, c, one, 1.0, nullptr, 5e-3);
   EXPECT_NEAR(fixed.frame_s, 1e-3, 1e-12);
   EXPECT_EQ(fixed.overlap, c.overlap);
-  EXPECT_NEAR(refinedCostModel(fixed, fixed, measured, 1.0, nullptr, 14e-3).overlap, 0.75, 1e-12);
+  EXPECT_NEAR(refinedCostModel(fixed, fixed, measured, 1.0, nullptr, 14e-3).overlap, 0.6, 1e-12);
   CostModel with_fixed = c;
   with_fixed.frame_s = 1e-3;
-  EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 16e-3, 1e-12);  // 1 + 15
+  EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 1e-3 + 16e-3 - 0.25 * 5e-3, 1e-12);
 }
 
 TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {

@@ -428,13 +428,14 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
   if (frame_s > 0.0 && !blocks.empty()) {
     // The frame as pipelinedSeconds sees it, from what the blocks measured.
-    double ready = 0.0, cast = 0.0, serial = 0.0;
+    std::vector<double> reads, casts;
+    double serial = 0.0;
     for (const BlockTiming& b : blocks) {
-      const double k = b.kernel_s + b.composite_s + b.upload_s + b.host_s;
-      ready += b.io_s;
-      cast = std::max(cast, ready) + k;
-      serial += b.io_s + k;
+      reads.push_back(b.io_s);
+      casts.push_back(b.kernel_s + b.composite_s + b.upload_s + b.host_s);
+      serial += reads.back() + casts.back();
     }
+    const double cast = pipelineEnd(reads, casts, kReadAheadThreads);
     // Where the blocks could not overlap, what the frame took beyond them is
     // its fixed cost; elsewhere that cost (as known) is taken off first.
     const double possible = serial - cast;

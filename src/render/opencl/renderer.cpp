@@ -27,7 +27,6 @@ namespace clvr {
 namespace {
 
 constexpr int kCounters = kSampleCounters;
-constexpr int kReadThreads = 2;
 /// Blocks whose predicted share of reached samples (BspLeaf::reach) is at
 /// least this are read without waiting for an occlusion test.
 constexpr double kHiddenReach = 0.05;
@@ -629,7 +628,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
   pp.gated = [&f](size_t i) { return f.tasks[i].gate >= 0; };
   pp.work = [&r, &f](size_t i, std::byte* out, Staged& staged) { r.fetchBlock(f.tasks[i], out, staged); };
-  Prefetcher pf(std::move(pp), *r.staging, kReadThreads);
+  Prefetcher pf(std::move(pp), *r.staging, kReadAheadThreads);
   cl::CommandQueue& q = r.dev.queue();
   for (size_t i = 0; i < f.tasks.size(); ++i) {
     if (r.s.progress) r.s.progress(i, f.tasks.size());
