@@ -58,13 +58,19 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
   return pipelinedSeconds(limits.cost, works);
 }
 
+namespace {
+
+void predictLeaf(BspLeaf& l, const BrickSource& src, const PartitionLimits& limits) {
+  l.work = blockWork(src, limits, l.bricks);
+  l.predicted_s = predictSeconds(limits.cost, l.work);
+  l.reach = limits.view && limits.view->attenuated() ? limits.view->reach(l.bricks) : -1.0;
+}
+
+}  // namespace
+
 void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits) {
-  for (BspLeaf& l : tree.leaves) {
-    if (l.empty) continue;
-    l.work = blockWork(src, limits, l.bricks);
-    l.predicted_s = predictSeconds(limits.cost, l.work);
-    l.reach = limits.view && limits.view->attenuated() ? limits.view->reach(l.bricks) : -1.0;
-  }
+  for (BspLeaf& l : tree.leaves)
+    if (!l.empty) predictLeaf(l, src, limits);
 }
 
 namespace {
@@ -161,10 +167,7 @@ struct Builder {
           if (bricks.lo[a] < plane && plane < bricks.hi[a]) return cut(id, bricks, a, plane);
     const auto make_leaf = [&] {
       BspLeaf leaf{bricks, coreOf(bricks), dataOf(bricks), bytesOf(bricks), empties == n};
-      if (!leaf.empty) {
-        leaf.work = workOf(bricks);
-        leaf.predicted_s = predictSeconds(limits.cost, leaf.work);
-      }
+      if (!leaf.empty) predictLeaf(leaf, src, limits);
       tree.nodes[size_t(id)].leaf = int(tree.leaves.size());
       tree.leaves.push_back(leaf);
       return id;
@@ -274,7 +277,6 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
   if (!limits.region) {
     // Regular grids are BSP trees too: where the model prices one's frame
     // below the greedy tree's, the grid is the partition (see bsp.h).
-    predictLeaves(tree, src, limits);
     double best = predictedFrameSeconds(tree, src, limits);
     const int64_t longest = std::max({g[0], g[1], g[2]});
     for (int64_t per = 1; per < longest; per *= 2) {

@@ -109,13 +109,14 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
 /// The cost model's work for a block of `bricks` (its bytes, and with
 /// limits.view its rays, samples and reads for that view).
 BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks);
-/// Fills every non-empty leaf's `work` and `predicted_s` (any partition).
+/// Fills every non-empty leaf's `work`, `predicted_s` and `reach` (any
+/// partition; buildBsp's leaves come predicted).
 void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits);
 
 /// Builds the tree over `src`'s bricks. `brick_empty[i]` marks brick i as
 /// transparent under the transfer function (may be empty: none are).
 /// Leaves the limits force are always cut; with no empty bricks, a volume
-/// that fits is one block.
+/// that fits is one block. The leaves come predicted (predictLeaves).
 /// Throws BudgetError if a single brick with ghosts exceeds the limits.
 BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const std::vector<uint8_t>& brick_empty);
 

@@ -146,9 +146,9 @@ class ViewWork {
   const BrickSource& src_;
   ResolvedCamera cam_;
   Index3 grid_;
-  std::vector<double> taken_, skipped_, disk_, cached_, reads_;
+  std::vector<double> taken_, skipped_, disk_, cached_, reads_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
   std::vector<float> arrive_;  ///< per brick: see reach()
-  bool attenuated_ = false;  ///< (gx+1)(gy+1)(gz+1) prefix sums
+  bool attenuated_ = false;
 };
 
 /// The world box [lo, hi] of the samples a block of `bricks` owns (the upper

@@ -21,7 +21,7 @@ struct BlockTiming {
   double kernel_s = 0.0, composite_s = 0.0, io_s = 0.0, upload_s = 0.0;
   double rays = 0.0, samples = 0.0, skipped = 0.0;  ///< predicted work
   uint64_t bytes_read = 0, bytes_cached = 0, bytes_uploaded = 0;  ///< predicted bytes (0 when resident)
-  double disk_reads = 0.0;  ///< predicted bricks read from disk (0 when resident)
+  double disk_reads = 0.0;  ///< predicted reads from disk, runs of contiguous bricks (0 when resident)
   uint64_t bytes = 0;
 };
 

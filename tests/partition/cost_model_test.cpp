@@ -113,7 +113,9 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
   tf.unit_distance = 2.0;
   const std::vector<float> e = brickExtinction(*src, std::vector<uint8_t>(size_t(src->brickCount()), 0), tf);
   for (int64_t i = 0; i < src->brickCount(); ++i)
-    if (src->brick(i).has_range) EXPECT_NEAR(e[size_t(i)], std::log(2.0) / 2.0, 1e-6) << "brick " << i;
+    if (src->brick(i).has_range) {
+      EXPECT_NEAR(e[size_t(i)], std::log(2.0) / 2.0, 1e-6) << "brick " << i;
+    }
   // A ramp of opacity: the mean of -ln(1 - a) over a cell's range [0, 255]
   // as if uniform, closed form for a = v / 510 (a in [0, 1/2]):
   // mean = (1/255) * 510 * integral_0^{1/2} -ln(1 - u) du, over unit distance 1.
@@ -340,12 +342,6 @@ TEST(CostModel, TheBspPicksThePartitionAHandComputationPicks) {
   t = buildBsp(*s.src, lim, s.empty);
   EXPECT_EQ(renderedLeaves(t, &predicted), 1);
   EXPECT_NEAR(predicted, h.one_block, 1e-9 * h.one_block);
-}
-
-double predictedTotal(const BspTree& t) {
-  double sum = 0.0;
-  for (const BspLeaf& l : t.leaves) sum += l.predicted_s;
-  return sum;
 }
 
 TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {

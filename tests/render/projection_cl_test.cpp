@@ -85,7 +85,9 @@ TEST_P(ProjectionScenes, OutOfCoreMatchesTheReference) {
   // a mean's sum is taken in another order (per block), so anything above
   // rounding is a regression long before it reaches 1/255. The image
   // sampler's filter is only held to 1/255.
-  if (exact) EXPECT_LE(m.maxAbs(), 1e-4);
+  if (exact) {
+    EXPECT_LE(m.maxAbs(), 1e-4);
+  }
   EXPECT_GE(stats.blocks_total, k.min_blocks);
   EXPECT_LE(stats.device_mem_peak, k.s.device_mem);
   EXPECT_EQ(stats.blocks_culled.count("empty"), 0u) << "the transfer function culls nothing in a projection";

@@ -70,7 +70,9 @@ TEST(ShadingOpenCL, LinearRampShadesAsItsConstantGradient) {
                   method == Classify::Post ? "post" : "preintegrated", stats.blocks_total, expected, worst, lit);
       EXPECT_GT(lit, 200) << path;
       EXPECT_LE(worst, method == Classify::Post ? 1e-5 : 1e-4) << path;
-      if (std::string(path) != "reference") EXPECT_GE(stats.blocks_total, 8) << path;
+      if (std::string(path) != "reference") {
+        EXPECT_GE(stats.blocks_total, 8) << path;
+      }
     });
   }
 }

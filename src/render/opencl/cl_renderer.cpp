@@ -139,13 +139,13 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       const int64_t cube = int64_t(std::cbrt(double(pl.max_block_bytes / uint64_t(bpv))) + 1e-9);
       for (int a = 0; a < 3; ++a) pl.max_block_dims[a] = std::min(axis_max[a], cube);
     }
-    if (s.partition == "semi")
-      plan.tree = buildBsp(src, pl, empty);  // throws once a single brick no longer fits
-    else if (s.partition == "octree")
-      plan.tree = buildOctree(src, pl, empty);
-    else
-      plan.tree = buildUniform(src, std::stoll(s.partition.substr(8)), empty);
-    predictLeaves(plan.tree, src, pl);
+    if (s.partition == "semi") {
+      plan.tree = buildBsp(src, pl, empty);  // throws once a single brick no longer fits; predicted
+    } else {
+      plan.tree = s.partition == "octree" ? buildOctree(src, pl, empty)
+                                          : buildUniform(src, std::stoll(s.partition.substr(8)), empty);
+      predictLeaves(plan.tree, src, pl);
+    }
     SlotShape shape;
     uint64_t cells = 1;
     for (const BspLeaf& leaf : plan.tree.leaves) {

@@ -379,7 +379,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // against the per-ray, per-sample and per-skip prediction; the reads; the
   // uploads.
   std::vector<double> var, compute;
-  double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, reads = 0, up = 0, up_bytes = 0;
+  double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
   for (const BlockTiming& b : blocks) {
     compute.push_back(b.kernel_s + b.composite_s + b.host_s);
     var.push_back(b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s);
@@ -389,7 +389,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
       io += b.io_s;
       cached += double(b.bytes_cached);
       read += double(b.bytes_read);
-      reads += b.disk_reads;
+      disk_reads += b.disk_reads;
     }
     if (b.upload_s > 0 && b.bytes_uploaded > 0) up += b.upload_s, up_bytes += double(b.bytes_uploaded);
   }
@@ -420,11 +420,11 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // and what the frame took beyond it is each read's latency; else all of
   // it is the disk's seconds per byte.
   const double from_disk = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) : 0.0;
-  if (from_disk > 0.0 && reads > 0.0) {
-    const double latency = std::max(0.0, from_disk - read * used.read_byte_s) / reads;
+  if (from_disk > 0.0 && disk_reads > 0.0) {
+    const double latency = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads;
     c.read_op_s = (1.0 - weight) * c.read_op_s + weight * latency;
   }
-  if (disk_fit) *disk_fit = from_disk > 0.0 && !(reads > 0.0) ? from_disk / read : 0.0;
+  if (disk_fit) *disk_fit = from_disk > 0.0 && !(disk_reads > 0.0) ? from_disk / read : 0.0;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
   if (frame_s > 0.0 && !blocks.empty()) {
     // The frame as pipelinedSeconds sees it, from what the blocks measured.

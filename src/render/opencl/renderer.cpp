@@ -27,8 +27,8 @@ namespace clvr {
 namespace {
 
 constexpr int kCounters = kSampleCounters;
-/// Blocks whose predicted share of reached samples (BspLeaf::reach) is at
-/// least this are read without waiting for an occlusion test.
+/// Blocks to which the model lets at least this much light arrive
+/// (BspLeaf::reach) are read without waiting for an occlusion test.
 constexpr double kHiddenReach = 0.05;
 constexpr size_t kMaxStaging = 8;  // read-ahead depth in blocks at most
 
@@ -92,6 +92,7 @@ struct Renderer::Impl {
     /// kernel, composite and (if uploaded this frame, else -1) upload events.
     struct Timed {
       BlockTiming t;
+      BlockWork work;  ///< what t.predicted_s priced (no bytes when resident)
       size_t kernel = 0, composite = 0;
       long upload = -1;
     };
@@ -351,8 +352,8 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   // footprint and can saturate rays; blocks nothing in front can hide are
   // read ahead at once. A resident block is not tested: casting it costs one
   // launch whose rays all return at once when it is hidden. In composite
-  // mode, neither is a block the cost model expects rays to reach (its
-  // attenuated samples at least kHiddenReach of all): waiting serialises its
+  // mode, neither is a block the cost model expects rays to reach (at least
+  // kHiddenReach of the light arrives at one of its bricks): waiting serialises its
   // read behind the blocks in front, and a large block's read then leaves
   // the device idle, for a test that would only say "visible".
   const size_t n = f.tasks.size();
@@ -433,6 +434,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   timed.t.rays = w.rays, timed.t.samples = w.samples, timed.t.skipped = w.skipped;
   timed.t.bytes_read = w.bytes_read, timed.t.bytes_cached = w.bytes_cached, timed.t.bytes_uploaded = w.bytes_uploaded;
   timed.t.disk_reads = w.disk_reads;
+  timed.work = w;
   timed.t.bytes = leaf.bytes;
   timed.t.io_s = uploaded ? b.assemble_s : 0.0;
   timed.kernel = f.kernels.size() - 1;
@@ -569,12 +571,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
     st.block_times.push_back(b.t);
   }
   std::vector<BlockWork> works;
-  for (const BlockTiming& b : st.block_times) {
-    BlockWork w;
-    w.rays = b.rays, w.samples = b.samples, w.skipped = b.skipped, w.disk_reads = b.disk_reads;
-    w.bytes_read = b.bytes_read, w.bytes_cached = b.bytes_cached, w.bytes_uploaded = b.bytes_uploaded;
-    works.push_back(w);
-  }
+  for (const auto& b : f.timed) works.push_back(b.work);
   st.frame_predicted_s = pipelinedSeconds(plan.cost, works);
   if (!s.cost && !(s.block_cost_s > 0.0))
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start));
