@@ -19,14 +19,6 @@ struct VariantScene {
   std::function<void(std::unique_ptr<MemorySource>&, RenderSettings&)> build;
 };
 
-CameraSpec orbit(double az, double el, double dist = 3.0) {
-  CameraSpec c;
-  c.azimuth = az;
-  c.elevation = el;
-  c.distance = dist;
-  return c;
-}
-
 std::vector<VariantScene> scenes() {
   return {
       {"culled_macro_cells",
@@ -90,7 +82,7 @@ std::vector<VariantScene> scenes() {
          src = test::fieldVolume("smooth", 64, DType::U8, 16);
          s.width = 37;
          s.height = 23;  // footprints that end inside a 4x4 packet
-         s.camera = orbit(-70, 40, 2.0);
+         s.camera = test::orbit(-70, 40, 2.0);
        }},
   };
 }
@@ -101,7 +93,7 @@ TEST_P(KernelVariants, SameSamplesAndSameImage) {
   const VariantScene scene = scenes()[size_t(GetParam())];
   std::unique_ptr<MemorySource> src;
   RenderSettings s = test::baseSettings(56, 48);
-  s.camera = orbit(35, 25);
+  s.camera = test::orbit(35, 25);
   scene.build(src, s);
   s.storage = StorageChoice::Buffer;
   s.device_mem = test::budgetForBlocks(*src, s, 30 * 30 * 30 * uint64_t(dtypeBytes(src->info().dtype)));

@@ -22,23 +22,15 @@ struct View {
   bool inside = false;  // the eye is inside the volume
 };
 
-CameraSpec orbit(double az, double el, double ortho = 0.0) {
-  CameraSpec c;
-  c.azimuth = az;
-  c.elevation = el;
-  c.ortho_half_height = ortho;
-  return c;
-}
-
 using test::lookAt;
 
 std::vector<View> views() {
   const double c = 0.5 * (kN - 1), r = c * std::sqrt(3.0);
   return {
-      {"oblique_perspective", orbit(30, 20)},
+      {"oblique_perspective", test::orbit(30, 20)},
       {"axis_perspective_x", lookAt({c + 3 * r, c, c}, {c, c, c}, {0, 0, 1})},
       {"axis_perspective_z", lookAt({c, c, c - 3 * r}, {c, c, c}, {0, 1, 0})},
-      {"oblique_ortho", orbit(-60, 35, r)},
+      {"oblique_ortho", test::orbit(-60, 35, 3.0, r)},
       {"axis_ortho_y", lookAt({c, c - 3 * r, c}, {c, c, c}, {0, 0, 1}, 30, r)},
       // Bricks are 48 samples, so x = 48 lies on a block boundary plane.
       {"eye_inside_on_split_plane", lookAt({48, 60, 70}, {100, 90, 20}, {0, 0, 1}, 70), true},
@@ -112,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, OutOfCore,
 TEST(OutOfCoreBudgets, OneBlockEightBlocksAndSmallestBlocksAgree) {
   auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 24);
   RenderSettings s = test::baseSettings(128, 128);
-  s.camera = orbit(40, 25);
+  s.camera = test::orbit(40, 25);
   const ImageRGBA ref = renderReference(*src, s);
 
   const uint64_t smallest_budget = minimumDeviceMemory(*src, s) - fixedDeviceBytes(*src, s);
@@ -161,7 +153,7 @@ TEST(OutOfCoreDtypes, SixteenBitAndFloatDataMatchTheReference) {
     auto src = test::fieldVolume("smooth", 64, t, 20);
     const double lo = t == DType::I16 ? -32768 : 0, hi = t == DType::U16 ? 65535 : t == DType::I16 ? 32767 : 1;
     RenderSettings s = test::baseSettings(96, 80, lo, hi);
-    s.camera = orbit(120, -30);
+    s.camera = test::orbit(120, -30);
     s.device_mem = test::budgetForBlocks(*src, s, 24 * 24 * 24 * uint64_t(dtypeBytes(t)) * 3);
     for (StorageChoice st : {StorageChoice::Buffer, StorageChoice::Image})
       for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {

@@ -94,7 +94,9 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
   // partition has fewer blocks (still at least 7 in every scene).
   EXPECT_GE(stats.blocks_total, look == Look::Iso ? std::min(k.min_blocks, 7) : k.min_blocks);
   // (One pixel's ray stops at its hit: the blocks behind it are culled.)
-  if (look == Look::Iso && k.s.width * k.s.height > 1) EXPECT_GE(stats.blocks_rendered, 4);
+  if (look == Look::Iso && k.s.width * k.s.height > 1) {
+    EXPECT_GE(stats.blocks_rendered, 4);
+  }
   EXPECT_LE(stats.device_mem_peak, k.s.device_mem);
   if (k.empty_image) {
     EXPECT_EQ(test::meanAlpha(ref), 0.0);

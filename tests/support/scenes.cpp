@@ -55,6 +55,15 @@ CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center, glm::dvec3 up, double fov, 
   return c;
 }
 
+CameraSpec orbit(double az, double el, double dist, double ortho) {
+  CameraSpec c;
+  c.azimuth = az;
+  c.elevation = el;
+  c.distance = dist;
+  c.ortho_half_height = ortho;
+  return c;
+}
+
 RenderSettings baseSettings(int w, int h, double vlo, double vhi) {
   RenderSettings s;
   s.width = w;

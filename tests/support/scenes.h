@@ -26,6 +26,8 @@ std::unique_ptr<MemorySource> indexVolume(const Index3& dims, DType dtype, int64
 
 /// A look-at camera; `ortho` > 0 selects a parallel projection of that half height.
 CameraSpec lookAt(glm::dvec3 eye, glm::dvec3 center, glm::dvec3 up, double fov = 30.0, double ortho = 0.0);
+/// An orbit camera (--orbit AZ,EL,DIST); ortho > 0 makes it parallel with that half height.
+CameraSpec orbit(double az, double el, double dist = 3.0, double ortho = 0.0);
 
 /// Settings for a w x h image with a transfer function spanning [vlo, vhi].
 RenderSettings baseSettings(int w, int h, double vlo = 0.0, double vhi = 255.0);

@@ -13,14 +13,6 @@
 namespace clvr::test {
 namespace {
 
-CameraSpec orbit(double az, double el, double dist = 3.0) {
-  CameraSpec c;
-  c.azimuth = az;
-  c.elevation = el;
-  c.distance = dist;
-  return c;
-}
-
 /// A named field over `dims` (any shape) in `dtype`'s full range.
 std::unique_ptr<MemorySource> field(const std::string& name, const Index3& dims, DType t, int64_t brick,
                                     glm::dvec3 spacing = {1, 1, 1}) {
