@@ -7,11 +7,33 @@
 
 namespace clvr {
 
-void assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& data_box, std::byte* out) {
+namespace {
+
+// Copies `region` of brick `index` into `out` (dense over out_box): filled
+// with its one value when the brick is constant (1 returned), else read
+// through the cache (0).
+int64_t copyBrick(BrickCache& cache, const BrickSource& src, int64_t index, std::byte* out, const Box3& out_box,
+                  const Box3& region) {
+  const BrickInfo& b = src.brick(index);
+  const DType t = src.info().dtype;
+  if (isConstantBrick(b, t)) {
+    std::byte value[8];
+    constantBrickSample(b, t, value);
+    fillBox(out, out_box, region, value, dtypeBytes(t));
+    return 1;
+  }
+  const BrickCache::Brick data = cache.get(index);
+  copyBox(data->data(), b.data, out, out_box, region, dtypeBytes(t));
+  return 0;
+}
+
+}  // namespace
+
+int64_t assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& data_box, std::byte* out) {
   CLVR_CHECK(&cache.source() == &src, "the cache reads ", cache.source().describe(), ", not ", src.describe());
   checkBoxInVolume(data_box, src.info());
   const int64_t B = src.brickSize();
-  const int s = dtypeBytes(src.info().dtype);
+  int64_t filled = 0;
   // Bricks whose cores meet data_box: indices lo/B .. (hi-1)/B on each axis.
   Index3 b0, b1;
   for (int a = 0; a < 3; ++a) {
@@ -23,16 +45,16 @@ void assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& data_b
       for (int64_t bx = b0[0]; bx < b1[0]; ++bx) {
         const int64_t index = src.brickIndex({bx, by, bz});
         const BrickInfo& b = src.brick(index);
-        const BrickCache::Brick data = cache.get(index);
-        copyBox(data->data(), b.data, out, data_box, intersect(data_box, b.core), s);
+        filled += copyBrick(cache, src, index, out, data_box, intersect(data_box, b.core));
       }
+  return filled;
 }
 
-void assembleBlockFromBricks(BrickCache& cache, const BrickSource& src, const Box3& bricks, const Box3& data_box,
-                             std::byte* out) {
+int64_t assembleBlockFromBricks(BrickCache& cache, const BrickSource& src, const Box3& bricks, const Box3& data_box,
+                                std::byte* out) {
   CLVR_CHECK(&cache.source() == &src, "the cache reads ", cache.source().describe(), ", not ", src.describe());
   checkBoxInVolume(data_box, src.info());
-  const int s = dtypeBytes(src.info().dtype);
+  int64_t filled = 0;
   Box3 reach;  // the union of the bricks' data boxes
   for (int a = 0; a < 3; ++a) {
     reach.lo[a] = src.brick(src.brickIndex(bricks.lo)).data.lo[a];
@@ -45,9 +67,9 @@ void assembleBlockFromBricks(BrickCache& cache, const BrickSource& src, const Bo
       for (int64_t bx = bricks.lo[0]; bx < bricks.hi[0]; ++bx) {
         const int64_t index = src.brickIndex({bx, by, bz});
         const BrickInfo& b = src.brick(index);
-        const BrickCache::Brick data = cache.get(index);
-        copyBox(data->data(), b.data, out, data_box, intersect(data_box, b.data), s);
+        filled += copyBrick(cache, src, index, out, data_box, intersect(data_box, b.data));
       }
+  return filled;
 }
 
 }  // namespace clvr

@@ -2,6 +2,7 @@
 #include "io/box_copy.h"
 
 #include <cstring>
+#include <vector>
 
 #include "util/error.h"
 
@@ -42,6 +43,21 @@ void copyBox(const std::byte* src, const Box3& src_box, std::byte* dst, const Bo
     for (int64_t y = region.lo[1]; y < region.hi[1]; ++y)
       std::memcpy(dstAt(region.lo[0], y, z), srcAt(region.lo[0], y, z), run);
   }
+}
+
+void fillBox(std::byte* dst, const Box3& dst_box, const Box3& region, const std::byte* value, int sample_bytes) {
+  if (region.empty()) return;
+  CLVR_CHECK(contains(dst_box, region));
+  const uint64_t s = uint64_t(sample_bytes);
+  const uint64_t dx = uint64_t(dst_box.extent(0)), dy = uint64_t(dst_box.extent(1));
+  // One x-run of the value, then a memcpy of it per row.
+  std::vector<std::byte> run(uint64_t(region.extent(0)) * s);
+  for (uint64_t i = 0; i < run.size(); i += s) std::memcpy(run.data() + i, value, s);
+  for (int64_t z = region.lo[2]; z < region.hi[2]; ++z)
+    for (int64_t y = region.lo[1]; y < region.hi[1]; ++y)
+      std::memcpy(dst + ((uint64_t(z - dst_box.lo[2]) * dy + uint64_t(y - dst_box.lo[1])) * dx +
+                         uint64_t(region.lo[0] - dst_box.lo[0])) * s,
+                  run.data(), run.size());
 }
 
 }  // namespace clvr

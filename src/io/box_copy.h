@@ -1,6 +1,6 @@
 // Copying a sub-box of samples between two dense arrays laid out x fastest,
 // the one operation behind cutting bricks from tiles and assembling blocks
-// from bricks.
+// from bricks (or filling one from a brick that holds a single value).
 #pragma once
 
 #include <cstddef>
@@ -14,5 +14,10 @@ namespace clvr {
 /// x-run, or per whole slab when both boxes span the region's x and y.
 void copyBox(const std::byte* src, const Box3& src_box, std::byte* dst, const Box3& dst_box, const Box3& region,
              int sample_bytes);
+
+/// Writes the one sample `value` (sample_bytes long) to every sample of
+/// `region` in `dst` (dense over `dst_box`); `region` must lie inside dst_box.
+/// What copyBox does for a brick that holds one value, without the brick.
+void fillBox(std::byte* dst, const Box3& dst_box, const Box3& region, const std::byte* value, int sample_bytes);
 
 }  // namespace clvr

@@ -75,7 +75,7 @@ json combineRanks(const std::vector<json>& ranks, const std::string& scheme) {
     const json& s = ranks[i]["stats"];
     json add = json::object();
     add["time_s"] = s["time_s"];
-    for (const char* k : {"bytes_read", "bytes_uploaded", "bytes_contributing", "samples"}) add[k] = s[k];
+    for (const char* k : {"bytes_read", "bricks_filled", "bytes_uploaded", "bytes_contributing", "samples"}) add[k] = s[k];
     add["blocks"] = {{"total", s["blocks"]["total"]},     {"rendered", s["blocks"]["rendered"]},
                      {"contributing", s["blocks"]["contributing"]}, {"culled", s["blocks"]["culled"]},
                      {"lod", s["blocks"]["lod"]},         {"sizes", s["blocks"]["sizes"]}};
@@ -126,7 +126,7 @@ json combineFrames(const std::vector<json>& frames) {
     const json& j = frames[f];
     json add = json::object();
     add["time_s"] = j["time_s"];
-    for (const char* k : {"bytes_read", "bytes_uploaded", "bytes_contributing", "samples"}) add[k] = j[k];
+    for (const char* k : {"bytes_read", "bricks_filled", "bytes_uploaded", "bytes_contributing", "samples"}) add[k] = j[k];
     add["blocks"] = {{"rendered", j["blocks"]["rendered"]}, {"contributing", j["blocks"]["contributing"]},
                      {"culled", j["blocks"]["culled"]}, {"lod", j["blocks"]["lod"]}};
     add["mpi"] = {{"composite_s", j["mpi"]["composite_s"]}, {"pixels_exchanged", j["mpi"]["pixels_exchanged"]}};

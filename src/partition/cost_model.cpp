@@ -174,8 +174,11 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
                          (attenuation ? aliveFraction(src, cam, *attenuation, b.lo, &front) : 1.0);
         arrive_[i] = attenuation && front < attenuation->stop_depth ? float(std::exp(-front)) : attenuation ? 0.0f : 1.0f;
         const double f = occupied.empty() ? 1.0 : double(occupied[i]);
-        const double bytes = double(src.brick(int64_t(i)).bytes), d = on_disk.empty() ? 0.0 : double(on_disk[i]);
-        const double own5[5] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d), d > 0.0 ? 1.0 : 0.0};
+        // A constant brick is filled, never read (cache/block_assembly.h).
+        const BrickInfo& info = src.brick(int64_t(i));
+        const double bytes = isConstantBrick(info, src.info().dtype) ? 0.0 : double(info.bytes);
+        const double d = on_disk.empty() ? 0.0 : double(on_disk[i]);
+        const double own5[5] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d), d > 0.0 && bytes > 0.0 ? 1.0 : 0.0};
         int k = 0;
         for (auto* p : {&taken_, &skipped_, &disk_, &cached_, &reads_}) {
           const double own = own5[k++];

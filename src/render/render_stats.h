@@ -30,6 +30,7 @@ struct RenderStats {
   double assemble_s = 0, cells_s = 0;  ///< read-ahead threads: blocks assembled (reads included), macro-cells made
   double fetch_wait_s = 0;  ///< the cast loop waiting for the read-ahead (the device may starve meanwhile)
   uint64_t bytes_read = 0;
+  int64_t bricks_filled = 0;         ///< bricks holding one value, written from their range instead of read
   uint64_t bytes_uploaded = 0;       ///< block bytes written to the device
   int blocks_total = 0;
   int blocks_rendered = 0;

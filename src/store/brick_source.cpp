@@ -1,9 +1,25 @@
 // Brick grid arithmetic shared by every BrickSource.
 #include "store/brick_source.h"
 
+#include <cstring>
+
 #include "util/error.h"
 
 namespace clvr {
+
+bool isConstantBrick(const BrickInfo& b, DType t) { return t != DType::F32 && b.has_range && b.vmin == b.vmax; }
+
+void constantBrickSample(const BrickInfo& b, DType t, std::byte* out) {
+  CLVR_CHECK(isConstantBrick(b, t), "brick range [", b.vmin, ", ", b.vmax, "] holds more than one value");
+  // Integer samples' ranges are exact in float (at most 16 bits).
+  const auto put = [&](auto v) { std::memcpy(out, &v, sizeof v); };
+  switch (t) {
+    case DType::U8: put(uint8_t(b.vmin)); break;
+    case DType::U16: put(uint16_t(b.vmin)); break;
+    case DType::I16: put(int16_t(b.vmin)); break;
+    case DType::F32: break;
+  }
+}
 
 static int64_t ceilDiv(int64_t a, int64_t b) { return (a + b - 1) / b; }
 

@@ -67,6 +67,14 @@ class BrickSource {
   virtual bool rangesRecorded() const { return false; }
 };
 
+/// Whether every sample of brick `b`'s data box holds one value, known from
+/// its range alone (vmin == vmax), so that the brick need not be read: for
+/// integer samples only, since a float brick's range leaves out its NaNs.
+bool isConstantBrick(const BrickInfo& b, DType t);
+/// That value as a sample of type `t` (dtypeBytes(t) bytes to `out`); `b`
+/// must be constant.
+void constantBrickSample(const BrickInfo& b, DType t, std::byte* out);
+
 /// Brick infos for a grid of bricks over `v` (core and data boxes only).
 std::vector<BrickInfo> layoutBricks(const VolumeInfo& v, int64_t brick_size, int ghost);
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "cache/block_assembly.h"
@@ -168,6 +169,55 @@ TEST(BlockAssembly, BlocksReadOnlyTheirOwnBricksGhostsIncluded) {
         ASSERT_TRUE(got == test::extractBox(data, v, box));
         EXPECT_EQ(cache.misses(), bricks.count()) << "read exactly the block's own bricks";
       }
+}
+
+// A volume of random samples with one value (a 16-bit sample `fill`)
+// wherever x < 20: with bricks of 16 and ghosts of 2, the x-bricks 0 hold
+// it alone (data boxes x 0..18), and the rest do not.
+std::vector<std::byte> halfConstant(const VolumeInfo& v, const std::byte* fill) {
+  std::vector<std::byte> data = test::randomVolume(v, 37);
+  const int s = dtypeBytes(v.dtype);
+  for (int64_t i = 0; i < v.voxelCount(); ++i)
+    if (i % v.dims[0] < 20) std::memcpy(data.data() + i * s, fill, size_t(s));
+  return data;
+}
+
+TEST(BlockAssembly, ConstantBricksAreFilledFromTheirRangeAndNeverRead) {
+  const int16_t fill = -300;
+  const VolumeInfo v = test::makeInfo(70, 45, 33, DType::I16);
+  const auto data = halfConstant(v, reinterpret_cast<const std::byte*>(&fill));
+  test::TempDir dir;
+  convertToStore(MemoryRegionReader(data, v), dir.file("s"), ConvertOptions{16, 2, 1u << 20});
+  const StoreSource store(dir.file("s"));
+  const Index3 g = store.brickGrid();
+  for (int64_t i = 0; i < store.brickCount(); ++i)
+    EXPECT_EQ(isConstantBrick(store.brick(i), v.dtype), i % g[0] == 0) << "brick " << i;
+  // The whole volume from its bricks: one brick in five filled, none of them read.
+  BrickCache cache(store, 1u << 24);
+  const Box3 all{{0, 0, 0}, v.dims};
+  std::vector<std::byte> got(size_t(all.count()) * 2);
+  EXPECT_EQ(assembleBlockFromBricks(cache, store, Box3{{0, 0, 0}, g}, all, got.data()), g[1] * g[2]);
+  EXPECT_TRUE(got == data);
+  EXPECT_EQ(cache.misses(), store.brickCount() - g[1] * g[2]);
+  // Any box by cores: equal to the data, and no constant brick is ever read.
+  for (const Box3& b : blockBoxes(v.dims)) {
+    std::vector<std::byte> box(size_t(b.count()) * 2);
+    assembleBlock(cache, store, b, box.data());
+    ASSERT_TRUE(box == test::extractBox(data, v, b));
+  }
+  for (int64_t i = 0; i < store.brickCount(); i += g[0]) EXPECT_FALSE(cache.contains(i)) << "brick " << i;
+}
+
+TEST(BlockAssembly, FloatBricksAreAlwaysReadSinceTheirRangesLeaveOutNaN) {
+  const float fill = 0.5f;
+  const VolumeInfo v = test::makeInfo(70, 45, 33, DType::F32);
+  const MemorySource src(halfConstant(v, reinterpret_cast<const std::byte*>(&fill)), v, 16, 2);
+  ASSERT_EQ(src.brick(0).vmin, src.brick(0).vmax);
+  EXPECT_FALSE(isConstantBrick(src.brick(0), v.dtype));
+  BrickCache cache(src, 1u << 24);
+  std::vector<std::byte> got(size_t(v.voxelCount()) * 4);
+  EXPECT_EQ(assembleBlock(cache, src, Box3{{0, 0, 0}, v.dims}, got.data()), 0);
+  EXPECT_EQ(cache.misses(), src.brickCount());
 }
 
 }  // namespace

@@ -17,11 +17,19 @@ namespace {
 
 /// A 129 x 33 x 33 uint8 volume in 32^3 bricks: 5 x 2 x 2 bricks, of which
 /// the last on each axis owns only the upper face (zero volume).
-std::unique_ptr<MemorySource> slabVolume() {
+/// 129 x 33 x 33 uint8 samples, 1 and 2 alternating along x, or `value(x)`
+/// where one is given; bricks of 32 + 2 ghosts. Alternating, no brick is
+/// constant, so every brick is read (constant ones are filled instead).
+std::unique_ptr<MemorySource> slabVolume(int (*value)(int64_t x) = nullptr) {
   VolumeInfo v;
   v.dims = {129, 33, 33};
   v.dtype = DType::U8;
-  return std::make_unique<MemorySource>(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 32, 2);
+  std::vector<std::byte> data(size_t(v.voxelCount()));
+  for (size_t i = 0; i < data.size(); ++i) {
+    const int64_t x = int64_t(i % 129);
+    data[i] = std::byte(value ? value(x) : 1 + int(x & 1));
+  }
+  return std::make_unique<MemorySource>(std::move(data), v, 32, 2);
 }
 
 /// Parallel rays at the volume's centre from `offset` away, one world unit
@@ -107,7 +115,7 @@ TEST(CostModel, EarlyTerminationStopsTheSamplesBehindAnOpaqueBrick) {
 }
 
 TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
-  const auto src = slabVolume();  // every sample 1
+  const auto src = slabVolume();  // samples 1 and 2, one opacity for both
   TransferFunction tf;
   tf.points = {{0, 1, 1, 1, 0.5}, {255, 1, 1, 1, 0.5}};
   tf.unit_distance = 2.0;
@@ -204,6 +212,30 @@ TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {
   EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 1, 1}}).disk_reads, 1.0);
   EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 2, 2}}).disk_reads, 4.0 * 2.0 / 8.0);
   EXPECT_DOUBLE_EQ(blockWork(*src, lim, all).disk_reads, 1.0 * 2.0 / double(all.count()));
+}
+
+TEST(CostModel, ConstantBricksAreNeitherReadNorPricedForReading) {
+  // 0 wherever x < 40: the x-bricks 0 (data boxes x 0..34) hold it alone.
+  const auto src = slabVolume([](int64_t x) { return x < 40 ? 0 : 1 + int(x & 1); });
+  const Index3 g = src->brickGrid();
+  double varying = 0.0;
+  for (int64_t i = 0; i < src->brickCount(); ++i) {
+    EXPECT_EQ(isConstantBrick(src->brick(i), DType::U8), i % g[0] == 0) << "brick " << i;
+    if (i % g[0] != 0) varying += double(src->brick(i).bytes);
+  }
+  const std::vector<float> on_disk(size_t(src->brickCount()), 1.0f);
+  const ViewWork w(*src, topView(src->info()), 0.5, {}, on_disk);
+  const Box3 all{{0, 0, 0}, g}, first{{0, 0, 0}, {1, g[1], g[2]}};
+  EXPECT_EQ(w.diskBytes(first), 0.0);
+  EXPECT_EQ(w.diskReads(first), 0.0);
+  EXPECT_DOUBLE_EQ(w.diskBytes(all), varying);
+  EXPECT_DOUBLE_EQ(w.diskReads(all), double(src->brickCount() - g[1] * g[2]));
+  PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
+  lim.view = &w;
+  const BlockWork b = blockWork(*src, lim, first);
+  EXPECT_EQ(b.bytes_read, 0u);
+  EXPECT_EQ(b.disk_reads, 0.0);
+  EXPECT_EQ(b.bytes_uploaded, uint64_t(34 * 33 * 33)) << "the device still gets every sample";
 }
 
 TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {

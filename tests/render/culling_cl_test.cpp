@@ -31,7 +31,13 @@ std::unique_ptr<MemorySource> sparseVolume(int64_t n, int64_t brick) {
     }
     return f;
   };
-  return std::make_unique<MemorySource>(sampleField(v, field), v, brick, 2);
+  // Faint stripes (0 and 1, transparent under windowTf) where the field is
+  // 0: empty space that is not constant must still be read, so what saves
+  // the bytes here is culling, not the filling of constant bricks.
+  std::vector<std::byte> data = sampleField(v, field);
+  for (size_t i = 0; i < data.size(); ++i)
+    if (data[i] == std::byte(0)) data[i] = std::byte(i & 1);
+  return std::make_unique<MemorySource>(std::move(data), v, brick, 2);
 }
 
 TransferFunction windowTf() {

@@ -285,7 +285,7 @@ std::unique_ptr<MemorySource> sparseVolume(bool dark) {
 
 class ProjectionCulling : public testing::TestWithParam<RenderMode> {};
 
-TEST_P(ProjectionCulling, ReadsFewerBytesAndKeepsTheImage) {
+TEST_P(ProjectionCulling, UploadsFewerBytesAndKeepsTheImage) {
   const auto src = sparseVolume(GetParam() == RenderMode::Minip);
   RenderSettings s = test::baseSettings(64, 64);
   s.mode = GetParam();
@@ -302,16 +302,20 @@ TEST_P(ProjectionCulling, ReadsFewerBytesAndKeepsTheImage) {
   const ImageRGBA ref = renderReference(*src, s);
   const std::string why = GetParam() == RenderMode::Mip ? "mip_below" : "minip_above";
   const int value_culled = on_st.blocks_culled.count(why) ? on_st.blocks_culled.at(why) : 0;
-  std::printf("  %s: %d blocks; culled %s %d; bytes read %llu culled, %llu with --no-cull (%.2fx); samples %llu / "
+  std::printf("  %s: %d blocks; culled %s %d; bytes uploaded %llu culled, %llu with --no-cull (%.2fx); samples %llu / "
               "%llu; max |diff| culled vs not %.3g, vs reference %.3g\n",
               projectionName(s.mode), on_st.blocks_total, why.c_str(), value_culled,
-              (unsigned long long)on_st.bytes_read, (unsigned long long)off_st.bytes_read,
-              double(off_st.bytes_read) / double(std::max<uint64_t>(on_st.bytes_read, 1)),
+              (unsigned long long)on_st.bytes_uploaded, (unsigned long long)off_st.bytes_uploaded,
+              double(off_st.bytes_uploaded) / double(std::max<uint64_t>(on_st.bytes_uploaded, 1)),
               (unsigned long long)on_st.samples, (unsigned long long)off_st.samples,
               maxAbsDifference(on_img, off_img), maxAbsDifference(on_img, ref));
   EXPECT_GE(on_st.blocks_total, 8);
   EXPECT_GT(value_culled, 0);
-  EXPECT_LT(on_st.bytes_read, off_st.bytes_read);
+  // Culled blocks never reach the device. Those culled here hold only the
+  // background, whose constant bricks are filled, not read, so they would
+  // have cost no reads either: reads may not grow.
+  EXPECT_LT(on_st.bytes_uploaded, off_st.bytes_uploaded);
+  EXPECT_LE(on_st.bytes_read, off_st.bytes_read);
   // Max and min do not depend on the order the blocks merge in: culling
   // changes the order and leaves out blocks, and the image stays the same.
   EXPECT_EQ(maxAbsDifference(on_img, off_img), 0.0f);

@@ -166,7 +166,9 @@ TEST(ShadingOpenCL, IsoCullingReadsFewerBytesForTheSameImage) {
   // transparent everywhere, which must not cull anything in iso mode.
   const glm::dvec3 c(20.5, 40.2, 30.7);
   auto src = test::indexVolume({64, 64, 64}, DType::U8, 16, [&](int64_t i, int64_t j, int64_t k) {
-    return std::max(0.0, 255.0 * (1.0 - glm::length(glm::dvec3(double(i), double(j), double(k)) - c) / 20.0));
+    // 0 or 1 outside the ball, so no brick is constant (those are filled, not read).
+    return std::max(double((i + j + k) & 1),
+                    255.0 * (1.0 - glm::length(glm::dvec3(double(i), double(j), double(k)) - c) / 20.0));
   });
   RenderSettings s = test::baseSettings(48, 48);
   s.tf.points = {{0, 1, 0.5, 0.2, 0}, {255, 1, 0.5, 0.2, 0}};

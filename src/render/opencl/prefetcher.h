@@ -48,6 +48,7 @@ struct Staged {
   std::shared_ptr<const void> cells;  ///< what the work function made of it (the renderer's macro-cells)
   bool occluded = false;       ///< the device said the frame hides the block: not read
   double assemble_s = 0.0, cells_s = 0.0;  ///< the work's seconds: bricks read and copied, macro-cells
+  int64_t bricks_filled = 0;   ///< constant bricks written from their range, not read
   std::exception_ptr error;    ///< what reading it threw (rethrown or skipped by the caller)
 };
 

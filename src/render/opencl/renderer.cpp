@@ -396,10 +396,9 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
 void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
   CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->bytesEach());
   const auto t0 = std::chrono::steady_clock::now();
-  if (t.level == 0)
-    assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out);
-  else
-    assembleBlock(*caches[size_t(t.level)], *levels[size_t(t.level)], t.data, out);
+  staged.bricks_filled +=
+      t.level == 0 ? assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out)
+                   : assembleBlock(*caches[size_t(t.level)], *levels[size_t(t.level)], t.data, out);
   const auto t1 = std::chrono::steady_clock::now();
   staged.cells = blockCells(out, t);
   staged.assemble_s += std::chrono::duration<double>(t1 - t0).count();
@@ -635,6 +634,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     f.st.fetch_wait_s += seconds(wait);
     f.st.assemble_s += b.assemble_s;
     f.st.cells_s += b.cells_s;
+    f.st.bricks_filled += b.bricks_filled;
     cl::Event upload;
     if (b.occluded) {
       f.st.blocks_culled[r.projection ? r.projection->culledReason() : "occluded"]++;
