@@ -12,9 +12,11 @@
 // of the store: first-frame and turntable time (medians of --repeats rounds,
 // 1 unless given, each round every partition in turn), bytes read and uploaded.
 // With --blocks it also prints every rendered block's predicted and measured
-// terms for the semi-adaptive partition (where the model errs).
+// terms for the semi-adaptive partition (where the model errs), and out of
+// core every round of every partition; --scene S keeps the scenes whose name
+// contains S (out of core).
 //   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]
-//                     [--ooc DIR [--real FILE] [--frames F] [--csv FILE]]
+//                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -143,7 +145,7 @@ std::unique_ptr<StoreSource> storeOf(const std::string& dir, const RegionReader&
 /// The out-of-core comparison: each scene from disk, every partition, an
 /// F-frame turntable, cold page cache per partition.
 int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int frames, int repeats,
-                 const std::string& csv_path) {
+                 const std::string& csv_path, const std::string& only, bool print_rounds) {
   DeviceContext dev;
   std::filesystem::create_directories(dir);
   struct OocScene {
@@ -214,6 +216,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
       for (size_t k = 0; k < cams.size(); ++k) {
         RenderStats st;
         r.render(cams[k], &st);
+        if (print_rounds && p == "semi" && k < 2) printBlocks(st);
         if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.frame_predicted_s,
                     run.meas = measuredBlocks(st), run.err = medianBlockError(st);
         run.all += st.total_s;
@@ -231,6 +234,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     return v[v.size() / 2];
   };
   for (const OocScene& sc : scenes) {
+    if (sc.name.find(only) == std::string::npos) continue;
     // The disk's speed is measured (or read from the cache) on a store's first
     // plan: do it now, so that it is not charged to the first partition run.
     sourceDiskByteSeconds(*sc.store, 0.0);
@@ -238,7 +242,14 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // goes falls on every partition alike; each time is the median of rounds.
     std::vector<std::vector<Run>> runs(partitions.size());
     for (int round = 0; round < repeats; ++round)
-      for (size_t k = 0; k < partitions.size(); ++k) runs[k].push_back(turntableRun(sc, partitions[k]));
+      for (size_t k = 0; k < partitions.size(); ++k) {
+        runs[k].push_back(turntableRun(sc, partitions[k]));
+        const Run& r = runs[k].back();
+        if (print_rounds)
+          std::printf("  round %d %-12s %3d blocks, first %.4f s (predicted %.4f), turntable %.4f s, %llu B read, "
+                      "%llu B uploaded\n", round, partitions[k].c_str(), r.blocks, r.first, r.pred, r.all,
+                      (unsigned long long)r.read, (unsigned long long)r.uploaded);
+      }
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const Run& last = runs[k].back();
@@ -272,7 +283,7 @@ int main(int argc, char** argv) {
   int64_t n = 256;
   int repeats = 3, frames = 8, ooc_repeats = 0;
   bool print_blocks = false;
-  std::string ooc, real, csv;
+  std::string ooc, real, csv, only;
   for (int i = 1; i < argc; ++i) {
     const bool has = i + 1 < argc;
     if (!std::strcmp(argv[i], "--quick")) n = 64, repeats = 1, frames = 2;
@@ -282,9 +293,10 @@ int main(int argc, char** argv) {
     else if (has && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
     else if (has && !std::strcmp(argv[i], "--ooc")) ooc = argv[++i];
     else if (has && !std::strcmp(argv[i], "--real")) real = argv[++i];
+    else if (has && !std::strcmp(argv[i], "--scene")) only = argv[++i];
     else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
   }
-  if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv);
+  if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks);
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
     std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s\n");

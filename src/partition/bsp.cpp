@@ -58,6 +58,23 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
   return pipelinedSeconds(limits.cost, works);
 }
 
+double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits) {
+  if (!limits.slot_bytes || limits.resident_budget == 0) return 0.0;
+  Index3 dims{1, 1, 1};
+  uint64_t voxels = 1, blocks = 0;
+  double again = 0.0;
+  for (const BspLeaf& l : tree.leaves) {
+    if (l.empty) continue;
+    ++blocks;
+    for (int a = 0; a < 3; ++a) dims[a] = std::max(dims[a], l.data.extent(a));
+    voxels = std::max(voxels, uint64_t(l.data.count()));
+    again += double(l.work.bytes_uploaded) * (limits.cost.cache_byte_s + limits.cost.upload_byte_s);
+  }
+  const uint64_t slot = limits.slot_bytes(dims, voxels);
+  const uint64_t slots = slot > 0 ? limits.resident_budget / slot : blocks;
+  return slots >= blocks ? 0.0 : again;
+}
+
 namespace {
 
 void predictLeaf(BspLeaf& l, const BrickSource& src, const PartitionLimits& limits) {
@@ -277,7 +294,7 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
   if (!limits.region) {
     // Regular grids are BSP trees too: where the model prices one's frame
     // below the greedy tree's, the grid is the partition (see bsp.h).
-    double best = predictedFrameSeconds(tree, src, limits);
+    double best = predictedFrameSeconds(tree, src, limits) + reuploadSeconds(tree, limits);
     const int64_t longest = std::max({g[0], g[1], g[2]});
     for (int64_t per = 1; per < longest; per *= 2) {
       if ((g[0] + per - 1) / per * ((g[1] + per - 1) / per) * ((g[2] + per - 1) / per) > kMaxGridCandidateBlocks)
@@ -287,7 +304,7 @@ BspTree buildBsp(const BrickSource& src, const PartitionLimits& limits, const st
                        [&](const BspLeaf& l) { return l.empty || b.fits(l.bricks); }))
         continue;
       predictLeaves(grid, src, limits);
-      const double cost = predictedFrameSeconds(grid, src, limits);
+      const double cost = predictedFrameSeconds(grid, src, limits) + reuploadSeconds(grid, limits);
       if (cost < best * (1.0 - 1e-9)) {
         best = cost;
         tree = std::move(grid);

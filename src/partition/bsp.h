@@ -25,13 +25,16 @@
 // empty node is a culled leaf. Last, the finished tree is priced as a frame
 // (predictedFrameSeconds: the blocks' reads overlap the casts in front of
 // them) against the regular grids of 2^k bricks per block edge that fit the
-// limits (BSP trees too): the cheapest frame is the partition. The greedy
-// planes look for empty space and price blocks one by one; a grid's similar
-// blocks can overlap their reads better, and on dense data its smaller
-// blocks can be cheaper.
+// limits (BSP trees too): the cheapest frame, with what a later frame pays
+// again for blocks that cannot all stay resident (reuploadSeconds), is the
+// partition. The greedy planes look for empty space and price blocks one by
+// one; a grid's similar blocks can overlap their reads better, on dense
+// data its smaller blocks can be cheaper, and its one shape fills the
+// device's slots.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -55,6 +58,12 @@ struct PartitionLimits {
   /// anything else, so no leaf mixes this rank's bricks with another's.
   /// Null: the whole grid is this process's.
   const Box3* region = nullptr;
+  /// Device bytes for resident blocks, and the bytes of one residency slot
+  /// for blocks up to `dims` voxels per axis and `voxels` in all (the
+  /// renderer's rule: every slot takes the largest block's shape). Unset:
+  /// residency across frames is not priced (reuploadSeconds is 0).
+  uint64_t resident_budget = 0;
+  std::function<uint64_t(const Index3& dims, uint64_t voxels)> slot_bytes;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.
@@ -105,6 +114,18 @@ std::vector<int> castOrder(const BspTree& tree, const ResolvedCamera& cam, const
 /// limits.view, pipelinedSeconds over them in the view's cast order; without
 /// a view (no order), the sum of their predictions. Leaves must be predicted.
 double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const PartitionLimits& limits);
+
+/// What every frame after the first pays again for the tree's rendered
+/// blocks when they cannot all stay resident: with fewer slots
+/// (limits.resident_budget / slot_bytes of the largest block's shape) than
+/// blocks, LRU residency over blocks cast in (nearly) the same order misses
+/// every one of them in every later frame, so each is assembled again from
+/// host memory and uploaded again: bytes_uploaded * (cache_byte_s +
+/// upload_byte_s) per block. 0 when they fit or without limits.slot_bytes.
+/// A renderer lives across frames: the partition is chosen by
+/// predictedFrameSeconds + reuploadSeconds (one later frame), so a tree of
+/// mixed shapes whose slots hold too few of them loses to one that fits.
+double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits);
 
 /// The cost model's work for a block of `bricks` (its bytes, and with
 /// limits.view its rays, samples and reads for that view).

@@ -4,6 +4,7 @@
 // its leaves equal to the hand-computed ones.
 #include <gtest/gtest.h>
 
+
 #include "partition/alternatives.h"
 #include "partition/bsp.h"
 #include "partition/cost_model.h"
@@ -238,6 +239,62 @@ TEST(CostModel, ConstantBricksAreNeitherReadNorPricedForReading) {
   EXPECT_EQ(b.bytes_uploaded, uint64_t(34 * 33 * 33)) << "the device still gets every sample";
 }
 
+/// Blocks of many shapes (deterministic), timed exactly by `truth`.
+std::vector<ComputeObservation> blocksTimedBy(const CostModel& truth, bool skipping = true) {
+  std::vector<ComputeObservation> obs;
+  uint64_t r = 12345;
+  const auto next = [&r] {  // 0..1
+    r = r * 6364136223846793005ull + 1442695040888963407ull;
+    return double(r >> 11) / double(uint64_t(1) << 53);
+  };
+  for (int i = 0; i < 60; ++i) {
+    ComputeObservation o;
+    o.rays = 1e3 + 5e4 * next();
+    o.samples = o.rays * (5.0 + 200.0 * next());
+    o.skipped = skipping ? o.rays * 300.0 * next() : 0.0;
+    o.seconds = truth.block_s + truth.ray_s * o.rays + truth.sample_s * o.samples + truth.skip_s * o.skipped;
+    obs.push_back(o);
+  }
+  return obs;
+}
+
+TEST(CostModel, AJointFitOfBlocksOfManyShapesRecoversTheTermsThatTimedThem) {
+  const CostModel truth{1e-4, 3e-8, 4e-9, 8e-10};
+  CostModel c{3e-4, 1e-8, 8e-9, 4e-10};  // every term off by 2-3x
+  c.upload_byte_s = 7e-10;
+  ASSERT_TRUE(fitComputeTerms(blocksTimedBy(truth), c));
+  // The pull towards the old terms (a term 100% off weighs as one block 1%
+  // off) against 60 blocks that fit the truth exactly moves the fit by well
+  // under 1%.
+  EXPECT_NEAR(c.block_s, truth.block_s, 0.01 * truth.block_s);
+  EXPECT_NEAR(c.ray_s, truth.ray_s, 0.01 * truth.ray_s);
+  EXPECT_NEAR(c.sample_s, truth.sample_s, 0.01 * truth.sample_s);
+  EXPECT_NEAR(c.skip_s, truth.skip_s, 0.01 * truth.skip_s);
+  EXPECT_EQ(c.upload_byte_s, 7e-10) << "only the compute terms are fitted";
+
+  // No block skipped a sample: the skip term stays where it was.
+  CostModel d{3e-4, 1e-8, 8e-9, 4e-10};
+  ASSERT_TRUE(fitComputeTerms(blocksTimedBy(truth, false), d));
+  EXPECT_DOUBLE_EQ(d.skip_s, 4e-10);
+  EXPECT_NEAR(d.sample_s, truth.sample_s, 0.01 * truth.sample_s);
+
+  // Blocks whose time falls with their samples: the sample term stops at 0.
+  CostModel falling = truth;
+  falling.sample_s = -1e-11;
+  CostModel e{3e-4, 1e-8, 8e-9, 4e-10};
+  ASSERT_TRUE(fitComputeTerms(blocksTimedBy(falling), e));
+  EXPECT_EQ(e.sample_s, 0.0);
+  EXPECT_GT(e.block_s, 0.0);
+  EXPECT_GT(e.ray_s, 0.0);
+
+  // Too few blocks: no fit, nothing changed.
+  std::vector<ComputeObservation> few = blocksTimedBy(truth);
+  few.resize(kMinJointFit - 1);
+  CostModel f{3e-4, 1e-8, 8e-9, 4e-10};
+  EXPECT_FALSE(fitComputeTerms(few, f));
+  EXPECT_EQ(f.block_s, 3e-4);
+}
+
 TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
   // Two blocks whose kernels took twice the variable terms' prediction,
@@ -376,6 +433,64 @@ TEST(CostModel, TheBspPicksThePartitionAHandComputationPicks) {
   EXPECT_NEAR(predicted, h.one_block, 1e-9 * h.one_block);
 }
 
+TEST(CostModel, BlocksThatCannotAllStayResidentPayTheirUploadsAgainInLaterFrames) {
+  const TwoSlabs s;
+  const ViewWork w(*s.src, s.cam, 0.5, s.occupied);
+  PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
+  lim.view = &w;
+  lim.cost = CostModel{1e-5, 1e-9, 1e-8, 1e-8, 0.0, 2e-9, 3e-10};  // skips dear: two blocks
+  const BspTree t = buildBsp(*s.src, lim, s.empty);
+  double predicted = 0.0;
+  ASSERT_EQ(renderedLeaves(t, &predicted), 2);
+  EXPECT_EQ(reuploadSeconds(t, lim), 0.0) << "not priced without a slot rule";
+  // Image slots of the larger block's shape, 35 x 33 x 33 (the right block's
+  // data box; the left one's is 34 wide): a budget of 1.5 slots holds one.
+  lim.slot_bytes = [](const Index3& d, uint64_t) { return uint64_t(d[0] * d[1] * d[2]); };
+  const double slot = 35.0 * 33 * 33;
+  lim.resident_budget = uint64_t(1.5 * slot);
+  const double uploads = 34.0 * 33 * 33 + 35.0 * 33 * 33;
+  EXPECT_NEAR(reuploadSeconds(t, lim), uploads * (2e-9 + 3e-10), 1e-15);
+  lim.resident_budget = uint64_t(2 * slot);
+  EXPECT_EQ(reuploadSeconds(t, lim), 0.0);
+}
+
+TEST(CostModel, TheChoiceCountsALaterFramesUploadsForBlocksThatDoNotStayResident) {
+  // 8^3 bricks of 16: an occupied row of bricks along x and one along y.
+  // The greedy tree makes them two blocks, 130 x 20 x 20 and 20 x 130 x 20,
+  // whose slots (the per-axis maximum, 130 x 130 x 20) fit 1.5 times in the
+  // budget; the grid of one brick per block fits all 16 of its blocks.
+  VolumeInfo v;
+  v.dims = {128, 128, 128};
+  const MemorySource src(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 16, 2);
+  std::vector<uint8_t> empty(size_t(src.brickCount()), 1);
+  std::vector<float> occupied(size_t(src.brickCount()), 0.0f);
+  for (int64_t i = 0; i < 8; ++i)
+    for (const Index3 b : {Index3{i, 1, 2}, Index3{6, i, 5}}) {
+      empty[size_t(src.brickIndex(b))] = 0;
+      occupied[size_t(src.brickIndex(b))] = 1.0f;
+    }
+  const ViewWork w(src, orthoView(v, {0, 0, 300}, {0, 1, 0}, 64), 0.5, occupied);
+  PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
+  lim.view = &w;
+  // Blocks cheap, uploads dear: one later frame's uploads of the two long
+  // blocks (2 x 52000 bytes at 2e-8 s) outweigh 14 more blocks' fixed cost.
+  lim.cost = CostModel{1e-4, 1e-12, 1e-12, 1e-12, 0.0, 1e-8, 1e-8};
+  // Rendered blocks, and the largest count of bricks in one.
+  const auto blocks = [](const BspTree& t) {
+    int n = 0;
+    int64_t most = 0;
+    for (const BspLeaf& l : t.leaves)
+      if (!l.empty) ++n, most = std::max(most, l.bricks.count());
+    return std::make_pair(n, most);
+  };
+  EXPECT_EQ(blocks(buildBsp(src, lim, empty)), std::make_pair(2, int64_t(8))) << "without residency priced";
+  lim.slot_bytes = [](const Index3& d, uint64_t) { return uint64_t(d[0] * d[1] * d[2]); };
+  lim.resident_budget = uint64_t(1.5 * 130 * 130 * 20);
+  const BspTree t = buildBsp(src, lim, empty);
+  EXPECT_EQ(blocks(t), std::make_pair(16, int64_t(1))) << "the grid of one brick per block";
+  EXPECT_EQ(reuploadSeconds(t, lim), 0.0);
+}
+
 TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
   // Random scenes (blobs of occupied bricks in an 8^3 grid), random costs and
   // block limits: whatever the model, the tree it picks is predicted (as a
@@ -397,7 +512,7 @@ TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
     return double(rng >> 11) * 0x1.0p-53;
   };
   const Index3 g = src.brickGrid();
-  int grids_priced = 0, cut_scenes = 0;
+  int grids_priced = 0, cut_scenes = 0, reuploads_priced = 0;
   for (int scene = 0; scene < 400; ++scene) {
     std::vector<uint8_t> empty(size_t(src.brickCount()), 1);
     std::vector<float> occupied(size_t(src.brickCount()), 0.0f);
@@ -419,8 +534,15 @@ TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
     const auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, uniform01()); };
     lim.cost = CostModel{log_uniform(1e-6, 1e-2), log_uniform(1e-10, 1e-6), log_uniform(1e-10, 1e-7),
                          log_uniform(1e-11, 1e-8), 0.0, log_uniform(1e-11, 1e-8), log_uniform(1e-11, 1e-8)};
+    // Half the scenes price residency: image slots of the largest block's
+    // shape, a budget of 1-40 one-brick slots.
+    if (scene % 2) {
+      lim.resident_budget = uint64_t((1.0 + 39.0 * uniform01()) * 20 * 20 * 20);
+      lim.slot_bytes = [](const Index3& d, uint64_t) { return uint64_t(d[0] * d[1] * d[2]); };
+    }
     const BspTree tree = buildBsp(src, lim, empty);
-    const double chosen = predictedFrameSeconds(tree, src, lim);
+    const double chosen = predictedFrameSeconds(tree, src, lim) + reuploadSeconds(tree, lim);
+    reuploads_priced += reuploadSeconds(tree, lim) > 0.0 ? 1 : 0;
     int rendered = 0;
     for (const BspLeaf& l : tree.leaves) rendered += l.empty ? 0 : 1;
     cut_scenes += rendered > 1 ? 1 : 0;
@@ -431,12 +553,14 @@ TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {
       if (!fits) continue;
       ++grids_priced;
       predictLeaves(grid, src, lim);
-      EXPECT_LE(chosen, predictedFrameSeconds(grid, src, lim) * (1.0 + 1e-9))
+      EXPECT_LE(chosen, (predictedFrameSeconds(grid, src, lim) + reuploadSeconds(grid, lim)) * (1.0 + 1e-9))
           << "scene " << scene << ", grid of " << per << "^3 bricks";
     }
   }
-  // The scenes must exercise the rule: grids priced, trees that cut.
+  // The scenes must exercise the rule: grids priced, trees that cut, trees
+  // chosen although their blocks do not all stay resident.
   EXPECT_GT(grids_priced, 40);
+  EXPECT_GT(reuploads_priced, 5);
   EXPECT_GT(cut_scenes, 10);
 }
 

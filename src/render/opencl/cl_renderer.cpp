@@ -127,6 +127,15 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   for (int a = 0; a < 3; ++a)
     axis_max[a] = plan.storage == Storage::Image ? int64_t(lim.image3d_max[a]) : (int64_t(1) << 31) - 1;
   pl.max_block_dims = axis_max;
+  // Residency across frames, priced by the partition's choice: slots of the
+  // largest block's shape within what the blocks may use (macro-cells aside).
+  pl.resident_budget = block_budget;
+  pl.slot_bytes = [&plan, &v](const Index3& dims, uint64_t voxels) {
+    SlotShape shape;
+    shape.dims = dims;
+    shape.voxels = voxels;
+    return slotBytes(plan.storage, v.dtype, shape);
+  };
   // Image slots take the per-axis maximum of the blocks' shapes. If that
   // shape passes the budget, cap every axis at the cube that fits and, if
   // still needed, ask for smaller blocks until it fits.
