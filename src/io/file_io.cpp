@@ -59,6 +59,10 @@ uint64_t File::size() const {
   return uint64_t(st.st_size);
 }
 
+void File::willNeed(uint64_t offset, uint64_t n) const {
+  if (fd_ >= 0 && n > 0) (void)::posix_fadvise(fd_, off_t(offset), off_t(n), POSIX_FADV_WILLNEED);
+}
+
 uint64_t File::readAt(uint64_t offset, void* buf, uint64_t n) const {
   CLVR_CHECK(fd_ >= 0, path_);
   auto* p = static_cast<char*>(buf);

@@ -30,6 +30,10 @@ class File {
   /// Reads up to `n` bytes at `offset` into `buf`; returns the bytes read,
   /// fewer than `n` only at the end of the file. Safe to call from many threads.
   uint64_t readAt(uint64_t offset, void* buf, uint64_t n) const;
+  /// Hints that bytes [offset, offset + n) will be read soon, so the kernel
+  /// starts reading them into the page cache now (POSIX_FADV_WILLNEED) and
+  /// returns; a hint only, whose failure changes nothing.
+  void willNeed(uint64_t offset, uint64_t n) const;
   /// Appends `n` bytes at the current position.
   void write(const void* buf, uint64_t n);
   /// Flushes the file's data and metadata to stable storage (fsync).

@@ -59,6 +59,12 @@ class BrickSource {
   /// Keeps ranges computed from brick `index`'s own samples (a store that
   /// holds them ignores this).
   virtual void keepCellRanges(int64_t index, const MacroRanges& r) const = 0;
+  /// Hints that the bricks of the box `bricks` (brick-grid coordinates) are
+  /// about to be read. A store asks the kernel to start reading them all
+  /// from disk now, each run of bricks contiguous in its file one request,
+  /// so that a block's reads queue at the disk together instead of waiting
+  /// one behind another; other sources have nothing to start.
+  virtual void willNeed(const Box3& bricks) const { (void)bricks; }
   /// What this source reads from, for messages ("store 'x.clvr'").
   virtual std::string describe() const = 0;
   /// Whether every brick's range was computed from its samples, so that a

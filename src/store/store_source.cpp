@@ -68,6 +68,24 @@ const BrickInfo& StoreSource::brick(int64_t index) const {
   return manifest_.bricks[size_t(index)];
 }
 
+void StoreSource::willNeed(const Box3& bricks) const {
+  // Runs of bricks that follow one another in bricks.bin, one hint each;
+  // constant bricks are never read (cache/block_assembly.h).
+  uint64_t start = 0, end = 0;
+  for (int64_t z = bricks.lo[2]; z < bricks.hi[2]; ++z)
+    for (int64_t y = bricks.lo[1]; y < bricks.hi[1]; ++y)
+      for (int64_t x = bricks.lo[0]; x < bricks.hi[0]; ++x) {
+        const BrickInfo& b = brick(brickIndex({x, y, z}));
+        if (isConstantBrick(b, info().dtype)) continue;
+        if (b.offset != end) {
+          data_.willNeed(start, end - start);
+          start = b.offset;
+        }
+        end = b.offset + b.bytes;
+      }
+  data_.willNeed(start, end - start);
+}
+
 void StoreSource::readBrick(int64_t index, std::vector<std::byte>& out) const {
   const BrickInfo& b = brick(index);
   out.resize(b.bytes);

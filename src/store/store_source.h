@@ -28,6 +28,7 @@ class StoreSource : public BrickSource {
   /// manifest; a mismatch throws InputError naming the brick and bricks.bin.
   /// Safe to call from several threads.
   void readBrick(int64_t index, std::vector<std::byte>& out) const override;
+  void willNeed(const Box3& bricks) const override;
   /// One pread of the brick's record in macro.bin, checked by its hash (a
   /// mismatch throws CorruptDataError); computed from the brick once and kept
   /// when the store has none (storesCellRanges() false).

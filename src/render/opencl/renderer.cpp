@@ -396,6 +396,7 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
 void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
   CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->bytesEach());
   const auto t0 = std::chrono::steady_clock::now();
+  if (t.level == 0) src.willNeed(plan.tree.leaves[size_t(t.leaf)].bricks);
   staged.bricks_filled +=
       t.level == 0 ? assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out)
                    : assembleBlock(*caches[size_t(t.level)], *levels[size_t(t.level)], t.data, out);
