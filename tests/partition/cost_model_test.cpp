@@ -239,62 +239,6 @@ TEST(CostModel, ConstantBricksAreNeitherReadNorPricedForReading) {
   EXPECT_EQ(b.bytes_uploaded, uint64_t(34 * 33 * 33)) << "the device still gets every sample";
 }
 
-/// Blocks of many shapes (deterministic), timed exactly by `truth`.
-std::vector<ComputeObservation> blocksTimedBy(const CostModel& truth, bool skipping = true) {
-  std::vector<ComputeObservation> obs;
-  uint64_t r = 12345;
-  const auto next = [&r] {  // 0..1
-    r = r * 6364136223846793005ull + 1442695040888963407ull;
-    return double(r >> 11) / double(uint64_t(1) << 53);
-  };
-  for (int i = 0; i < 60; ++i) {
-    ComputeObservation o;
-    o.rays = 1e3 + 5e4 * next();
-    o.samples = o.rays * (5.0 + 200.0 * next());
-    o.skipped = skipping ? o.rays * 300.0 * next() : 0.0;
-    o.seconds = truth.block_s + truth.ray_s * o.rays + truth.sample_s * o.samples + truth.skip_s * o.skipped;
-    obs.push_back(o);
-  }
-  return obs;
-}
-
-TEST(CostModel, AJointFitOfBlocksOfManyShapesRecoversTheTermsThatTimedThem) {
-  const CostModel truth{1e-4, 3e-8, 4e-9, 8e-10};
-  CostModel c{3e-4, 1e-8, 8e-9, 4e-10};  // every term off by 2-3x
-  c.upload_byte_s = 7e-10;
-  ASSERT_TRUE(fitComputeTerms(blocksTimedBy(truth), c));
-  // The pull towards the old terms (a term 100% off weighs as one block 1%
-  // off) against 60 blocks that fit the truth exactly moves the fit by well
-  // under 1%.
-  EXPECT_NEAR(c.block_s, truth.block_s, 0.01 * truth.block_s);
-  EXPECT_NEAR(c.ray_s, truth.ray_s, 0.01 * truth.ray_s);
-  EXPECT_NEAR(c.sample_s, truth.sample_s, 0.01 * truth.sample_s);
-  EXPECT_NEAR(c.skip_s, truth.skip_s, 0.01 * truth.skip_s);
-  EXPECT_EQ(c.upload_byte_s, 7e-10) << "only the compute terms are fitted";
-
-  // No block skipped a sample: the skip term stays where it was.
-  CostModel d{3e-4, 1e-8, 8e-9, 4e-10};
-  ASSERT_TRUE(fitComputeTerms(blocksTimedBy(truth, false), d));
-  EXPECT_DOUBLE_EQ(d.skip_s, 4e-10);
-  EXPECT_NEAR(d.sample_s, truth.sample_s, 0.01 * truth.sample_s);
-
-  // Blocks whose time falls with their samples: the sample term stops at 0.
-  CostModel falling = truth;
-  falling.sample_s = -1e-11;
-  CostModel e{3e-4, 1e-8, 8e-9, 4e-10};
-  ASSERT_TRUE(fitComputeTerms(blocksTimedBy(falling), e));
-  EXPECT_EQ(e.sample_s, 0.0);
-  EXPECT_GT(e.block_s, 0.0);
-  EXPECT_GT(e.ray_s, 0.0);
-
-  // Too few blocks: no fit, nothing changed.
-  std::vector<ComputeObservation> few = blocksTimedBy(truth);
-  few.resize(kMinJointFit - 1);
-  CostModel f{3e-4, 1e-8, 8e-9, 4e-10};
-  EXPECT_FALSE(fitComputeTerms(few, f));
-  EXPECT_EQ(f.block_s, 3e-4);
-}
-
 TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
   // Two blocks whose kernels took twice the variable terms' prediction,

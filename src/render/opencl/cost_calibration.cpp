@@ -2,12 +2,10 @@
 #include "render/opencl/cost_calibration.h"
 
 #include <algorithm>
-#include <array>
-#include <chrono>
 #include <cmath>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
-#include <deque>
 #include <map>
 #include <mutex>
 
@@ -202,8 +200,7 @@ std::filesystem::path cachedModelPath(DeviceContext& dev, const RenderSettings& 
   return root / "costs" / (hashHex(XXH3_64bits(text.data(), text.size())) + ".json");
 }
 
-bool readCachedModel(const std::filesystem::path& path, CostModel& c, int& refits,
-                     std::deque<ComputeObservation>& history) {
+bool readCachedModel(const std::filesystem::path& path, CostModel& c, int& refits) {
   if (path.empty()) return false;
   std::ifstream in(path);
   if (!in) return false;
@@ -211,9 +208,6 @@ bool readCachedModel(const std::filesystem::path& path, CostModel& c, int& refit
     const nlohmann::json j = nlohmann::json::parse(in);
     c = costModelFromJson(j);
     refits = j.value("refits", 0);
-    history.clear();
-    if (j.contains("history"))
-      for (const auto& o : j.at("history")) history.push_back({o.at(0), o.at(1), o.at(2), o.at(3)});
     return true;
   } catch (const std::exception&) {
     return false;  // a damaged cache entry: measure again
@@ -233,14 +227,9 @@ void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json
   if (ec) std::filesystem::remove(tmp, ec);
 }
 
-void writeCachedModel(const std::filesystem::path& path, const CostModel& c, int refits,
-                      const std::deque<ComputeObservation>& history = {}) {
+void writeCachedModel(const std::filesystem::path& path, const CostModel& c, int refits) {
   nlohmann::json j = costModelJson(c);
   j["refits"] = refits;  // frames whose measured blocks refined the probes' figures
-  // The blocks the compute terms were fitted to: [rays, samples, skipped, seconds].
-  nlohmann::json h = nlohmann::json::array();
-  for (const ComputeObservation& o : history) h.push_back({o.rays, o.samples, o.skipped, o.seconds});
-  j["history"] = h;
   writeJsonAtomically(path, j);
 }
 
@@ -255,7 +244,6 @@ struct Models {
     CostModel model;
     int refits = 0;
     CostModel written;  ///< as last written to the disk cache
-    std::deque<ComputeObservation> history;  ///< the latest blocks, for fitComputeTerms
   };
   std::mutex mutex;
   std::map<std::string, Entry> by_key;
@@ -352,7 +340,7 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
   const std::filesystem::path path = cachedModelPath(dev, s, key);
   Models::Entry e;
   int refits = 0;
-  if (!readCachedModel(path, e.model, refits, e.history)) {
+  if (!readCachedModel(path, e.model, refits)) {
     e.model = measureComputeCosts(dev, s);
     writeCachedModel(path, e.model, 0);
   }
@@ -476,104 +464,16 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   // render to the next.
   const double w = e.refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(e.refits + 1));
   double disk_fit = 0.0;
-  const CostModel before = e.model;
   e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit, frame_s);
-  // With blocks enough, the compute terms are fitted jointly to the latest
-  // blocks of every frame (pulled weakly towards where they were), replacing
-  // the one-factor refit above.
-  for (const BlockTiming& b : blocks)
-    e.history.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s});
-  while (e.history.size() > kComputeHistory) e.history.pop_front();
-  CostModel joint = before;
-  if (fitComputeTerms(std::vector<ComputeObservation>(e.history.begin(), e.history.end()), joint))
-    e.model.block_s = joint.block_s, e.model.ray_s = joint.ray_s, e.model.sample_s = joint.sample_s,
-    e.model.skip_s = joint.skip_s;
   if (src && disk_fit > 0.0) {
     const auto d = m.disk_by_store.find(bricksPath(*src));
     if (d != m.disk_by_store.end()) d->second = d->second > 0.0 ? (1.0 - w) * d->second + w * disk_fit : disk_fit;
   }
   ++e.refits;
   if (movedBy(e.model, e.written, 0.05)) {
-    writeCachedModel(cachedModelPath(dev, s, key), e.model, e.refits, e.history);
+    writeCachedModel(cachedModelPath(dev, s, key), e.model, e.refits);
     e.written = e.model;
   }
-}
-
-bool fitComputeTerms(const std::vector<ComputeObservation>& obs, CostModel& c) {
-  constexpr int n = 4;
-  double* terms[n] = {&c.block_s, &c.ray_s, &c.sample_s, &c.skip_s};
-  std::vector<std::array<double, n>> rows;  // each block's work over its seconds
-  for (const ComputeObservation& o : obs)
-    if (o.seconds > 0.0 && std::isfinite(o.seconds))
-      rows.push_back({1.0 / o.seconds, o.rays / o.seconds, o.samples / o.seconds, o.skipped / o.seconds});
-  if (rows.size() < kMinJointFit) return false;
-  // Unknowns u_j, term_j = scale_j * u_j: the current term where it is
-  // positive (the pull is then towards u_j = 1), else one that makes the
-  // column's mean square 1 (pulled towards 0).
-  double scale[n], target[n];
-  for (int j = 0; j < n; ++j) {
-    double ms = 0.0;
-    for (const auto& r : rows) ms += r[size_t(j)] * r[size_t(j)];
-    ms /= double(rows.size());
-    scale[j] = *terms[j] > 0.0 ? *terms[j] : ms > 0.0 ? 1.0 / std::sqrt(ms) : 0.0;
-    target[j] = *terms[j] > 0.0 ? 1.0 : 0.0;
-  }
-  // Normal equations of sum_i (z_i . u - 1)^2 + kPull sum_j (u_j - target_j)^2,
-  // z_ij = work_ij * scale_j / seconds_i.
-  constexpr double kPull = 1e-4;  // a term off by 100% weighs as one block 1% off
-  double A[n][n] = {}, b[n] = {};
-  for (const auto& r : rows)
-    for (int j = 0; j < n; ++j) {
-      const double zj = r[size_t(j)] * scale[j];
-      b[j] += zj;
-      for (int k = 0; k < n; ++k) A[j][k] += zj * r[size_t(k)] * scale[k];
-    }
-  for (int j = 0; j < n; ++j) A[j][j] += kPull, b[j] += kPull * target[j];
-  // The non-negative optimum: the best of the unconstrained optima over each
-  // subset of free unknowns (the rest 0) that come out positive.
-  double best_u[n] = {}, best_f = 0.0;  // all zero: f = 0
-  for (int mask = 1; mask < (1 << n); ++mask) {
-    int idx[n], m = 0;
-    for (int j = 0; j < n; ++j)
-      if (mask & (1 << j)) idx[m++] = j;
-    double M[n][n + 1];
-    for (int r = 0; r < m; ++r) {
-      for (int k = 0; k < m; ++k) M[r][k] = A[idx[r]][idx[k]];
-      M[r][m] = b[idx[r]];
-    }
-    bool ok = true;
-    for (int col = 0; col < m && ok; ++col) {  // Gaussian elimination, partial pivoting
-      int piv = col;
-      for (int r = col + 1; r < m; ++r)
-        if (std::abs(M[r][col]) > std::abs(M[piv][col])) piv = r;
-      if (!(std::abs(M[piv][col]) > 1e-12)) ok = false;
-      if (!ok) break;
-      for (int k = 0; k <= m; ++k) std::swap(M[col][k], M[piv][k]);
-      for (int r = 0; r < m; ++r) {
-        if (r == col) continue;
-        const double f = M[r][col] / M[col][col];
-        for (int k = col; k <= m; ++k) M[r][k] -= f * M[col][k];
-      }
-    }
-    if (!ok) continue;
-    double u[n] = {};
-    for (int r = 0; r < m; ++r) {
-      u[idx[r]] = M[r][m] / M[r][r];
-      ok = ok && u[idx[r]] > 0.0 && std::isfinite(u[idx[r]]);
-    }
-    if (!ok) continue;
-    double f = 0.0;  // u'Au - 2b'u
-    for (int j = 0; j < n; ++j) {
-      f -= 2.0 * b[j] * u[j];
-      for (int k = 0; k < n; ++k) f += u[j] * A[j][k] * u[k];
-    }
-    if (f < best_f) {
-      best_f = f;
-      std::copy(u, u + n, best_u);
-    }
-  }
-  for (int j = 0; j < n; ++j) *terms[j] = best_u[j] * scale[j];
-  return true;
 }
 
 }  // namespace clvr

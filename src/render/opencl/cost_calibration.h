@@ -26,9 +26,7 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 
 /// Refines the cached model of `dev` and `s` by one frame's measured blocks
 /// (`used`: the model that predicted them; `src`: the source read, for its
-/// disk speed): the block, per-ray, per-sample and per-skip terms by
-/// fitComputeTerms over the model's latest kComputeHistory blocks (kept with
-/// it on disk), or by one factor while it has fewer than kMinJointFit; the
+/// disk speed): the per-ray, per-sample and per-skip terms by one factor, the
 /// page-cache, disk and upload terms by bytes over measured seconds. The
 /// first frame replaces the probes' figures, later ones make a running mean
 /// (weight 1/(n+1), at least 0.1); the disk cache is rewritten when a term
@@ -51,28 +49,6 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
 /// towards what it took beyond its blocks, max(0, frame - serial).
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit = nullptr, double frame_s = 0.0);
-
-/// One rendered block's compute for the joint fit: its predicted work and
-/// what casting it took (kernel + composite events + the cast loop's host time).
-struct ComputeObservation {
-  double rays = 0.0, samples = 0.0, skipped = 0.0, seconds = 0.0;
-};
-/// Blocks a model keeps for the joint fit (the latest, over frames and runs).
-constexpr size_t kComputeHistory = 512;
-/// Fewest blocks that fit the compute terms jointly; below, refinement
-/// scales them by one factor.
-constexpr size_t kMinJointFit = 24;
-
-/// The block, ray, sample and skip terms that fit `obs` best in relative
-/// error: least squares weighted 1 / seconds^2, every term >= 0 (each subset
-/// of free terms is solved, so the non-negative optimum is exact), with a
-/// weak pull towards `c`'s current terms (a term off by 100% weighs as one
-/// block 1% off), which keeps a term the blocks do not determine (all of
-/// one shape, none skipping) where it was. Blocks of many shapes, from every partition
-/// rendered, separate the terms; one factor over the probes' proportions,
-/// refitted by the last frame, let the last partition rendered set them for
-/// the next. False (c unchanged) below kMinJointFit usable blocks.
-bool fitComputeTerms(const std::vector<ComputeObservation>& obs, CostModel& c);
 
 /// The compute terms alone (block, ray, sample, skip, upload), measured now.
 CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s);
