@@ -573,7 +573,13 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   std::vector<BlockWork> works;
   for (const auto& b : f.timed) works.push_back(b.work);
   st.frame_predicted_s = pipelinedSeconds(plan.cost, works);
-  if (!s.cost && !(s.block_cost_s > 0.0))
+  // The model is refined by the blocks it chose: a partition forced for
+  // comparison (--partition octree, uniform:E) is priced by it but does not
+  // move it, or the partition rendered last would tune the model for the
+  // next render's choice (out of core, semi after uniform 128^3 blocks was
+  // planned with their per-block figures and chose 3 blocks one run, 42 the
+  // next).
+  if (!s.cost && !(s.block_cost_s > 0.0) && s.partition == "semi")
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start));
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
