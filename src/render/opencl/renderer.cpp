@@ -630,7 +630,16 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   pp.count = f.tasks.size();
   pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
   pp.gated = [&f](size_t i) { return f.tasks[i].gate >= 0; };
-  pp.work = [&r, &f](size_t i, std::byte* out, Staged& staged) { r.fetchBlock(f.tasks[i], out, staged); };
+  pp.work = [&r, &f](size_t i, std::byte* out, Staged& staged) {
+    // The next block's reads are started too when it will surely be read
+    // (no occlusion test to wait for): its bricks reach the page cache while
+    // this one is assembled.
+    if (i + 1 < f.tasks.size()) {
+      const BlockTask& next = f.tasks[i + 1];
+      if (next.fetch && next.gate < 0 && next.level == 0) r.src.willNeed(r.plan.tree.leaves[size_t(next.leaf)].bricks);
+    }
+    r.fetchBlock(f.tasks[i], out, staged);
+  };
   Prefetcher pf(std::move(pp), *r.staging, kReadAheadThreads);
   cl::CommandQueue& q = r.dev.queue();
   for (size_t i = 0; i < f.tasks.size(); ++i) {
