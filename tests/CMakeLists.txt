@@ -11,19 +11,26 @@ if(cl_tests)
 endif()
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 
+# Tests keep their own cache root (compiled programs, cost models) in the
+# build tree: thousands of small renders on busy cores must not refine the
+# cost models the user's renders plan with.
+set(test_cache "CLVR_CACHE_DIR=set:${PROJECT_BINARY_DIR}/test-cache")
+
 add_executable(clvr_unit_tests ${unit_tests} ${support_sources})
 target_include_directories(clvr_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(clvr_unit_tests PRIVATE clvr_api GTest::gtest_main)
 target_compile_definitions(clvr_unit_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_unit_tests clvr)
-gtest_discover_tests(clvr_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(clvr_unit_tests PROPERTIES LABELS unit ENVIRONMENT_MODIFICATION ${test_cache}
+                     DISCOVERY_TIMEOUT 60)
 
 add_executable(clvr_opencl_tests ${cl_tests} ${support_sources})
 target_include_directories(clvr_opencl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(clvr_opencl_tests PRIVATE clvr_api GTest::gtest_main)
 target_compile_definitions(clvr_opencl_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_opencl_tests clvr)
-gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl ENVIRONMENT_MODIFICATION ${test_cache}
+                     DISCOVERY_TIMEOUT 60)
 
 # The accuracy benchmark is not a CI test, but its quick mode (one small
 # scene, two steps) must keep running and writing its CSV.
@@ -127,4 +134,10 @@ if(CLVR_MPI)
 else()
   add_test(NAME Mpi.SkippedWithoutMpi COMMAND sh -c "echo 'MPI tests skipped: clvr was built without CLVR_MPI (apt-get install libopenmpi-dev openmpi-bin)'; exit 77")
   set_tests_properties(Mpi.SkippedWithoutMpi PROPERTIES SKIP_RETURN_CODE 77 LABELS mpi)
+endif()
+
+# The same cache root for the tests added above by add_test.
+get_property(added_tests DIRECTORY PROPERTY TESTS)
+if(added_tests)
+  set_property(TEST ${added_tests} APPEND PROPERTY ENVIRONMENT_MODIFICATION ${test_cache})
 endif()
