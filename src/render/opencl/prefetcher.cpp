@@ -5,17 +5,58 @@
 
 namespace clvr {
 
+namespace {
+
+/// Staging buffers that pools left behind (see StagingPool), with their sizes.
+struct SpareBuffers {
+  std::mutex mutex;
+  std::vector<std::pair<size_t, std::unique_ptr<std::byte[]>>> list;
+  size_t bytes = 0;
+};
+SpareBuffers& spareBuffers() {
+  static SpareBuffers s;
+  return s;
+}
+
+}  // namespace
+
+StagingPool::~StagingPool() {
+  SpareBuffers& s = spareBuffers();
+  std::lock_guard<std::mutex> lock(s.mutex);
+  for (size_t i = 0; i < buffers_.size(); ++i)
+    if (buffers_[i] && s.bytes + sizes_[i] <= kSpareStagingBytes) {
+      s.bytes += sizes_[i];
+      s.list.emplace_back(sizes_[i], std::move(buffers_[i]));
+    }
+}
+
 uint64_t StagingPool::allocatedBytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
   uint64_t n = 0;
-  for (const auto& b : buffers_) n += b ? bytes_each_ : 0;
+  for (const size_t b : sizes_) n += b;
   return n;
 }
 
 std::byte* StagingPool::buffer(size_t i) {
   std::lock_guard<std::mutex> lock(mutex_);
   CLVR_CHECK(i < buffers_.size());
-  if (!buffers_[i]) buffers_[i].reset(new std::byte[bytes_each_]);  // default-initialised: not zeroed
+  if (buffers_[i]) return buffers_[i].get();
+  {
+    // A spare of exactly this size: a larger one would hold more than the
+    // pool's share of --host-mem allows.
+    SpareBuffers& s = spareBuffers();
+    std::lock_guard<std::mutex> spare_lock(s.mutex);
+    for (size_t k = 0; k < s.list.size(); ++k)
+      if (s.list[k].first == bytes_each_) {
+        buffers_[i] = std::move(s.list[k].second);
+        sizes_[i] = bytes_each_;
+        s.bytes -= bytes_each_;
+        s.list.erase(s.list.begin() + long(k));
+        return buffers_[i].get();
+      }
+  }
+  buffers_[i].reset(new std::byte[bytes_each_]);  // default-initialised: not zeroed
+  sizes_[i] = bytes_each_;
   return buffers_[i].get();
 }
 

@@ -25,22 +25,35 @@ namespace clvr {
 /// untouched, where zeroing first touched all of every buffer (with blocks of
 /// very different sizes, as the semi-adaptive partition makes, that was up to
 /// 8 x the largest block's bytes, tens of milliseconds, in every frame of a
-/// renderer's first).
+/// renderer's first). A pool's buffers outlive it as spares, up to
+/// kSpareStagingBytes in the process, and a later pool takes a spare of its
+/// size before it allocates: a fresh buffer's first touch
+/// costs page faults, and whether glibc hands out fresh pages depends on
+/// what the process freed before (its mmap threshold moves), so renderers
+/// made one after another (one per frame, as the in-core benchmark and a
+/// script may do) timed the same blocks up to 10% apart.
 class StagingPool {
  public:
-  StagingPool(size_t count, size_t bytes_each) : buffers_(count), bytes_each_(bytes_each) {}
+  StagingPool(size_t count, size_t bytes_each) : buffers_(count), sizes_(count, 0), bytes_each_(bytes_each) {}
+  ~StagingPool();
+  StagingPool(const StagingPool&) = delete;
+  StagingPool& operator=(const StagingPool&) = delete;
   size_t count() const { return buffers_.size(); }
   size_t bytesEach() const { return bytes_each_; }
-  /// Bytes of the buffers allocated so far (they are allocated on first use).
+  /// Bytes of the buffers held so far (taken on first use).
   uint64_t allocatedBytes() const;
-  /// Buffer i, allocated on first use.
+  /// Buffer i, taken on first use (a spare, or allocated).
   std::byte* buffer(size_t i);
 
  private:
   std::vector<std::unique_ptr<std::byte[]>> buffers_;
+  std::vector<size_t> sizes_;  ///< each buffer's bytes (0: not taken)
   size_t bytes_each_;
   mutable std::mutex mutex_;
 };
+
+/// Bytes of staging buffers kept as spares between pools.
+constexpr size_t kSpareStagingBytes = size_t(64) << 20;
 
 /// One block's fetch as the cast loop receives it.
 struct Staged {
