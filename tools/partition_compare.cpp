@@ -241,8 +241,10 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // Rounds over all partitions in turn (as in core): load that comes and
     // goes falls on every partition alike; each time is the median of rounds.
     std::vector<std::vector<Run>> runs(partitions.size());
+    // Each round starts at the next partition (as in core).
     for (int round = 0; round < repeats; ++round)
-      for (size_t k = 0; k < partitions.size(); ++k) {
+      for (size_t j = 0; j < partitions.size(); ++j) {
+        const size_t k = (j + size_t(round)) % partitions.size();
         runs[k].push_back(turntableRun(sc, partitions[k]));
         const Run& r = runs[k].back();
         if (print_rounds)
@@ -342,8 +344,11 @@ int main(int argc, char** argv) {
     };
     std::vector<std::vector<double>> round_times(partitions.size());
     std::vector<RenderStats> last(partitions.size());
+    // Each round starts at the next partition, so that none always runs
+    // first (after the last scene's largest blocks) or last.
     for (int r = 0; r < repeats; ++r)
-      for (size_t k = 0; k < partitions.size(); ++k) {
+      for (size_t j = 0; j < partitions.size(); ++j) {
+        const size_t k = (j + size_t(r)) % partitions.size();
         renderOpenCL(*sc.src, dev, settingsFor(partitions[k]), &last[k]);
         round_times[k].push_back(last[k].total_s);
       }
