@@ -24,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -122,6 +123,16 @@ void printBlocks(const RenderStats& st) {
     std::printf("    %5d %9.0f %9.0f %9.0f %9.0f %9.0f %9.0f %11.0f %11.0f %11llu\n", b.leaf, b.predicted_s * 1e6,
                 b.measured_s * 1e6, b.kernel_s * 1e6, b.io_s * 1e6, b.upload_s * 1e6, b.rays, b.samples, b.skipped,
                 (unsigned long long)b.bytes);
+}
+
+/// The order of `n` partitions in round `round`: a shuffle seeded by the
+/// round, the same in every run.
+std::vector<size_t> roundOrder(size_t n, int round) {
+  std::vector<size_t> order(n);
+  for (size_t k = 0; k < n; ++k) order[k] = k;
+  std::mt19937 rng(uint32_t(round) * 2654435761u + 1u);
+  std::shuffle(order.begin(), order.end(), rng);
+  return order;
 }
 
 /// Drops the page cache (root only); says whether it could.
@@ -241,10 +252,9 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // Rounds over all partitions in turn (as in core): load that comes and
     // goes falls on every partition alike; each time is the median of rounds.
     std::vector<std::vector<Run>> runs(partitions.size());
-    // Each round starts at the next partition (as in core).
+    // Each round in its own order (as in core).
     for (int round = 0; round < repeats; ++round)
-      for (size_t j = 0; j < partitions.size(); ++j) {
-        const size_t k = (j + size_t(round)) % partitions.size();
+      for (const size_t k : roundOrder(partitions.size(), round)) {
         runs[k].push_back(turntableRun(sc, partitions[k]));
         const Run& r = runs[k].back();
         if (print_rounds)
@@ -344,11 +354,13 @@ int main(int argc, char** argv) {
     };
     std::vector<std::vector<double>> round_times(partitions.size());
     std::vector<RenderStats> last(partitions.size());
-    // Each round starts at the next partition, so that none always runs
-    // first (after the last scene's largest blocks) or last.
+    // Each round in its own order (shuffled, seeded by the round): what a
+    // render leaves behind (freed images and buffers move glibc's mmap
+    // threshold) changes the next one's first-touch costs, and in a fixed
+    // cycle every partition always followed the same one (semi followed one
+    // 256^3 block and ran 7-10% behind the identical 128^3 grid).
     for (int r = 0; r < repeats; ++r)
-      for (size_t j = 0; j < partitions.size(); ++j) {
-        const size_t k = (j + size_t(r)) % partitions.size();
+      for (const size_t k : roundOrder(partitions.size(), r)) {
         renderOpenCL(*sc.src, dev, settingsFor(partitions[k]), &last[k]);
         round_times[k].push_back(last[k].total_s);
       }
