@@ -81,6 +81,8 @@ void predictLeaf(BspLeaf& l, const BrickSource& src, const PartitionLimits& limi
   l.work = blockWork(src, limits, l.bricks);
   l.predicted_s = predictSeconds(limits.cost, l.work);
   l.reach = limits.view && limits.view->attenuated() ? limits.view->reach(l.bricks) : -1.0;
+  // As the renderer gates it (composite mode, where reach is known).
+  l.work.gated = l.reach >= 0.0 && l.reach < kHiddenReach;
 }
 
 }  // namespace

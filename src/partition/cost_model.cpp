@@ -22,11 +22,13 @@ double castSeconds(const CostModel& c, const BlockWork& w) {
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
 
-double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers) {
+double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers,
+                   const std::vector<uint8_t>* gated) {
   std::vector<double> free(size_t(std::max(readers, 1)), 0.0);  // when each reader is next free
   double cast = 0.0;
   for (size_t i = 0; i < reads.size(); ++i) {
     double& reader = *std::min_element(free.begin(), free.end());
+    if (gated && (*gated)[i]) reader = std::max(reader, cast);  // the test after the block in front
     reader += reads[i];
     cast = std::max(cast, reader) + casts[i];
   }
@@ -35,14 +37,16 @@ double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& 
 
 void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal) {
   std::vector<double> reads, casts;
+  std::vector<uint8_t> gated;
   double sum = 0.0;
   for (const BlockWork& w : in_cast_order) {
     reads.push_back(readSeconds(c, w));
     casts.push_back(castSeconds(c, w));
+    gated.push_back(w.gated ? 1 : 0);
     sum += reads.back() + casts.back();
   }
   *serial = sum;
-  *ideal = pipelineEnd(reads, casts, kReadAheadThreads);
+  *ideal = pipelineEnd(reads, casts, kReadAheadThreads, &gated);
 }
 
 double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order) {

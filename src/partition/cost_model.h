@@ -55,7 +55,15 @@ struct BlockWork {
   uint64_t bytes_cached = 0;  ///< from the page cache
   uint64_t bytes_uploaded = 0;
   double disk_reads = 0.0;    ///< runs of contiguous bricks read from disk (x-rows, merged where the block spans the grid)
+  /// Its read waits for the block in front to be cast (and tested for
+  /// occlusion): the model expects it hidden (reach below kHiddenReach).
+  bool gated = false;
 };
+
+/// Below this much light reaching any of its bricks (ViewWork::reach), a
+/// block is expected hidden: in composite mode its read waits for an
+/// occlusion test rather than being read ahead.
+constexpr double kHiddenReach = 0.05;
 
 /// The model as JSON (--stats' cost.model, the calibration cache) and back;
 /// costModelFromJson throws nlohmann::json's exceptions on a missing term.
@@ -79,7 +87,10 @@ constexpr int kReadAheadThreads = 2;
 /// when it is free, while the device casts earlier ones; a block is cast
 /// once it is read and the block before it is cast:
 ///   R_i = (the earliest a reader is free) + read_i,   C_i = max(C_{i-1}, R_i) + cast_i.
-double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers);
+/// A gated block (`gated[i]`, when given) starts its read no earlier than
+/// C_{i-1}: it waits for the occlusion test after the block in front.
+double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers,
+                   const std::vector<uint8_t>* gated = nullptr);
 
 /// A frame's time for blocks in cast order, as the renderer runs them:
 /// ideal = pipelineEnd over the blocks' readSeconds and castSeconds with

@@ -170,6 +170,15 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   frameBounds(c, late, &serial, &ideal);
   EXPECT_NEAR(ideal, 15e-3, 1e-12);  // max(1, 10) + 5
   EXPECT_NEAR(serial, 16e-3, 1e-12);
+  // A gated block reads only once the block in front is cast (its occlusion
+  // test): the third block's 1 ms read starts at 6 ms, not at 1, so its cast
+  // ends at 6 + 1 + 5 = 12 ms.
+  const std::vector<uint8_t> third{0, 0, 1};
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, &third), 12.0, 1e-12);
+  blocks[2].gated = true;
+  frameBounds(c, blocks, &serial, &ideal);
+  EXPECT_NEAR(ideal, 12e-3, 1e-12);
+  blocks[2].gated = false;
 
   // The refit: the same blocks measured so, in a frame of 13 ms, got
   // (16 - 13) / (16 - 11) = 3/5 of the overlap they could have had.

@@ -27,9 +27,6 @@ namespace clvr {
 namespace {
 
 constexpr int kCounters = kSampleCounters;
-/// Blocks to which the model lets at least this much light arrive
-/// (BspLeaf::reach) are read without waiting for an occlusion test.
-constexpr double kHiddenReach = 0.05;
 constexpr size_t kMaxStaging = 8;  // read-ahead depth in blocks at most
 
 double seconds(std::chrono::steady_clock::time_point since) {
