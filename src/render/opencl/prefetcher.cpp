@@ -14,8 +14,10 @@ struct SpareBuffers {
   size_t bytes = 0;
 };
 SpareBuffers& spareBuffers() {
-  static SpareBuffers s;
-  return s;
+  // Never destroyed: a pool destroyed during static destruction (a renderer
+  // held by a global) still finds it.
+  static SpareBuffers* s = new SpareBuffers;
+  return *s;
 }
 
 }  // namespace
