@@ -288,6 +288,31 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   EXPECT_EQ(counted.read_byte_s, used.read_byte_s);
 }
 
+TEST(CostModel, BlocksOfDifferentReadsAndBytesFitBothDiskTerms) {
+  // Cold blocks timed as 0.2 ms per read plus 2 ns per byte (page-cache
+  // bytes at 1 ns on top): the fit recovers both, and the refinement moves
+  // read_op_s to it and reports the bytes' term as the disk's speed.
+  std::vector<BlockTiming> blocks;
+  for (const auto& [reads, bytes] : std::vector<std::pair<double, double>>{{1, 5e4}, {4, 2e5}, {2, 1e6}, {8, 3e5}}) {
+    BlockTiming b;
+    b.disk_reads = reads, b.bytes_read = uint64_t(bytes), b.bytes_cached = 10000;
+    b.io_s = 2e-4 * reads + 2e-9 * bytes + 1e-9 * 10000;
+    blocks.push_back(b);
+  }
+  double per_read = 0.0, per_byte = 0.0;
+  ASSERT_TRUE(fitDiskTerms(blocks, 1e-9, per_read, per_byte));
+  EXPECT_NEAR(per_read, 2e-4, 1e-12);
+  EXPECT_NEAR(per_byte, 2e-9, 1e-18);
+  const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-10, 1e-9, 1e-10};
+  double disk = 0.0;
+  const CostModel c = refinedCostModel(used, used, blocks, 1.0, &disk);
+  EXPECT_NEAR(c.read_op_s, 2e-4, 1e-12);
+  EXPECT_NEAR(disk, 2e-9, 1e-18);
+  // Reads and bytes in proportion cannot be told apart: no fit.
+  for (BlockTiming& b : blocks) b.bytes_read = uint64_t(1e5 * b.disk_reads);
+  EXPECT_FALSE(fitDiskTerms(blocks, 1e-9, per_read, per_byte));
+}
+
 TEST(CostModel, RefinementFitsTheBlockTermFromBlocksOfDifferentWork) {
   const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
   // Blocks costing exactly 3e-4 s each plus 1.5x their predicted variable

@@ -372,6 +372,27 @@ bool fitRelative(const std::vector<double>& x, const std::vector<double>& y, dou
 
 }  // namespace
 
+bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, double& per_read, double& per_byte) {
+  // y_i = a r_i + k b_i over the blocks that read from disk, least squares
+  // weighted 1 / y_i^2 (relative error), a >= 0 and k > 0.
+  double Srr = 0, Srb = 0, Sbb = 0, Sry = 0, Sby = 0;
+  int n = 0;
+  for (const BlockTiming& b : blocks) {
+    const double y = b.io_s - double(b.bytes_cached) * cache_byte_s;
+    if (!(b.bytes_read > 0 && b.disk_reads > 0.0 && y > 0.0)) continue;
+    const double w = 1.0 / (y * y), r = b.disk_reads, x = double(b.bytes_read);
+    Srr += w * r * r, Srb += w * r * x, Sbb += w * x * x, Sry += w * r * y, Sby += w * x * y;
+    ++n;
+  }
+  const double det = Srr * Sbb - Srb * Srb;
+  if (n < 3 || !(det > 1e-9 * Srr * Sbb)) return false;
+  double a = (Sry * Sbb - Sby * Srb) / det, k = (Sby * Srr - Sry * Srb) / det;
+  if (a < 0.0) a = 0.0, k = Sby / Sbb;  // the bytes alone
+  if (k <= 0.0) return false;
+  per_read = a, per_byte = k;
+  return std::isfinite(a) && std::isfinite(k);
+}
+
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit, double frame_s) {
   // What the frame measured against what `used` predicted, per group of terms:
@@ -420,11 +441,20 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // and what the frame took beyond it is each read's latency; else all of
   // it is the disk's seconds per byte.
   const double from_disk = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) : 0.0;
-  if (from_disk > 0.0 && disk_reads > 0.0) {
-    const double latency = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads;
-    c.read_op_s = (1.0 - weight) * c.read_op_s + weight * latency;
+  double per_read = 0.0, per_byte = 0.0;
+  if (from_disk > 0.0 && disk_reads > 0.0 && fitDiskTerms(blocks, c.cache_byte_s, per_read, per_byte)) {
+    // Blocks of different reads and bytes determine both terms: what the
+    // disk does under this frame's pattern (and read-ahead), not O_DIRECT's
+    // long reads.
+    c.read_op_s = (1.0 - weight) * c.read_op_s + weight * per_read;
+    if (disk_fit) *disk_fit = per_byte;
+  } else {
+    if (from_disk > 0.0 && disk_reads > 0.0) {
+      const double latency = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads;
+      c.read_op_s = (1.0 - weight) * c.read_op_s + weight * latency;
+    }
+    if (disk_fit) *disk_fit = from_disk > 0.0 && !(disk_reads > 0.0) ? from_disk / read : 0.0;
   }
-  if (disk_fit) *disk_fit = from_disk > 0.0 && !(disk_reads > 0.0) ? from_disk / read : 0.0;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
   if (frame_s > 0.0 && !blocks.empty()) {
     // The frame as pipelinedSeconds sees it, from what the blocks measured.

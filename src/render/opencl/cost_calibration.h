@@ -50,6 +50,16 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit = nullptr, double frame_s = 0.0);
 
+/// The disk's terms from one frame's blocks that read from disk: each
+/// block's read (io_s less its page-cache bytes at cache_byte_s) as
+/// per_read * disk_reads + per_byte * bytes_read, least squares in relative
+/// error (per_read >= 0, per_byte > 0). False unless three or more such
+/// blocks of different reads and bytes determine them. refinedCostModel
+/// uses it before the split into O_DIRECT bandwidth and latency per read:
+/// cold reads of scattered bricks, with the kernel's read-ahead and another
+/// thread's reads beside them, are neither.
+bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, double& per_read, double& per_byte);
+
 /// The compute terms alone (block, ray, sample, skip, upload), measured now.
 CostModel measureComputeCosts(DeviceContext& dev, const RenderSettings& s);
 
