@@ -90,9 +90,12 @@ BrickCache::BrickCache(const BrickSource& src, uint64_t budget_bytes)
 }
 
 BrickCache::Brick BrickCache::get(int64_t brick) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto found = entries_.find(brick);
-  if (found != entries_.end()) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (auto found = entries_.find(brick); found != entries_.end(); found = entries_.find(brick)) {
+    if (found->second.loading) {  // another thread reads it: wait, then look again
+      loaded_.wait(lock);
+      continue;
+    }
     ++hits_;
     lru_.splice(lru_.begin(), lru_, found->second.lru);
     return found->second.data;
@@ -100,10 +103,16 @@ BrickCache::Brick BrickCache::get(int64_t brick) {
   ++misses_;
   const uint64_t bytes = src_.brick(brick).bytes;
   // Evict before allocating, so the peak reflects what must be alive at once
-  // (the spare becomes the new brick's buffer, so it counts once).
+  // (the spare becomes the new brick's buffer, so it counts once). A brick
+  // being read is not evicted: wait for it.
   while (cached_ + std::max(bytes, acct_->spareBytes()) > budget_) {
     if (lru_.empty()) {
       acct_->dropSpare();
+      continue;
+    }
+    if (entries_.at(lru_.back()).loading) {
+      loaded_.wait(lock);
+      if (entries_.count(brick)) return lockedRetry(lock, brick);
       continue;
     }
     const auto victim = entries_.find(lru_.back());
@@ -116,15 +125,41 @@ BrickCache::Brick BrickCache::get(int64_t brick) {
   std::shared_ptr<Accounting> acct = acct_;
   std::shared_ptr<std::vector<std::byte>> data(acct->take(bytes),
                                                [acct](std::vector<std::byte>* p) { acct->recycle(p); });
-  const auto t0 = std::chrono::steady_clock::now();
-  src_.readBrick(brick, *data);
-  io_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bytes_read_ += bytes;
+  // Counted and placed now, read with the lock released.
   lru_.push_front(brick);
   const uint64_t held = data->capacity();
-  entries_.emplace(brick, Entry{data, lru_.begin(), held});
+  entries_.emplace(brick, Entry{data, lru_.begin(), held, true});
   cached_ += held;
+  lock.unlock();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::exception_ptr failed;
+  try {
+    src_.readBrick(brick, *data);
+  } catch (...) {
+    failed = std::current_exception();
+  }
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  lock.lock();
+  Entry& e = entries_.at(brick);
+  if (failed) {  // not kept: the next get() reads it again (and fails again)
+    lru_.erase(e.lru);
+    cached_ -= e.held;
+    entries_.erase(brick);
+  } else {
+    e.loading = false;
+    io_seconds_ += took;
+    bytes_read_ += bytes;
+  }
+  loaded_.notify_all();
+  if (failed) std::rethrow_exception(failed);
   return data;
+}
+
+BrickCache::Brick BrickCache::lockedRetry(std::unique_lock<std::mutex>& lock, int64_t brick) {
+  // Another thread read `brick` while this one waited to evict: take that.
+  --misses_;
+  lock.unlock();
+  return get(brick);
 }
 
 bool BrickCache::contains(int64_t brick) const {

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <condition_variable>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -20,7 +21,10 @@ namespace clvr {
 /// itself holds (cachedBytes() <= budgetBytes()); liveBytes() counts, more
 /// honestly, every brick buffer still alive, cached or held by a caller after
 /// eviction, until its last pointer is released; peakBytes() is liveBytes()'s
-/// high-water mark. get() is thread-safe; reads are serialised under its lock.
+/// high-water mark. get() is thread-safe, and reads of different bricks run
+/// at once (the lock is released while one reads; a second get() of a brick
+/// being read waits for that read), so two read-ahead threads keep two cold
+/// reads in flight where one had waited behind the other.
 /// The buffer of the last evicted brick is kept (and counted, within the
 /// budget) for the next read, so reads do not first-touch fresh pages.
 class BrickCache {
@@ -61,12 +65,17 @@ class BrickCache {
     Brick data;
     std::list<int64_t>::iterator lru;  // position in lru_
     uint64_t held = 0;                 // the buffer's capacity, what it costs
+    bool loading = false;              // its read is under way (not evictable, not yet valid)
   };
+
+  /// get() again after waiting in it found `brick` arrived meanwhile.
+  Brick lockedRetry(std::unique_lock<std::mutex>& lock, int64_t brick);
 
   const BrickSource& src_;
   uint64_t budget_;
   std::shared_ptr<Accounting> acct_;
   mutable std::mutex mutex_;
+  std::condition_variable loaded_;  // a read finished (or failed)
   std::list<int64_t> lru_;  // most recently used first
   std::unordered_map<int64_t, Entry> entries_;
   uint64_t cached_ = 0;

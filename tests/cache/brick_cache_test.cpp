@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstring>
 #include <random>
+#include <thread>
 
 #include "cache/block_assembly.h"
 #include "io/memory_region_reader.h"
@@ -218,6 +221,67 @@ TEST(BlockAssembly, FloatBricksAreAlwaysReadSinceTheirRangesLeaveOutNaN) {
   std::vector<std::byte> got(size_t(v.voxelCount()) * 4);
   EXPECT_EQ(assembleBlock(cache, src, Box3{{0, 0, 0}, v.dims}, got.data()), 0);
   EXPECT_EQ(cache.misses(), src.brickCount());
+}
+
+// A source that delegates to another, timing how many reads run at once
+// (each read holds for 50 ms).
+class SlowSource : public BrickSource {
+ public:
+  explicit SlowSource(const BrickSource& inner) : inner_(inner) {}
+  const VolumeInfo& info() const override { return inner_.info(); }
+  int64_t brickSize() const override { return inner_.brickSize(); }
+  int ghost() const override { return inner_.ghost(); }
+  const BrickInfo& brick(int64_t i) const override { return inner_.brick(i); }
+  void readBrick(int64_t i, std::vector<std::byte>& out) const override {
+    const int now = ++in_flight_;
+    int m = most_.load();
+    while (now > m && !most_.compare_exchange_weak(m, now)) {
+    }
+    ++reads_;
+    entered_ = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    inner_.readBrick(i, out);
+    --in_flight_;
+  }
+  MacroRanges cellRanges(int64_t i) const override { return inner_.cellRanges(i); }
+  bool cellRangesReady(int64_t i) const override { return inner_.cellRangesReady(i); }
+  void keepCellRanges(int64_t i, const MacroRanges& r) const override { inner_.keepCellRanges(i, r); }
+  std::string describe() const override { return "slow " + inner_.describe(); }
+
+  const BrickSource& inner_;
+  mutable std::atomic<int> in_flight_{0}, most_{0}, reads_{0};
+  mutable std::atomic<bool> entered_{false};
+};
+
+TEST(BrickCache, ReadsOfDifferentBricksRunAtOnceAndOneBrickIsReadOnce) {
+  const MemorySource src = fourBricks();
+  {
+    const SlowSource slow(src);
+    BrickCache cache(slow, 1u << 20);
+    std::thread a([&] { cache.get(0); });
+    while (!slow.entered_) std::this_thread::yield();
+    std::thread b([&] { cache.get(1); });  // starts while brick 0's read holds
+    a.join();
+    b.join();
+    EXPECT_EQ(slow.most_.load(), 2) << "the second read waited for the first";
+    EXPECT_EQ(cache.misses(), 2);
+    EXPECT_EQ(cache.bytesRead(), 2u * 4096u);
+  }
+  {
+    const SlowSource slow(src);
+    BrickCache cache(slow, 1u << 20);
+    BrickCache::Brick x, y;
+    std::thread a([&] { x = cache.get(2); });
+    while (!slow.entered_) std::this_thread::yield();
+    std::thread b([&] { y = cache.get(2); });  // the same brick: waits for that read
+    a.join();
+    b.join();
+    EXPECT_EQ(slow.reads_.load(), 1);
+    EXPECT_EQ(x, y);
+    std::vector<std::byte> direct;
+    src.readBrick(2, direct);
+    EXPECT_TRUE(*y == direct);
+  }
 }
 
 }  // namespace
