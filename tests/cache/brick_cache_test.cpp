@@ -15,6 +15,7 @@
 #include "store/store_source.h"
 #include "store/volume_divider.h"
 #include "support/expect_throw.h"
+#include "support/forwarding_source.h"
 #include "support/temp_dir.h"
 #include "support/test_volumes.h"
 #include "util/error.h"
@@ -225,13 +226,9 @@ TEST(BlockAssembly, FloatBricksAreAlwaysReadSinceTheirRangesLeaveOutNaN) {
 
 // A source that delegates to another, timing how many reads run at once
 // (each read holds for 50 ms).
-class SlowSource : public BrickSource {
+class SlowSource : public test::ForwardingSource {
  public:
-  explicit SlowSource(const BrickSource& inner) : inner_(inner) {}
-  const VolumeInfo& info() const override { return inner_.info(); }
-  int64_t brickSize() const override { return inner_.brickSize(); }
-  int ghost() const override { return inner_.ghost(); }
-  const BrickInfo& brick(int64_t i) const override { return inner_.brick(i); }
+  using ForwardingSource::ForwardingSource;
   void readBrick(int64_t i, std::vector<std::byte>& out) const override {
     const int now = ++in_flight_;
     int m = most_.load();
@@ -243,12 +240,6 @@ class SlowSource : public BrickSource {
     inner_.readBrick(i, out);
     --in_flight_;
   }
-  MacroRanges cellRanges(int64_t i) const override { return inner_.cellRanges(i); }
-  bool cellRangesReady(int64_t i) const override { return inner_.cellRangesReady(i); }
-  void keepCellRanges(int64_t i, const MacroRanges& r) const override { inner_.keepCellRanges(i, r); }
-  std::string describe() const override { return "slow " + inner_.describe(); }
-
-  const BrickSource& inner_;
   mutable std::atomic<int> in_flight_{0}, most_{0}, reads_{0};
   mutable std::atomic<bool> entered_{false};
 };

@@ -11,6 +11,7 @@
 #include "store/memory_source.h"
 #include "store/store_source.h"
 #include "store/volume_divider.h"
+#include "support/forwarding_source.h"
 #include "support/temp_dir.h"
 #include "support/test_volumes.h"
 
@@ -64,32 +65,23 @@ TEST(MacroCells, OccupancyMarksOnlyCellsTheTableShows) {
 }
 
 // A source that forwards to another and counts the cell ranges asked of it.
-class CountingSource : public BrickSource {
+class CountingSource : public test::ForwardingSource {
  public:
-  explicit CountingSource(const BrickSource& s) : s_(s) {}
-  const VolumeInfo& info() const override { return s_.info(); }
-  int64_t brickSize() const override { return s_.brickSize(); }
-  int ghost() const override { return s_.ghost(); }
-  const BrickInfo& brick(int64_t i) const override { return s_.brick(i); }
+  using ForwardingSource::ForwardingSource;
   void readBrick(int64_t i, std::vector<std::byte>& out) const override {
     ++reads;
-    s_.readBrick(i, out);
+    inner_.readBrick(i, out);
   }
   MacroRanges cellRanges(int64_t i) const override {
     ++asked;
-    return s_.cellRanges(i);
+    return inner_.cellRanges(i);
   }
-  bool cellRangesReady(int64_t i) const override { return s_.cellRangesReady(i); }
   void keepCellRanges(int64_t i, const MacroRanges& r) const override {
     ++asked;
-    s_.keepCellRanges(i, r);
+    inner_.keepCellRanges(i, r);
   }
-  std::string describe() const override { return s_.describe(); }
   mutable int asked = 0;  ///< bricks whose ranges were looked up or kept
   mutable int reads = 0;
-
- private:
-  const BrickSource& s_;
 };
 
 // blockMacroRanges against macroRanges over the block's samples, for random
