@@ -112,7 +112,11 @@ BrickCache::Brick BrickCache::get(int64_t brick) {
     }
     if (entries_.at(lru_.back()).loading) {
       loaded_.wait(lock);
-      if (entries_.count(brick)) return lockedRetry(lock, brick);
+      if (entries_.count(brick)) {  // another thread read it meanwhile: take that
+        --misses_;
+        lock.unlock();
+        return get(brick);
+      }
       continue;
     }
     const auto victim = entries_.find(lru_.back());
@@ -153,13 +157,6 @@ BrickCache::Brick BrickCache::get(int64_t brick) {
   loaded_.notify_all();
   if (failed) std::rethrow_exception(failed);
   return data;
-}
-
-BrickCache::Brick BrickCache::lockedRetry(std::unique_lock<std::mutex>& lock, int64_t brick) {
-  // Another thread read `brick` while this one waited to evict: take that.
-  --misses_;
-  lock.unlock();
-  return get(brick);
 }
 
 bool BrickCache::contains(int64_t brick) const {

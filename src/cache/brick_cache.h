@@ -68,9 +68,6 @@ class BrickCache {
     bool loading = false;              // its read is under way (not evictable, not yet valid)
   };
 
-  /// get() again after waiting in it found `brick` arrived meanwhile.
-  Brick lockedRetry(std::unique_lock<std::mutex>& lock, int64_t brick);
-
   const BrickSource& src_;
   uint64_t budget_;
   std::shared_ptr<Accounting> acct_;

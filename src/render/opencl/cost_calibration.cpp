@@ -436,25 +436,23 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
     }
   }
   if (read == 0.0 && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
-  // From disk: where the frame counted its reads, the bandwidth stays what
-  // O_DIRECT measured on the store's filesystem (long reads time it well)
-  // and what the frame took beyond it is each read's latency; else all of
-  // it is the disk's seconds per byte.
+  // From disk, where the frame counted its reads: blocks of different reads
+  // and bytes fit both terms (fitDiskTerms: what the disk does under this
+  // pattern, not O_DIRECT's long reads); else the bandwidth stays what
+  // O_DIRECT measured on the store's filesystem and what the frame took
+  // beyond it is each read's latency. Reads not counted: all of it is the
+  // disk's seconds per byte.
   const double from_disk = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) : 0.0;
-  double per_read = 0.0, per_byte = 0.0;
-  if (from_disk > 0.0 && disk_reads > 0.0 && fitDiskTerms(blocks, c.cache_byte_s, per_read, per_byte)) {
-    // Blocks of different reads and bytes determine both terms: what the
-    // disk does under this frame's pattern (and read-ahead), not O_DIRECT's
-    // long reads.
+  double fit = 0.0;
+  if (from_disk > 0.0 && disk_reads > 0.0) {
+    double per_read = 0.0;
+    if (!fitDiskTerms(blocks, c.cache_byte_s, per_read, fit))
+      per_read = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads, fit = 0.0;
     c.read_op_s = (1.0 - weight) * c.read_op_s + weight * per_read;
-    if (disk_fit) *disk_fit = per_byte;
-  } else {
-    if (from_disk > 0.0 && disk_reads > 0.0) {
-      const double latency = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads;
-      c.read_op_s = (1.0 - weight) * c.read_op_s + weight * latency;
-    }
-    if (disk_fit) *disk_fit = from_disk > 0.0 && !(disk_reads > 0.0) ? from_disk / read : 0.0;
+  } else if (from_disk > 0.0) {
+    fit = from_disk / read;
   }
+  if (disk_fit) *disk_fit = fit;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
   if (frame_s > 0.0 && !blocks.empty()) {
     // The frame as pipelinedSeconds sees it, from what the blocks measured.

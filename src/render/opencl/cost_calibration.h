@@ -39,8 +39,10 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
 /// The refinement's arithmetic: `current` moved by `weight` (0..1) towards
 /// what `blocks` measured against `used`'s predictions; `disk_fit` (if
 /// given) receives the disk's seconds per byte the frame measured, 0 when it
-/// read nothing from disk or counted its reads (then what the reads took over
-/// the disk's bandwidth, `used.read_byte_s`, refits read_op_s per read).
+/// read nothing from disk. Where it counted its reads, fitDiskTerms gives
+/// that figure and read_op_s; where that fit fails, 0, and what the reads
+/// took over the disk's bandwidth, `used.read_byte_s`, refits read_op_s per
+/// read.
 /// With `frame_s` > 0 (the frame's wall time), by the blocks' measured
 /// reads (io_s) and casts (the rest): where the possible overlap (serial -
 /// ideal) is at least 5% of the serial sum, the overlap term moves towards

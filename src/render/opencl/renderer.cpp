@@ -6,6 +6,7 @@
 #include "render/opencl/renderer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -129,6 +130,8 @@ struct Renderer::Impl {
   bool placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const;
   void gateOcclusion(Frame& f);
   void fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const;
+  /// Asks the source to start reading block t's bricks (BrickSource::willNeed).
+  void hintBlock(const BlockTask& t) const;
   std::shared_ptr<const BlockCells> blockCells(const std::byte* data, const BlockTask& t) const;
   cl::Memory& uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done);
   void castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc);
@@ -393,7 +396,6 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
 void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
   CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->bytesEach());
   const auto t0 = std::chrono::steady_clock::now();
-  if (t.level == 0) src.willNeed(plan.tree.leaves[size_t(t.leaf)].bricks);
   staged.bricks_filled +=
       t.level == 0 ? assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out)
                    : assembleBlock(*caches[size_t(t.level)], *levels[size_t(t.level)], t.data, out);
@@ -403,11 +405,16 @@ void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& stag
   staged.cells_s += seconds(t1);
 }
 
+void Renderer::Impl::hintBlock(const BlockTask& t) const {
+  if (t.level == 0) src.willNeed(plan.tree.leaves[size_t(t.leaf)].bricks);
+}
+
 cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done) {
   if (cl::Memory* m = residency->find(t.key)) return *m;  // resident (a read ahead that was not needed)
   std::vector<std::byte> now;
   if (!b.data) {  // predicted resident but evicted after all: read it here
     now.resize(staging->bytesEach());
+    hintBlock(t);
     fetchBlock(t, now.data(), b);
     b.data = now.data();
   }
@@ -627,14 +634,16 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   pp.count = f.tasks.size();
   pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
   pp.gated = [&f](size_t i) { return f.tasks[i].gate >= 0; };
-  pp.work = [&r, &f](size_t i, std::byte* out, Staged& staged) {
-    // The next block's reads are started too when it will surely be read
-    // (no occlusion test to wait for): its bricks reach the page cache while
-    // this one is assembled.
-    if (i + 1 < f.tasks.size()) {
-      const BlockTask& next = f.tasks[i + 1];
-      if (next.fetch && next.gate < 0 && next.level == 0) r.src.willNeed(r.plan.tree.leaves[size_t(next.leaf)].bricks);
-    }
+  // Each block's bricks are hinted to the source once, before its read; the
+  // next block's too when it will surely be read (no occlusion test to wait
+  // for), so they reach the page cache while this one is assembled.
+  std::vector<std::atomic<bool>> hinted(f.tasks.size());
+  const auto hintOnce = [&r, &f, &hinted](size_t k) {
+    if (!hinted[k].exchange(true)) r.hintBlock(f.tasks[k]);
+  };
+  pp.work = [&r, &f, &hintOnce](size_t i, std::byte* out, Staged& staged) {
+    hintOnce(i);
+    if (i + 1 < f.tasks.size() && f.tasks[i + 1].fetch && f.tasks[i + 1].gate < 0) hintOnce(i + 1);
     r.fetchBlock(f.tasks[i], out, staged);
   };
   Prefetcher pf(std::move(pp), *r.staging, kReadAheadThreads);
