@@ -69,6 +69,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/EmbedKernels.cmake)
+include(cmake/PrecompiledHeaders.cmake)
 add_subdirectory(src)
 include(cmake/PythonModule.cmake)
 if(SKBUILD)

@@ -13,6 +13,7 @@ file(GLOB mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_*.cp
 list(REMOVE_ITEM core_sources ${mpi_sources})
 add_library(clvr_core STATIC ${core_sources})
 clvr_embed_kernels(clvr_core)
+clvr_precompile_headers(clvr_core)
 # Position-independent: the core is linked into libclvr.so and the Python module.
 set_target_properties(clvr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels

@@ -9,24 +9,29 @@ set(unit_tests ${all_tests})
 if(cl_tests)
   list(REMOVE_ITEM unit_tests ${cl_tests})
 endif()
+# The helpers both binaries share, compiled once.
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(clvr_test_support STATIC ${support_sources})
+target_include_directories(clvr_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(clvr_test_support PUBLIC clvr_api GTest::gtest)
+target_compile_definitions(clvr_test_support PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 
 # Tests keep their own cache root (compiled programs, cost models) in the
 # build tree: thousands of small renders on busy cores must not refine the
 # cost models the user's renders plan with.
 set(test_cache "CLVR_CACHE_DIR=set:${PROJECT_BINARY_DIR}/test-cache")
 
-add_executable(clvr_unit_tests ${unit_tests} ${support_sources})
-target_include_directories(clvr_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clvr_unit_tests PRIVATE clvr_api GTest::gtest_main)
+add_executable(clvr_unit_tests ${unit_tests})
+target_link_libraries(clvr_unit_tests PRIVATE clvr_test_support GTest::gtest_main)
+clvr_precompile_headers(clvr_unit_tests GTEST)
 target_compile_definitions(clvr_unit_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_unit_tests clvr)
 gtest_discover_tests(clvr_unit_tests PROPERTIES LABELS unit ENVIRONMENT_MODIFICATION ${test_cache}
                      DISCOVERY_TIMEOUT 60)
 
-add_executable(clvr_opencl_tests ${cl_tests} ${support_sources})
-target_include_directories(clvr_opencl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(clvr_opencl_tests PRIVATE clvr_api GTest::gtest_main)
+add_executable(clvr_opencl_tests ${cl_tests})
+target_link_libraries(clvr_opencl_tests PRIVATE clvr_test_support GTest::gtest_main)
+clvr_precompile_headers(clvr_opencl_tests GTEST)
 target_compile_definitions(clvr_opencl_tests PRIVATE CLVR_BINARY="$<TARGET_FILE:clvr>")
 add_dependencies(clvr_opencl_tests clvr)
 gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl ENVIRONMENT_MODIFICATION ${test_cache}

@@ -29,8 +29,12 @@ TEST(ResidencyPrediction, MatchesWhatAcquiringFindsAndOnlyGainsHitsWhenUsesAreSk
     for (size_t i = 0; i < ids.size(); ++i) {
       if (skip_some && i % 3 == 2) continue;
       const bool hit = rm.find(ids[i]) != nullptr;
-      if (!skip_some) EXPECT_EQ(hit, bool(predicted[i])) << "round " << round << " use " << i;
-      if (predicted[i]) EXPECT_TRUE(hit) << "a predicted hit must be resident (round " << round << ")";
+      if (!skip_some) {
+        EXPECT_EQ(hit, bool(predicted[i])) << "round " << round << " use " << i;
+      }
+      if (predicted[i]) {
+        EXPECT_TRUE(hit) << "a predicted hit must be resident (round " << round << ")";
+      }
       if (!hit) {
         cl::Event done;
         rm.upload(ids[i], {4, 4, 4}, data.data(), &done);
