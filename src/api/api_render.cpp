@@ -1,7 +1,6 @@
 // clvr::render, renderFrames and renderSequence over one Renderer (or the
 // reference renderer), which keeps the device, partition and residency
 // across the frames of a call.
-#include <optional>
 
 #include "api/api_errors.h"
 #include "api/distributed_render.h"
@@ -52,15 +51,14 @@ std::vector<Image> renderCameras(const Volume::Impl& vol, const Options& setting
     r.settings.progress = [&](uint64_t done, uint64_t all) {
       progress(Progress{"render", "blocks", done, all, frame, int(cams.size())});
     };
-  std::optional<DeviceContext> dev;
   std::unique_ptr<Renderer> renderer;
   if (!r.reference) {
-    dev.emplace(r.device);
+    DeviceContext& dev = sharedDevice(r.device);
     std::vector<const BrickSource*> levels;
     for (const auto& l : vol.input.levels) levels.push_back(l.get());
     RenderSettings first = r.settings;
     first.camera = cams.front();
-    renderer = std::make_unique<Renderer>(levels, *dev, first);
+    renderer = std::make_unique<Renderer>(levels, dev, first);
   }
   std::vector<Image> images;
   std::vector<RenderStats> all;

@@ -98,6 +98,7 @@ cl::Program& DeviceContext::program(const std::string& name, const std::string& 
   const std::string options = defines + " -cl-std=CL1.2" +
                               (limits_.correctly_rounded_sqrt ? " -cl-fp32-correctly-rounded-divide-sqrt" : "");
   const std::string key = name + "|" + options;
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = programs_.find(key); it != programs_.end()) return it->second;
 
   const std::string source = kernelSource(name.c_str());
@@ -146,8 +147,12 @@ cl::Program& DeviceContext::program(const std::string& name, const std::string& 
 }
 
 double DeviceContext::blockOverheadSeconds() {
-  if (block_overhead_s_ >= 0.0) return block_overhead_s_;
-  cl::Kernel k(program("composite", ""), "composite_under");
+  cl::Kernel k;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (block_overhead_s_ >= 0.0) return block_overhead_s_;
+  }
+  k = cl::Kernel(program("composite", ""), "composite_under");
   cl::Buffer a(context_, CL_MEM_READ_WRITE, 64 * 16), b(context_, CL_MEM_READ_WRITE, 64 * 16);
   std::vector<float> host(64 * 4, 0.0f);
   k.setArg(0, cl_int4{{0, 0, 8, 8}});
@@ -164,8 +169,27 @@ double DeviceContext::blockOverheadSeconds() {
     if (i > 0) runs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(runs.begin(), runs.end());
+  const std::lock_guard<std::mutex> lock(mutex_);
   block_overhead_s_ = runs[runs.size() / 2];
   return block_overhead_s_;
+}
+
+DeviceContext& sharedDevice(int index) {
+  static std::mutex mutex;
+  // Never destroyed: an OpenCL context released from a static destructor can
+  // outlive the ICD loader's own teardown.
+  static auto* const devices = new std::map<int, std::unique_ptr<DeviceContext>>();
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<DeviceContext>& dev = (*devices)[index];
+  if (!dev) {
+    try {
+      dev = std::make_unique<DeviceContext>(index);
+    } catch (...) {
+      devices->erase(index);
+      throw;
+    }
+  }
+  return *dev;
 }
 
 }  // namespace clvr

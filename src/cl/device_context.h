@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,8 @@ struct DeviceLimits {
 std::vector<std::string> listDevices();
 
 /// An OpenCL device with its context, an in-order profiling queue and its
-/// built programs.
+/// built programs. program() and blockOverheadSeconds() may be called from
+/// several threads (renders through the API share one context per device).
 class DeviceContext {
  public:
   /// Opens device `index` of listDevices(); -1 picks the default (the first
@@ -57,9 +59,18 @@ class DeviceContext {
   cl::Context context_;
   cl::CommandQueue queue_;
   DeviceLimits limits_;
+  std::mutex mutex_;  // guards programs_, source_builds_ and block_overhead_s_
   std::map<std::string, cl::Program> programs_;
   int source_builds_ = 0;
   double block_overhead_s_ = -1.0;
 };
+
+/// The process's context for device `index` (-1: the default), opened on
+/// first use and kept until exit, so that each render through the API reuses
+/// the programs and the block overhead the ones before it built and measured
+/// instead of opening a context and loading every program again (a PoCL
+/// context with the ray caster's program costs ~0.2 s). Throws as the
+/// constructor does, and then opens nothing.
+DeviceContext& sharedDevice(int index);
 
 }  // namespace clvr

@@ -7,7 +7,6 @@
 #include <cstring>
 #include <string>
 #include <memory>
-#include <optional>
 
 #include <mpi.h>
 
@@ -143,7 +142,7 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
   std::vector<CameraSpec> cams;
   std::vector<int> factors;
   CompositeScheme scheme = CompositeScheme::RadixK;
-  std::optional<DeviceContext> dev;
+  DeviceContext* dev = nullptr;
   ViewCosts costs;
   // Setup: flags, device, the cost model. A bad flag fails on every rank alike.
   collectively([&] {
@@ -159,7 +158,7 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
     r.settings.host_mem = r.settings.host_mem > held ? r.settings.host_mem - held : r.settings.host_mem / 2;
     int device = deviceForRank(r.device, localRank(), r.device >= 0 ? std::vector<int>{} : gpuIndices());
     applyTestHooks(rank, r.settings, device);
-    dev.emplace(device);
+    dev = &sharedDevice(device);
     RenderSettings first = r.settings;
     first.camera = cams.front();
     costs = viewCosts(src, *dev, first);

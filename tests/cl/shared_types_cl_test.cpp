@@ -1,8 +1,10 @@
-// The device compiles the shared structs with the host's layout, and the
-// program cache builds a program once per context.
+// The device compiles the shared structs with the host's layout, the program
+// cache builds a program once per context, and a process opens one context
+// per device.
 #include <gtest/gtest.h>
 
 #include "cl/shared_types.h"
+#include "util/error.h"
 #include "support/test_device.h"
 
 namespace clvr {
@@ -29,6 +31,15 @@ TEST(ProgramCache, BuildsEachProgramOncePerContext) {
   EXPECT_EQ(&a, &b);
   EXPECT_EQ(dev.sourceBuilds(), after_first);
   EXPECT_LE(after_first - before, 1);  // 0 when the on-disk cache already had it
+}
+
+TEST(SharedDevice, OneContextPerDeviceAndAFailedOpenKeepsNothing) {
+  DeviceContext& a = sharedDevice(-1);
+  EXPECT_EQ(&a, &sharedDevice(-1));
+  // An index past the last device fails each time it is asked for, with the
+  // same error, and leaves the good context as it was.
+  for (int i = 0; i < 2; ++i) EXPECT_THROW(sharedDevice(1000), InputError);
+  EXPECT_EQ(&a, &sharedDevice(-1));
 }
 
 }  // namespace

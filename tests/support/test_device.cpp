@@ -1,17 +1,14 @@
-// Lazily opened shared test device.
+// The test device: the process's shared context (CLVR_TEST_DEVICE or the
+// default), so tests and the API renders they make share its programs.
 #include "support/test_device.h"
 
 #include <cstdlib>
-#include <memory>
 
 namespace clvr::test {
 
 DeviceContext& testDevice() {
-  static std::unique_ptr<DeviceContext> dev = [] {
-    const char* env = std::getenv("CLVR_TEST_DEVICE");
-    return std::make_unique<DeviceContext>(env ? std::atoi(env) : -1);
-  }();
-  return *dev;
+  const char* env = std::getenv("CLVR_TEST_DEVICE");
+  return sharedDevice(env ? std::atoi(env) : -1);
 }
 
 }  // namespace clvr::test
