@@ -147,12 +147,11 @@ cl::Program& DeviceContext::program(const std::string& name, const std::string& 
 }
 
 double DeviceContext::blockOverheadSeconds() {
-  cl::Kernel k;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (block_overhead_s_ >= 0.0) return block_overhead_s_;
   }
-  k = cl::Kernel(program("composite", ""), "composite_under");
+  cl::Kernel k(program("composite", ""), "composite_under");
   cl::Buffer a(context_, CL_MEM_READ_WRITE, 64 * 16), b(context_, CL_MEM_READ_WRITE, 64 * 16);
   std::vector<float> host(64 * 4, 0.0f);
   k.setArg(0, cl_int4{{0, 0, 8, 8}});
