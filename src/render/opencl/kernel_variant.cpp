@@ -21,8 +21,6 @@ const char* voxelType(DType t) {
   return "float";
 }
 
-size_t roundUp(size_t v, size_t m) { return (v + m - 1) / m * m; }
-
 /// Pixels per CPU work-item along each axis: a 4x4 packet of 16 rays.
 constexpr size_t kPacket = 4;
 /// Packets per CPU work-group along each axis (PoCL runs a group's
@@ -67,13 +65,19 @@ std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter
   return d;
 }
 
+size_t roundUpToMultiple(size_t v, size_t m) { return (v + m - 1) / m * m; }
+
+cl::NDRange coveringRange(size_t w, size_t h, size_t local) {
+  return cl::NDRange(roundUpToMultiple(w, local), roundUpToMultiple(h, local));
+}
+
 uint64_t maxBlockVoxels(KernelVariant v) { return v == KernelVariant::Cpu ? (uint64_t(1) << 31) - 1 : ~uint64_t(0); }
 
 KernelLaunch kernelLaunch(KernelVariant v, int w, int h, size_t local) {
   if (v == KernelVariant::Gpu)
-    return {cl::NDRange(roundUp(size_t(w), local), roundUp(size_t(h), local)), cl::NDRange(local, local)};
+    return {coveringRange(size_t(w), size_t(h), local), cl::NDRange(local, local)};
   const size_t pw = (size_t(w) + kPacket - 1) / kPacket, ph = (size_t(h) + kPacket - 1) / kPacket;
-  return {cl::NDRange(roundUp(pw, kCpuGroup), roundUp(ph, kCpuGroup)), cl::NDRange(kCpuGroup, kCpuGroup)};
+  return {coveringRange(pw, ph, kCpuGroup), cl::NDRange(kCpuGroup, kCpuGroup)};
 }
 
 }  // namespace clvr

@@ -45,6 +45,12 @@ std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter
 /// voxel indices.
 uint64_t maxBlockVoxels(KernelVariant v);
 
+/// `v` rounded up to a multiple of `m`: an NDRange's global size over `v`
+/// work-items in groups of `m`.
+size_t roundUpToMultiple(size_t v, size_t m);
+/// The global NDRange over w x h work-items in groups of local x local.
+cl::NDRange coveringRange(size_t w, size_t h, size_t local);
+
 /// NDRange of a raycast launch over a footprint of w x h pixels.
 struct KernelLaunch {
   cl::NDRange global, local;

@@ -6,11 +6,6 @@
 #include "util/error.h"
 
 namespace clvr {
-namespace {
-
-size_t roundUp(size_t v, size_t m) { return (v + m - 1) / m * m; }
-
-}  // namespace
 
 ProjectionPass::ProjectionPass(DeviceContext& dev, RenderMode mode, KernelVariant variant,
                                const std::string& cast_defines)
@@ -50,7 +45,7 @@ void ProjectionPass::merge(const Footprint& fp, int width, cl::Buffer& block_ima
   merge_.setArg(2, block_image);
   merge_.setArg(3, frame);
   dev_.queue().enqueueNDRangeKernel(merge_, cl::NullRange,
-                                    cl::NDRange(roundUp(size_t(fp.w), local_), roundUp(size_t(fp.h), local_)),
+                                    coveringRange(size_t(fp.w), size_t(fp.h), local_),
                                     cl::NDRange(local_, local_), nullptr, done);
 }
 
@@ -66,7 +61,7 @@ void ProjectionPass::testNeeded(const ClvrCamera& cam, const float* lo, const fl
   needed_.setArg(7, needed);
   needed_.setArg(8, cl_int(index));
   dev_.queue().enqueueNDRangeKernel(needed_, cl::NullRange,
-                                    cl::NDRange(roundUp(size_t(fp.w), local_), roundUp(size_t(fp.h), local_)),
+                                    coveringRange(size_t(fp.w), size_t(fp.h), local_),
                                     cl::NDRange(local_, local_));
 }
 
@@ -79,7 +74,7 @@ void ProjectionPass::resolve(cl::Buffer& frame, uint64_t pixels, cl::Buffer& tf,
   resolve_.setArg(4, cl_float(table.scale));
   resolve_.setArg(5, frame);
   const size_t group = 64;
-  dev_.queue().enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(roundUp(size_t(pixels), group)),
+  dev_.queue().enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(roundUpToMultiple(size_t(pixels), group)),
                                     cl::NDRange(dev_.limits().max_work_group >= group ? group : 1));
 }
 

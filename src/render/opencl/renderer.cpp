@@ -39,7 +39,6 @@ double eventSeconds(const cl::Event& e) {
          1e-9;
 }
 
-size_t roundUp(size_t v, size_t m) { return (v + m - 1) / m * m; }
 
 /// read_imagef returns normalized values for integer images; this brings them
 /// back to data units (CL_SNORM_INT16 maps -32768 to -1 as -32767 does).
@@ -512,7 +511,7 @@ void Renderer::Impl::compositeBlock(Frame& f, const BlockTask& t) {
   composite.setArg(3, frame.get());
   f.composites.emplace_back();
   dev.queue().enqueueNDRangeKernel(composite, cl::NullRange,
-                                   cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
+                                   coveringRange(size_t(t.fp.w), size_t(t.fp.h), local),
                                    cl::NDRange(local, local), nullptr, &f.composites.back());
 }
 
@@ -537,7 +536,7 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
     occlusion.setArg(4, visible.get());
     occlusion.setArg(5, cl_int(k));
     q.enqueueNDRangeKernel(occlusion, cl::NullRange,
-                           cl::NDRange(roundUp(size_t(t.fp.w), local), roundUp(size_t(t.fp.h), local)),
+                           coveringRange(size_t(t.fp.w), size_t(t.fp.h), local),
                            cl::NDRange(local, local));
   }
   cl::Event answer;
