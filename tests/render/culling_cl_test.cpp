@@ -14,8 +14,6 @@
 namespace clvr {
 namespace {
 
-constexpr float kTolerance = 1.0f / 255.0f;
-
 // A sparse scene: a few small blobs in empty space (about a tenth of the
 // bricks hold anything the transfer function shows).
 std::unique_ptr<MemorySource> sparseVolume(int64_t n, int64_t brick) {
@@ -92,8 +90,8 @@ TEST(Culling, SparseSceneIsLosslessAndReadsOnlyContributingBlocks) {
               (unsigned long long)c.bytes_contributing, ratio, (unsigned long long)c.samples,
               (unsigned long long)p.all_stats.samples);
   std::printf("  max |culled - everything| = %.3g, max |culled - reference| = %.3g\n", d_all, d_ref);
-  EXPECT_LE(d_all, kTolerance);
-  EXPECT_LE(d_ref, kTolerance);
+  EXPECT_LE(d_all, test::kOneLevel);
+  EXPECT_LE(d_ref, test::kOneLevel);
   EXPECT_GT(test::meanAlpha(ref), 0.01);
   EXPECT_GT(c.blocks_culled.at("empty"), c.blocks_total / 2);
   EXPECT_LE(ratio, 1.2) << "bytes read per frame must stay within 1.2x of the contributing blocks";
@@ -124,7 +122,7 @@ TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
   std::printf("  blocks %d: rendered %d, occluded %d; bytes read %llu of %llu, ratio to contributing %.3f\n",
               c.blocks_total, c.blocks_rendered, occluded, (unsigned long long)c.bytes_read,
               (unsigned long long)p.all_stats.bytes_read, ratio);
-  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
   EXPECT_GT(occluded, c.blocks_total / 2);
   EXPECT_LE(ratio, 1.2);
   EXPECT_GT(test::meanAlpha(p.all), 0.99);
@@ -163,7 +161,7 @@ TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStil
   Pair p = renderBoth(src, s);
   std::printf("  slab in front: blocks %d, rendered %d, occluded %d, ungated %d\n", p.culled_stats.blocks_total,
               p.culled_stats.blocks_rendered, culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_ungated);
-  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
   EXPECT_GE(culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_total / 2);
   EXPECT_EQ(p.culled_stats.blocks_ungated, 0);
 
@@ -171,7 +169,7 @@ TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStil
   p = renderBoth(src, s);
   std::printf("  slab behind: blocks %d, rendered %d, occluded %d, ungated %d\n", p.culled_stats.blocks_total,
               p.culled_stats.blocks_rendered, culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_ungated);
-  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
   EXPECT_EQ(culledCount(p.culled_stats, "occluded"), 0);
   EXPECT_GE(p.culled_stats.blocks_ungated, p.culled_stats.blocks_rendered / 2);
 }
@@ -191,7 +189,7 @@ TEST(Culling, BlocksOutsideTheViewAreNeverRead) {
   const int frustum = c.blocks_culled.count("frustum") ? c.blocks_culled.at("frustum") : 0;
   std::printf("  blocks %d: frustum-culled %d; bytes read %llu of %llu\n", c.blocks_total, frustum,
               (unsigned long long)c.bytes_read, (unsigned long long)p.all_stats.bytes_read);
-  EXPECT_LE(maxAbsDifference(p.culled, p.all), kTolerance);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
   EXPECT_GT(frustum, c.blocks_total / 2);
   EXPECT_GT(test::meanAlpha(p.all), 0.05);
 }

@@ -12,8 +12,10 @@
 
 namespace clvr {
 namespace {
+// Its own namespace: the unity build (CLVR_UNITY) compiles this file with
+// others that name their helpers alike.
+namespace out_of_core_test {
 
-constexpr float kTolerance = 1.0f / 255.0f;
 constexpr int64_t kN = 128;
 
 struct View {
@@ -83,7 +85,7 @@ TEST_P(OutOfCore, MatchesReferenceForEveryView) {
     std::printf("  %-28s blocks %2d rendered %2d (%zu sizes)  max |diff| = %.3g (%.3f/255)  mean alpha %.3f\n",
                 view.name, stats.blocks_total, stats.blocks_rendered, sizes.size(), diff, diff * 255,
                 test::meanAlpha(ref));
-    EXPECT_LE(diff, kTolerance) << view.name;
+    EXPECT_LE(diff, test::kOneLevel) << view.name;
     EXPECT_GT(test::meanAlpha(ref), view.inside ? 0.01 : 0.05) << view.name << ": the image is nearly empty";
     EXPECT_LE(stats.device_mem_peak, s.device_mem) << view.name;
   }
@@ -127,11 +129,11 @@ TEST(OutOfCoreBudgets, OneBlockEightBlocksAndSmallestBlocksAgree) {
       std::printf("  %-16s %s %3d blocks  device peak %8llu of %8llu bytes  max |diff| vs reference %.3g\n", b.name,
                   stats.kernel.c_str(), stats.blocks_total, (unsigned long long)stats.device_mem_peak,
                   (unsigned long long)s.device_mem, diff);
-      EXPECT_LE(diff, kTolerance) << b.name;
+      EXPECT_LE(diff, test::kOneLevel) << b.name;
       EXPECT_LE(stats.device_mem_peak, s.device_mem) << b.name;
       EXPECT_EQ(stats.blocks_total, b.expected_blocks) << b.name;
     }
-  for (size_t i = 1; i < images.size(); ++i) EXPECT_LE(maxAbsDifference(images[0], images[i]), kTolerance) << i;
+  for (size_t i = 1; i < images.size(); ++i) EXPECT_LE(maxAbsDifference(images[0], images[i]), test::kOneLevel) << i;
   EXPECT_GT(test::meanAlpha(ref), 0.05);
 }
 
@@ -164,11 +166,12 @@ TEST(OutOfCoreDtypes, SixteenBitAndFloatDataMatchTheReference) {
         const float diff = test::renderAndCompare(*src, s, &stats);
         std::printf("  %-8s %-6s %s %2d blocks  max |diff| = %.3g\n", dtypeName(t),
                     st == StorageChoice::Buffer ? "buffer" : "image", stats.kernel.c_str(), stats.blocks_total, diff);
-        EXPECT_LE(diff, kTolerance) << dtypeName(t);
+        EXPECT_LE(diff, test::kOneLevel) << dtypeName(t);
         EXPECT_GE(stats.blocks_total, 4);
       }
   }
 }
 
+}  // namespace out_of_core_test
 }  // namespace
 }  // namespace clvr

@@ -22,8 +22,6 @@
 namespace clvr {
 namespace {
 
-constexpr float kBound = 1.0f / 255.0f;
-
 /// Stability scenes that stress the sampling (the eye inside the volume,
 /// rays in block faces, one-voxel blocks, NaN and infinite data, a
 /// transparent transfer function that must cull nothing, ...).
@@ -80,7 +78,7 @@ TEST_P(ProjectionScenes, OutOfCoreMatchesTheReference) {
                                                                                : "imageHW",
               stats.blocks_total, stats.blocks_rendered,
               culled.c_str(), m.summary().c_str(), test::meanAlpha(ref));
-  EXPECT_LE(m.maxAbs(), kBound);
+  EXPECT_LE(m.maxAbs(), test::kOneLevel);
   // Buffers and manual filtering do the reference's float operations; only
   // a mean's sum is taken in another order (per block), so anything above
   // rounding is a regression long before it reaches 1/255. The image

@@ -15,8 +15,6 @@
 namespace clvr {
 namespace {
 
-constexpr float kTolerance = 1.0f / 255.0f;
-
 TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
   auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 16);
   RenderSettings s = test::baseSettings(64, 64);
@@ -32,7 +30,7 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
     const float d = maxAbsDifference(img, fresh);
     std::printf("  frame %zu: max |frame - fresh render| = %.3g; read %llu, uploaded %llu bytes, %d blocks\n", k, d,
                 (unsigned long long)st.bytes_read, (unsigned long long)st.bytes_uploaded, st.blocks_rendered);
-    EXPECT_LE(d, kTolerance);
+    EXPECT_LE(d, test::kOneLevel);
     EXPECT_GT(test::meanAlpha(img), 0.05);
     EXPECT_EQ(st.blocks_rendered, fresh_st.blocks_rendered);
     if (k == 0) {
@@ -66,7 +64,7 @@ TEST(Renderer, ReadAheadStaysWithinHostMemoryAndMatchesTheReference) {
     std::printf("  frame %zu: %d blocks, %d slots, read %llu bytes, host_mem_peak %llu of %llu, max |d| %.3g\n", k,
                 st.blocks_rendered, st.slots, (unsigned long long)st.bytes_read,
                 (unsigned long long)st.host_mem_peak, (unsigned long long)s.host_mem, d);
-    EXPECT_LE(d, kTolerance);
+    EXPECT_LE(d, test::kOneLevel);
     EXPECT_GT(st.blocks_rendered, st.slots) << "the test wants evictions";
     EXPECT_GT(st.bytes_read, 0u);
     EXPECT_LE(st.host_mem_peak, s.host_mem);

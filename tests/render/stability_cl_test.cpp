@@ -19,8 +19,9 @@
 
 namespace clvr {
 namespace {
-
-constexpr float kBound = 1.0f / 255.0f;
+// Its own namespace: the unity build (CLVR_UNITY) compiles this file with
+// others that name their helpers alike.
+namespace stability_test {
 
 using test::brickBytes;
 using test::Scene;
@@ -81,7 +82,7 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
               : GetParam().filter == Filter::Manual       ? "image"
                                                           : "imageHW", stats.blocks_total,
               stats.blocks_rendered, m.summary().c_str(), test::meanAlpha(ref));
-  EXPECT_LE(m.maxAbs(), kBound);
+  EXPECT_LE(m.maxAbs(), test::kOneLevel);
   // Buffers and manual filtering do the reference's float operations, so
   // anything above rounding (measured <= 5.2e-6) is a regression long before
   // it reaches 1/255. The image sampler's filter is only held to 1/255.
@@ -167,5 +168,6 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Stability, testing::ValuesIn(params()), [](cons
 
 TEST(StabilitySuite, HasAtLeastTwentyNamedScenes) { EXPECT_GE(scenes().size(), 20u); }
 
+}  // namespace stability_test
 }  // namespace
 }  // namespace clvr

@@ -13,6 +13,10 @@
 
 namespace clvr::test {
 
+/// One level of an 8-bit image: the tests' bound for an out-of-core render
+/// against the C++ reference.
+constexpr float kOneLevel = 1.0f / 255.0f;
+
 /// An n^3 volume of the named field ("smooth", "marschner-lobb", "demo") as
 /// an in-memory source with bricks of `brick` samples and ghost 2.
 std::unique_ptr<MemorySource> fieldVolume(const std::string& field, int64_t n, DType dtype, int64_t brick);
