@@ -67,6 +67,21 @@ if(SKBUILD)
   set(CLVR_BUILD_TOOLS OFF)
 endif()
 
+# Unity builds: each target compiles its files in batches of 8, so the
+# templates they share (nlohmann/json, CLI11, GoogleTest, libstdc++) are
+# instantiated and optimised once a batch instead of once a file; see README
+# "CI" for the measured gain. An edit recompiles its whole batch: configure
+# with -DCLVR_UNITY=OFF for short edit-build loops, which also checks that
+# each file includes what it uses (CI's fuzz build compiles the parsers
+# file by file).
+option(CLVR_UNITY "Compile each target's sources in batches (faster clean builds)" ON)
+set(CMAKE_UNITY_BUILD ${CLVR_UNITY})
+if(CLVR_UNITY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # In a batch every source is an included file, so GCC takes a .cpp's own
+  # classes holding its anonymous-namespace types for a header's.
+  target_compile_options(clvr_options INTERFACE -Wno-subobject-linkage)
+endif()
+
 include(GNUInstallDirs)
 include(cmake/EmbedKernels.cmake)
 include(cmake/PrecompiledHeaders.cmake)
