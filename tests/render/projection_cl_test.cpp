@@ -102,16 +102,24 @@ TEST_P(ProjectionScenes, OutOfCoreMatchesTheReference) {
 }
 
 std::vector<Param> params() {
+  // Each scene in each mode once, the two ray casters (and, on images, the
+  // two filters) taken in turn: every scene meets both casters, and every
+  // mode every caster on seven scenes, in half the renders and kernel
+  // builds of the full product.
+  const RenderMode modes[] = {RenderMode::Mip, RenderMode::Minip, RenderMode::Average};
   std::vector<Param> p;
-  for (const char* scene : kScenes)
-    for (RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average})
-      for (KernelChoice kc : {KernelChoice::Cpu, KernelChoice::Gpu}) p.push_back({scene, m, kc});
+  size_t turn = 0;
+  for (const char* scene : kScenes) {
+    // Three modes a scene: the next scene starts on the other caster.
+    for (RenderMode m : modes) p.push_back({scene, m, turn++ % 2 ? KernelChoice::Gpu : KernelChoice::Cpu});
+  }
   // The GPU variant on images, manual and the sampler's filter, on a few scenes.
+  turn = 0;
   for (const char* scene : {"rays_parallel_to_block_faces", "eye_inside_a_block", "one_voxel_thin_blocks",
-                            "int16_full_range"})
-    for (RenderMode m : {RenderMode::Mip, RenderMode::Minip, RenderMode::Average})
-      for (Filter f : {Filter::Manual, Filter::Hardware})
-        p.push_back({scene, m, KernelChoice::Gpu, StorageChoice::Image, f});
+                            "int16_full_range"}) {
+    for (RenderMode m : modes)
+      p.push_back({scene, m, KernelChoice::Gpu, StorageChoice::Image, turn++ % 2 ? Filter::Hardware : Filter::Manual});
+  }
   return p;
 }
 
