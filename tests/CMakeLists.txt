@@ -42,6 +42,16 @@ add_dependencies(clvr_opencl_tests clvr)
 gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl ENVIRONMENT_MODIFICATION ${test_cache}
                      DISCOVERY_TIMEOUT 60)
 
+# The long benchmarks reject an unknown or incomplete option (exit 2) before
+# they start, and --help prints their usage: a typo must not start a run of
+# many minutes with the defaults.
+if(CLVR_BUILD_TOOLS)
+  add_test(NAME Tools.BenchmarksRejectUnknownOptionsBeforeStarting
+    COMMAND sh -c "for t in $<TARGET_FILE:partition_compare> $<TARGET_FILE:lod_bench> $<TARGET_FILE:accuracy_sweep>; do $t --no-such-option 2>/dev/null; test $? -eq 2 || exit 1; $t --help | grep -q '^usage:' || exit 1; done; $<TARGET_FILE:partition_compare> --size 2>/dev/null; test $? -eq 2 && test ! -e --no-such-option && test ! -e --help"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(Tools.BenchmarksRejectUnknownOptionsBeforeStarting PROPERTIES LABELS unit)
+endif()
+
 # The accuracy benchmark is not a CI test, but its quick mode (one small
 # scene, two steps) must keep running and writing its CSV.
 if(CLVR_BUILD_TOOLS)

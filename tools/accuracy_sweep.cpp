@@ -103,10 +103,10 @@ uint64_t deviceBudget(const char* budget, const BrickSource& src, const RenderSe
 
 int main(int argc, char** argv) {
   try {
-    if (argc < 2) {
-      std::fprintf(stderr, "usage: accuracy_sweep OUT.csv [--quick] [--repeats N] [--size N] [--device N]\n");
-      return 2;
-    }
+    const char* const usage = "usage: accuracy_sweep OUT.csv [--quick] [--repeats N] [--size N] [--device N]\n";
+    if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) return std::fputs(usage, stdout), 0;
+    // The output first: an option in its place would name the CSV.
+    if (argc < 2 || argv[1][0] == '-') return std::fputs(usage, stderr), 2;
     const std::string out_path = argv[1];
     bool quick = false;
     int repeats = 5, size = 128, device = -1;

@@ -74,13 +74,21 @@ int main(int argc, char** argv) {
   bool keep = false;
   std::string csv;
   uint64_t device_mib = 128;
+  // A mistyped option must not start a run of many minutes.
+  const char* const usage =
+      "usage: lod_bench [--size N] [--image W] [--device-mem MiB] [--dir DIR] [--csv FILE] [--keep]\n";
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return std::fputs(usage, stdout), 0;
     if (!std::strcmp(argv[i], "--size") && i + 1 < argc) n = std::atoll(argv[++i]);
     else if (!std::strcmp(argv[i], "--image") && i + 1 < argc) image = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--dir") && i + 1 < argc) dir = argv[++i];
     else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
     else if (!std::strcmp(argv[i], "--device-mem") && i + 1 < argc) device_mib = std::strtoull(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--keep")) keep = true;
+    else {
+      std::fprintf(stderr, "lod_bench: unknown argument '%s' (or a missing value)\n", argv[i]);
+      return std::fputs(usage, stderr), 2;
+    }
   }
   const std::string store = dir + "/volume.clvr";
   if (!std::filesystem::exists(store)) {

@@ -296,8 +296,15 @@ int main(int argc, char** argv) {
   int repeats = 3, frames = 8, ooc_repeats = 0;
   bool print_blocks = false;
   std::string ooc, real, csv, only;
+  // A mistyped option must not start a run of many minutes.
+  const auto usage = [](std::FILE* to) {
+    std::fprintf(to,
+                 "usage: partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]\n"
+                 "                         [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]\n");
+  };
   for (int i = 1; i < argc; ++i) {
     const bool has = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(stdout), 0;
     if (!std::strcmp(argv[i], "--quick")) n = 64, repeats = 1, frames = 2;
     else if (!std::strcmp(argv[i], "--blocks")) print_blocks = true;
     else if (has && !std::strcmp(argv[i], "--size")) n = std::atoll(argv[++i]);
@@ -307,6 +314,10 @@ int main(int argc, char** argv) {
     else if (has && !std::strcmp(argv[i], "--real")) real = argv[++i];
     else if (has && !std::strcmp(argv[i], "--scene")) only = argv[++i];
     else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
+    else {
+      std::fprintf(stderr, "partition_compare: unknown argument '%s' (or a missing value)\n", argv[i]);
+      return usage(stderr), 2;
+    }
   }
   if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks);
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
