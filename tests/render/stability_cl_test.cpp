@@ -133,14 +133,25 @@ TEST_P(Stability, OutOfCoreMatchesTheReference) {
 }
 
 std::vector<Param> params() {
+  // The three ways of casting: buffers by the CPU and the GPU variant, and
+  // images with manual filtering.
+  const Param ways[] = {{0, StorageChoice::Buffer, Filter::Manual, KernelChoice::Cpu},
+                        {0, StorageChoice::Buffer, Filter::Manual, KernelChoice::Gpu},
+                        {0, StorageChoice::Image, Filter::Manual, KernelChoice::Gpu}};
+  const auto at = [](Param q, size_t scene, Look look) {
+    q.scene = scene;
+    q.look = look;
+    return q;
+  };
   std::vector<Param> p;
   for (size_t i = 0; i < scenes().size(); ++i)
-    for (KernelChoice kc : {KernelChoice::Cpu, KernelChoice::Gpu, KernelChoice::Auto}) {
+    for (const Param& way : ways) {
       // The 4096x4096 image (half a minute a render here) on the GPU variant
       // once, on images: buffers change its fetch, not its launch.
-      if (kc == KernelChoice::Gpu && std::string(scenes()[i].name) == "image_4096x4096") continue;
-      p.push_back({i, kc == KernelChoice::Auto ? StorageChoice::Image : StorageChoice::Buffer, Filter::Manual,
-                   kc == KernelChoice::Auto ? KernelChoice::Gpu : kc});
+      if (way.storage == StorageChoice::Buffer && way.kernel == KernelChoice::Gpu &&
+          std::string(scenes()[i].name) == "image_4096x4096")
+        continue;
+      p.push_back(at(way, i, Look::Plain));
     }
   // The image sampler's filter where a pre-integrated segment ends past the
   // volume's faces (the slot is larger than most blocks).
@@ -149,22 +160,15 @@ std::vector<Param> params() {
         std::string(scenes()[i].name).find("_preintegrated") != std::string::npos)
       p.push_back({i, StorageChoice::Image, Filter::Hardware});
   // Shaded and iso, each scene once per look on one of the three ways of
-  // casting (buffers by the CPU and the GPU variant, images with manual
-  // filtering), taken in turn: every scene meets every look, and every look
+  // casting, taken in turn: every scene meets every look, and every look
   // every way of casting on about eight scenes, in a third of the renders
   // (and kernel builds) of the full product. The plain renders above keep
   // the full product. The 4096x4096 image costs seconds and adds no face.
-  const Param ways[] = {{0, StorageChoice::Buffer, Filter::Manual, KernelChoice::Cpu},
-                        {0, StorageChoice::Buffer, Filter::Manual, KernelChoice::Gpu},
-                        {0, StorageChoice::Image, Filter::Manual, KernelChoice::Gpu}};
   for (size_t i = 0; i < scenes().size(); ++i) {
     if (std::string(scenes()[i].name) == "image_4096x4096") continue;
     for (const Look look : {Look::Shaded, Look::Iso}) {
       if (look == Look::Iso && !isoAllowed(scenes()[i])) continue;
-      Param q = ways[(i + (look == Look::Iso ? 1 : 0)) % 3];
-      q.scene = i;
-      q.look = look;
-      p.push_back(q);
+      p.push_back(at(ways[(i + (look == Look::Iso ? 1 : 0)) % 3], i, look));
     }
   }
   return p;

@@ -39,7 +39,6 @@ double eventSeconds(const cl::Event& e) {
          1e-9;
 }
 
-
 /// read_imagef returns normalized values for integer images; this brings them
 /// back to data units (CL_SNORM_INT16 maps -32768 to -1 as -32767 does).
 float imageValueScale(DType t) {
