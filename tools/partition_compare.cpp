@@ -24,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -123,6 +124,29 @@ void printBlocks(const RenderStats& st) {
     std::printf("    %5d %9.0f %9.0f %9.0f %9.0f %9.0f %9.0f %11.0f %11.0f %11llu\n", b.leaf, b.predicted_s * 1e6,
                 b.measured_s * 1e6, b.kernel_s * 1e6, b.io_s * 1e6, b.upload_s * 1e6, b.rays, b.samples, b.skipped,
                 (unsigned long long)b.bytes);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+/// How much the same block's measured time varies from round to round:
+/// the median over blocks and rounds of |measured - that block's median| /
+/// that median, over the blocks (by leaf) rendered in three or more rounds.
+/// The floor under any model's block error on this machine.
+double blockSpread(const std::vector<RenderStats>& rounds) {
+  std::map<int, std::vector<double>> by_leaf;
+  for (const RenderStats& st : rounds)
+    for (const BlockTiming& b : st.block_times)
+      if (b.measured_s > 0) by_leaf[b.leaf].push_back(b.measured_s);
+  std::vector<double> spread;
+  for (const auto& [leaf, times] : by_leaf) {
+    if (times.size() < 3) continue;
+    const double m = median(times);
+    for (const double t : times) spread.push_back(std::abs(t - m) / m);
+  }
+  return median(spread);
 }
 
 /// The order of `n` partitions in round `round`: a shuffle seeded by the
@@ -240,10 +264,6 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     }
     return run;
   };
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   for (const OocScene& sc : scenes) {
     if (sc.name.find(only) == std::string::npos) continue;
     // The disk's speed is measured (or read from the cache) on a store's first
@@ -322,7 +342,7 @@ int main(int argc, char** argv) {
   if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks);
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
-    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s\n");
+    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread\n");
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
               dev.limits().name.c_str(), (long long)n, repeats);
@@ -336,10 +356,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> partitions{"semi", "octree"};
   for (int64_t e = 32; e <= n; e *= 2) partitions.push_back("uniform:" + std::to_string(e));
   // time ms: the frame (median); frame pred: the model's pipelined frame;
-  // blocks pred / meas: sums over the blocks; block err: median over blocks.
-  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "of",
-              "bytes read", "ghost", "samples", "pred samples", "time ms", "frame pred", "blk pred", "blk meas",
-              "block err");
+  // blocks pred / meas: sums over the blocks (the last round's); block err:
+  // median over blocks; frame err: |frame pred - time| / time (both medians
+  // over the rounds); spread: the same block's measured time from round to
+  // round (blockSpread), what any model's block error is measured against.
+  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks",
+              "of", "bytes read", "ghost", "samples", "pred samples", "time ms", "frame pred", "blk pred", "blk meas",
+              "block err", "frame err", "spread");
   for (const Scene& sc : scenes) {
     {
       // One untimed render first: the scene's first render computes and keeps
@@ -363,7 +386,9 @@ int main(int argc, char** argv) {
       s.device_mem = 256ull << 20;
       return s;
     };
-    std::vector<std::vector<double>> round_times(partitions.size());
+    std::vector<std::vector<double>> round_times(partitions.size()), round_errors(partitions.size()),
+        round_frame_errors(partitions.size());
+    std::vector<std::vector<RenderStats>> rounds(partitions.size());
     std::vector<RenderStats> last(partitions.size());
     // Each round in its own order (shuffled, seeded by the round): what a
     // render leaves behind (freed images and buffers move glibc's mmap
@@ -374,13 +399,18 @@ int main(int argc, char** argv) {
       for (const size_t k : roundOrder(partitions.size(), r)) {
         renderOpenCL(*sc.src, dev, settingsFor(partitions[k]), &last[k]);
         round_times[k].push_back(last[k].total_s);
+        round_errors[k].push_back(medianBlockError(last[k]));
+        round_frame_errors[k].push_back(std::abs(last[k].frame_predicted_s - last[k].total_s) / last[k].total_s);
+        rounds[k].push_back(last[k]);
       }
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const RenderSettings s = settingsFor(p);
       const RenderStats& st = last[k];
-      std::vector<double>& times = round_times[k];
-      std::sort(times.begin(), times.end());
+      // Medians over the rounds: the time, the blocks' median error and the
+      // frame prediction's error (one round's errors swing by 2x here).
+      const double time = median(round_times[k]), block_err = median(round_errors[k]),
+                   frame_err = median(round_frame_errors[k]), spread = blockSpread(rounds[k]);
       // Ghost overhead: stored bytes of the rendered blocks over their owned bytes.
       const RenderPlan plan = planRender(*sc.src, dev, s, buildTfTable(s.tf, s.stepFor(sc.src->info().spacing)));
       double stored = 0, owned = 0;
@@ -389,16 +419,15 @@ int main(int argc, char** argv) {
           stored += double(l.bytes);
           owned += double(l.core.count());
         }
-      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %9.1f %8.1f%%\n",
+      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %9.1f %8.1f%% %8.1f%% %8.1f%%\n",
                   sc.name.c_str(), p.c_str(), st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
                   owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples, predictedSamples(st),
-                  times[times.size() / 2] * 1e3, st.frame_predicted_s * 1e3, st.predicted_s * 1e3,
-                  measuredBlocks(st) * 1e3, 100.0 * medianBlockError(st));
+                  time * 1e3, st.frame_predicted_s * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
+                  100.0 * block_err, 100.0 * frame_err, 100.0 * spread);
       if (csv_file)
-        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f\n", sc.name.c_str(), p.c_str(),
-                     st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples,
-                     times[times.size() / 2], st.predicted_s, measuredBlocks(st), medianBlockError(st),
-                     st.frame_predicted_s);
+        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f\n", sc.name.c_str(), p.c_str(),
+                     st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples, time,
+                     st.predicted_s, measuredBlocks(st), block_err, st.frame_predicted_s, frame_err, spread);
       if (print_blocks && p == "semi") printBlocks(st);
     }
     std::printf("\n");
