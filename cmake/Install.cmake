@@ -7,6 +7,9 @@ install(TARGETS clvr_shared EXPORT clvrTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The image module (src/CMakeLists.txt), found by the CLI and libclvr.so
+# relative to themselves.
+install(TARGETS clvr_image LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/clvr)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/clvr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT clvrTargets NAMESPACE clvr:: DESTINATION ${clvr_cmake_dir})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/clvrConfig.cmake.in

@@ -12,5 +12,5 @@ set_target_properties(_clvr PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_
 # (configure_file reconfigures when the source changes.)
 configure_file(clvr/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/clvr/__init__.py COPYONLY)
 if(SKBUILD)
-  install(TARGETS _clvr LIBRARY DESTINATION clvr)
+  install(TARGETS _clvr clvr_image LIBRARY DESTINATION clvr)
 endif()

@@ -20,8 +20,24 @@ target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJEC
   ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(clvr_core PUBLIC CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120
   CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL PkgConfig::OIIO glm::glm
-  nlohmann_json::nlohmann_json PkgConfig::XXHASH ZLIB::ZLIB)
+target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL glm::glm
+  nlohmann_json::nlohmann_json PkgConfig::XXHASH ZLIB::ZLIB ${CMAKE_DL_LIBS})
+
+# The image module (image/image_module_abi.h): the one part of clvr that links
+# OpenImageIO, loaded by the core (image/image_files.cpp) when an image is
+# first read or written. Linked directly, OpenImageIO's 260 libraries cost
+# every process ~0.3 s before main. Built beside the CLI (build/src), which
+# finds it there; installed in <libdir>/clvr, and in the wheel beside _clvr.
+add_library(clvr_image MODULE image/oiio/oiio_module.cpp)
+target_include_directories(clvr_image PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(clvr_image PRIVATE clvr_options PkgConfig::OIIO)
+set_target_properties(clvr_image PROPERTIES CXX_VISIBILITY_PRESET hidden UNITY_BUILD OFF)
+add_dependencies(clvr_core clvr_image)
+target_compile_definitions(clvr_core PRIVATE
+  CLVR_IMAGE_MODULE_NAME="$<TARGET_FILE_NAME:clvr_image>"
+  CLVR_IMAGE_MODULE_BUILD_PATH="$<TARGET_FILE:clvr_image>"
+  CLVR_IMAGE_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/clvr/$<TARGET_FILE_NAME:clvr_image>"
+  CLVR_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 # The API, compiled once: linked statically into the CLI, the tests and the
 # Python module (clvr_api), and as the installed libclvr.so (clvr::clvr).

@@ -42,6 +42,14 @@ add_dependencies(clvr_opencl_tests clvr)
 gtest_discover_tests(clvr_opencl_tests PROPERTIES LABELS opencl ENVIRONMENT_MODIFICATION ${test_cache}
                      DISCOVERY_TIMEOUT 60)
 
+# Only the image module links OpenImageIO (src/image/image_module_abi.h):
+# the CLI, the library, the Python module and the tests load it when they
+# first read or write an image, and start in milliseconds, not ~0.3 s.
+# (Binaries a build leaves out, e.g. the sanitizer stage's, are skipped.)
+add_test(NAME ImageModule.OnlyTheModuleLinksOpenImageIO
+  COMMAND sh -c "for b in $<TARGET_FILE:clvr> $<TARGET_FILE:clvr_shared> $<TARGET_FILE:_clvr> $<TARGET_FILE:clvr_unit_tests> $<TARGET_FILE:clvr_opencl_tests>; do test -e $b || continue; ldd $b | grep -q libOpenImageIO && { echo $b links OpenImageIO; exit 1; }; done; ldd $<TARGET_FILE:clvr_image> | grep -q libOpenImageIO")
+set_tests_properties(ImageModule.OnlyTheModuleLinksOpenImageIO PROPERTIES LABELS unit)
+
 # The long benchmarks reject an unknown or incomplete option (exit 2) before
 # they start, and --help prints their usage: a typo must not start a run of
 # many minutes with the defaults.

@@ -14,15 +14,16 @@
 // reference's step and convergence).
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
+#include "image/image_files.h"
 #include "image/image_writer.h"
 #include "io/header_text.h"
 #include "io/open_volume.h"
@@ -134,16 +135,19 @@ int reference(const std::string& in, const std::string& out, const std::vector<s
 }
 
 int image(const std::string& in, const std::string& out) {
-  auto inp = OIIO::ImageInput::open(in);
-  if (!inp) throw InputError(clvr::fmt("cannot read image '", in, "': ", OIIO::geterror()));
-  const OIIO::ImageSpec& spec = inp->spec();
-  std::vector<float> px(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-  if (!inp->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
-    throw InputError(clvr::fmt("cannot read image '", in, "': ", inp->geterror()));
-  if (spec.nchannels < 3) throw InputError(clvr::fmt("image '", in, "': expected RGB"));
+  std::string error;
+  const auto inp = ImageFile::open(in, error);
+  if (!inp) throw InputError(clvr::fmt("cannot read image '", in, "': ", error));
+  ImageFileSpec spec;
+  std::vector<std::byte> bytes;
+  if (!inp->readAll(PixelType::F32, bytes, spec, error))
+    throw InputError(clvr::fmt("cannot read image '", in, "': ", error));
+  std::vector<float> px(bytes.size() / sizeof(float));
+  std::memcpy(px.data(), bytes.data(), bytes.size());
+  if (spec.channels < 3) throw InputError(clvr::fmt("image '", in, "': expected RGB"));
   std::vector<float> rgb(size_t(spec.width) * size_t(spec.height) * 3);
   for (size_t i = 0; i < rgb.size() / 3; ++i)
-    for (int c = 0; c < 3; ++c) rgb[i * 3 + size_t(c)] = px[i * size_t(spec.nchannels) + size_t(c)];
+    for (int c = 0; c < 3; ++c) rgb[i * 3 + size_t(c)] = px[i * size_t(spec.channels) + size_t(c)];
   writeRaw(out, rgb.data(), rgb.size() * sizeof(float));
   std::cout << nlohmann::json{{"width", spec.width}, {"height", spec.height}}.dump() << "\n";
   return 0;

@@ -1,4 +1,4 @@
-// Image output through OpenImageIO.
+// Image output through the image module (image_files.h).
 #include "image/image_writer.h"
 
 #include <algorithm>
@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <filesystem>
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
+#include "image/image_files.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -27,6 +27,7 @@ void checkImagePath(const std::string& path) {
   if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
     throw InputError(
         fmt("-o '", path, "': unsupported image format '", ext, "' (expected .png, .jpg, .exr or .tif)"));
+  loadImageModule();
 }
 
 std::vector<float> compositeOverBackground(const ImageRGBA& img, const glm::dvec3& bg) {
@@ -46,30 +47,26 @@ void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3&
   const std::filesystem::path tmp =
       target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + ext);
 
-  OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+  PixelType type = PixelType::F32;
   std::vector<uint8_t> u8;
   std::vector<uint16_t> u16;
   const void* pixels = rgb.data();
   const bool jpeg = ext == ".jpg" || ext == ".jpeg";
   if (ext == ".png" || jpeg) {
-    type = OIIO::TypeDesc::UINT8;
+    type = PixelType::U8;
     u8.resize(rgb.size());
     for (size_t i = 0; i < rgb.size(); ++i) u8[i] = uint8_t(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 255.0f));
     pixels = u8.data();
   } else if (ext == ".tif" || ext == ".tiff") {
-    type = OIIO::TypeDesc::UINT16;
+    type = PixelType::U16;
     u16.resize(rgb.size());
     for (size_t i = 0; i < rgb.size(); ++i)
       u16[i] = uint16_t(std::lround(std::clamp(rgb[i], 0.0f, 1.0f) * 65535.0f));
     pixels = u16.data();
   }
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) throw InputError(fmt("-o '", path, "': OpenImageIO cannot write this format: ", OIIO::geterror()));
-  OIIO::ImageSpec spec(img.width, img.height, 3, type);
-  if (jpeg) spec.attribute("Compression", "jpeg:95");  // quality 95: visually lossless, ~1/8 the PNG size
-  bool ok = out->open(tmp.string(), spec) && out->write_image(type, pixels) && out->close();
-  if (!ok) {
-    const std::string err = out->geterror();
+  // JPEG quality 95: visually lossless, ~1/8 the PNG size.
+  const std::string err = writeImageFile(tmp.string(), img.width, img.height, 3, type, pixels, 1, jpeg ? 95 : 0);
+  if (!err.empty()) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     throw InputError(fmt("-o '", path, "': cannot write the image (", err, ")"));

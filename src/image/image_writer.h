@@ -1,6 +1,6 @@
 // The image writer stage: a frame composited over the background and written
-// through OpenImageIO, atomically (a temporary file renamed into place, so a
-// failed write leaves nothing behind).
+// through OpenImageIO (the image module, image_files.h), atomically (a
+// temporary file renamed into place, so a failed write leaves nothing behind).
 #pragma once
 
 #include <string>
@@ -18,8 +18,9 @@ namespace clvr {
 /// the file cannot be written.
 void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3& background);
 
-/// Checks that `path` has an extension writeImage supports (before a render
-/// starts, so a long render does not end in a format error).
+/// Checks that `path` has an extension writeImage supports and that the
+/// image module loads (before a render starts, so a long render does not
+/// end in a format error).
 void checkImagePath(const std::string& path);
 
 /// The final RGB of every pixel: C + (1 - A) * background, as floats.

@@ -1,14 +1,13 @@
-// Image slices through OpenImageIO as a volume.
+// Image slices through OpenImageIO (the image module, image/image_files.h) as a volume.
 #include "io/image_stack_reader.h"
 
 #include <glob.h>
-
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 
+#include "image/image_files.h"
 #include "io/converting_reader.h"
 #include "io/header_text.h"
 #include "util/error.h"
@@ -19,41 +18,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// OIIO's error text for a failed open, on one line.
-std::string oiioError() {
-  std::string e = OIIO::geterror();
-  for (char& c : e)
-    if (c == '\n' || c == '\r') c = ' ';
-  return trimmed(e).empty() ? "unreadable image" : trimmed(e);
-}
-
-bool fileTypeFromOiio(const OIIO::TypeDesc& t, FileType& out) {
-  switch (t.basetype) {
-    case OIIO::TypeDesc::UINT8: out = FileType::U8; return true;
-    case OIIO::TypeDesc::INT8: out = FileType::I8; return true;
-    case OIIO::TypeDesc::UINT16: out = FileType::U16; return true;
-    case OIIO::TypeDesc::INT16: out = FileType::I16; return true;
-    case OIIO::TypeDesc::UINT32: out = FileType::U32; return true;
-    case OIIO::TypeDesc::INT32: out = FileType::I32; return true;
-    case OIIO::TypeDesc::HALF:  // read as float: exact
-    case OIIO::TypeDesc::FLOAT: out = FileType::F32; return true;
-    case OIIO::TypeDesc::DOUBLE: out = FileType::F64; return true;
-    default: return false;
-  }
-}
-
-OIIO::TypeDesc oiioType(FileType t) {
+bool fileTypeOf(PixelType t, FileType& out) {
   switch (t) {
-    case FileType::U8: return OIIO::TypeDesc::UINT8;
-    case FileType::I8: return OIIO::TypeDesc::INT8;
-    case FileType::U16: return OIIO::TypeDesc::UINT16;
-    case FileType::I16: return OIIO::TypeDesc::INT16;
-    case FileType::U32: return OIIO::TypeDesc::UINT32;
-    case FileType::I32: return OIIO::TypeDesc::INT32;
-    case FileType::F32: return OIIO::TypeDesc::FLOAT;
-    case FileType::F64: return OIIO::TypeDesc::DOUBLE;
+    case PixelType::U8: out = FileType::U8; return true;
+    case PixelType::I8: out = FileType::I8; return true;
+    case PixelType::U16: out = FileType::U16; return true;
+    case PixelType::I16: out = FileType::I16; return true;
+    case PixelType::U32: out = FileType::U32; return true;
+    case PixelType::I32: out = FileType::I32; return true;
+    case PixelType::Half:  // read as float: exact
+    case PixelType::F32: out = FileType::F32; return true;
+    case PixelType::F64: out = FileType::F64; return true;
+    case PixelType::Other: return false;
   }
-  return OIIO::TypeDesc::UINT8;
+  return false;
+}
+
+PixelType pixelTypeOf(FileType t) {
+  switch (t) {
+    case FileType::U8: return PixelType::U8;
+    case FileType::I8: return PixelType::I8;
+    case FileType::U16: return PixelType::U16;
+    case FileType::I16: return PixelType::I16;
+    case FileType::U32: return PixelType::U32;
+    case FileType::I32: return PixelType::I32;
+    case FileType::F32: return PixelType::F32;
+    case FileType::F64: return PixelType::F64;
+  }
+  return PixelType::U8;
 }
 
 // Natural order: runs of digits compare by value, so slice2 < slice10.
@@ -80,16 +72,6 @@ bool naturalLess(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-bool imageFormatAvailable(const std::string& name) {
-  const std::string list = OIIO::get_string_attribute("input_format_list");
-  for (size_t p = 0; p <= list.size();) {
-    const size_t q = std::min(list.find(',', p), list.size());
-    if (list.compare(p, q - p, name) == 0) return true;
-    p = q + 1;
-  }
-  return false;
-}
-
 std::vector<std::string> listSliceFiles(const std::string& spec) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -115,40 +97,43 @@ std::vector<std::string> listSliceFiles(const std::string& spec) {
 ImageStackReader::ImageStackReader(std::vector<std::string> files, std::string what)
     : files_(std::move(files)), what_(std::move(what)) {
   CLVR_CHECK(!files_.empty());
-  OIIO::TypeDesc type0;
-  const auto check = [&](const std::string& file, int subimage, const OIIO::ImageSpec& spec) {
+  ImageFileSpec spec0;
+  const auto check = [&](const std::string& file, int subimage, const ImageFileSpec& spec) {
     const std::string slice = multipage_ ? fmt(file, ": page ", subimage) : file;
     if (spec.depth > 1)
       throw InputError(fmt(slice, ": is a volume image of depth ", spec.depth, " (expected 2D slices)"));
     if (subimage == 0 && file == files_[0]) {
       dims_[0] = spec.width, dims_[1] = spec.height;
-      channels_ = spec.nchannels;
-      type0 = spec.format;
-      if (!fileTypeFromOiio(spec.format, type_))
-        throw InputError(fmt(slice, ": pixel type ", spec.format.c_str(),
+      channels_ = spec.channels;
+      spec0 = spec;
+      if (!fileTypeOf(spec.type, type_))
+        throw InputError(fmt(slice, ": pixel type ", spec.type_name,
                              " is not supported (expected 8-, 16- or 32-bit integers or floats)"));
       return;
     }
     if (spec.width != dims_[0] || spec.height != dims_[1])
       throw InputError(fmt(slice, ": slice is ", spec.width, "x", spec.height, " but slice 0 is ", dims_[0], "x",
                            dims_[1], " (expected every slice the same size)"));
-    if (spec.nchannels != channels_ || spec.format != type0)
-      throw InputError(fmt(slice, ": slice has ", spec.nchannels, " channels of ", spec.format.c_str(),
-                           " but slice 0 has ", channels_, " of ", type0.c_str(),
+    if (spec.channels != channels_ || spec.type != spec0.type || spec.type_name != spec0.type_name)
+      throw InputError(fmt(slice, ": slice has ", spec.channels, " channels of ", spec.type_name,
+                           " but slice 0 has ", channels_, " of ", spec0.type_name,
                            " (expected every slice the same type)"));
   };
+  std::string error;
   if (files_.size() == 1) {
-    auto in = OIIO::ImageInput::open(files_[0]);
-    if (!in) throw InputError(fmt(files_[0], ": cannot read the image: ", oiioError()));
+    auto in = ImageFile::open(files_[0], error);
+    if (!in) throw InputError(fmt(files_[0], ": cannot read the image: ", error));
     int pages = 0;
     multipage_ = true;
-    while (in->seek_subimage(pages, 0)) check(files_[0], pages, in->spec()), ++pages;
+    for (ImageFileSpec spec; in->seek(pages, spec); ++pages) check(files_[0], pages, spec);
     dims_[2] = pages;
   } else {
     for (const auto& f : files_) {
-      auto in = OIIO::ImageInput::open(f);
-      if (!in) throw InputError(fmt(f, ": cannot read the slice: ", oiioError()));
-      check(f, 0, in->spec());
+      auto in = ImageFile::open(f, error);
+      ImageFileSpec spec;
+      if (!in) throw InputError(fmt(f, ": cannot read the slice: ", error));
+      if (!in->seek(0, spec)) throw InputError(fmt(f, ": cannot read the slice: no image in the file"));
+      check(f, 0, spec);
     }
     dims_[2] = int64_t(files_.size());
   }
@@ -165,17 +150,18 @@ void ImageStackReader::readBox(const Box3& box, std::byte* out) const {
   const int64_t ex = box.extent(0), ey = box.extent(1);
   const uint64_t row_bytes = uint64_t(dims_[0]) * uint64_t(ey) * s;
   std::vector<std::byte> rows(row_bytes);
-  std::unique_ptr<OIIO::ImageInput> in;
+  std::unique_ptr<ImageFile> in;
+  std::string error;
   for (int64_t z = box.lo[2]; z < box.hi[2]; ++z) {
     const std::string& file = multipage_ ? files_[0] : files_[size_t(z)];
     if (!in || !multipage_) {
-      in = OIIO::ImageInput::open(file);
-      if (!in) throw InputError(fmt(file, ": cannot read the slice: ", oiioError()));
+      in = ImageFile::open(file, error);
+      if (!in) throw InputError(fmt(file, ": cannot read the slice: ", error));
     }
     const int sub = multipage_ ? int(z) : 0;
-    // Channel 0 only, converted by OIIO to the slice's own type (no change).
-    if (!in->read_scanlines(sub, 0, int(box.lo[1]), int(box.hi[1]), 0, 0, 1, oiioType(type_), rows.data()))
-      throw InputError(fmt(file, ": reading slice ", z, " failed: ", trimmed(in->geterror())));
+    // Channel 0 only, converted to the slice's own type (no change).
+    if (!in->readRows(sub, int(box.lo[1]), int(box.hi[1]), 0, 1, pixelTypeOf(type_), rows.data(), error))
+      throw InputError(fmt(file, ": reading slice ", z, " failed: ", error));
     decoded_ += row_bytes;
     for (int64_t y = 0; y < ey; ++y)
       std::copy_n(rows.data() + (size_t(y) * size_t(dims_[0]) + size_t(box.lo[0])) * s, size_t(ex) * s,

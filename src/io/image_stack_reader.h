@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "image/image_files.h"  // imageFormatAvailable
 #include "io/region_reader.h"
 #include "io/sample_reader.h"
 
 namespace clvr {
 
 /// A SampleReader over image slices; readBox reads the rows it needs of each
-/// slice it touches (OIIO read_scanlines), so memory is one box. Channel 0 is
+/// slice it touches (ImageFile::readRows), so memory is one box. Channel 0 is
 /// the sample value (greyscale images have only that one). Image files carry
 /// no slice spacing, so the volume's spacing is 1 unless --spacing is given
 /// (open_volume.h). Thread-safe (a mutex).
@@ -53,8 +54,5 @@ std::vector<std::string> listSliceFiles(const std::string& spec);
 /// Opens an image stack (a multi-page TIFF path, a directory or a glob) as a
 /// RegionReader of the device type.
 std::unique_ptr<RegionReader> openImageStack(const std::string& spec);
-
-/// True if OpenImageIO has a reader for format `name` ("dicom", "tiff", ...).
-bool imageFormatAvailable(const std::string& name);
 
 }  // namespace clvr

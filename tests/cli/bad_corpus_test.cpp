@@ -8,7 +8,6 @@
 // the input byte for byte unchanged.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <cstring>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include <map>
 
 #include "support/format_files.h"
+#include "support/image_files.h"
 #include "support/run_clvr.h"
 #include "support/temp_dir.h"
 
@@ -100,12 +100,9 @@ std::function<void(const test::TempDir&)> mha(const std::string& key, const std:
 }
 
 void writePng(const std::string& path, int w, int h) {
-  OIIO::ImageSpec spec(w, h, 1, OIIO::TypeDesc::UINT8);
-  auto out = OIIO::ImageOutput::create(path);
-  std::vector<unsigned char> px(size_t(w * h), 7);
-  if (!out || !out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()))
-    throw std::runtime_error("cannot write " + path);
-  out->close();
+  const std::vector<uint8_t> px(size_t(w * h), 7);
+  if (const std::string err = test::writeImage(path, w, h, 1, px.data()); !err.empty())
+    throw std::runtime_error("cannot write " + path + ": " + err);
 }
 
 std::vector<BadFile> corpus() {

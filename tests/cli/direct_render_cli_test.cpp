@@ -4,7 +4,6 @@
 // truncated input stays a one-line error that leaves no cache entry.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +13,7 @@
 
 #include "io/procedural.h"
 #include "support/format_files.h"
+#include "support/image_files.h"
 #include "support/run_clvr.h"
 #include "support/scoped_env.h"
 #include "support/temp_dir.h"
@@ -23,14 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<float> readExr(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return {};
-  const OIIO::ImageSpec& spec = in->spec();
-  std::vector<float> px(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-  in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data());
-  return px;
-}
+std::vector<float> readExr(const std::string& path) { return test::readImage<float>(path); }
 
 float maxDifference(const std::vector<float>& a, const std::vector<float>& b) {
   if (a.size() != b.size() || a.empty()) return INFINITY;

@@ -3,13 +3,13 @@
 // samples, and the reference render of the file equals that of its store.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <cstring>
 #include <filesystem>
 
 #include "store/store_source.h"
 #include "support/format_files.h"
+#include "support/image_files.h"
 #include "support/run_clvr.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
@@ -81,11 +81,9 @@ void writePngSlices(const std::string& folder, const test::FileVolume& v) {
   const size_t slice = size_t(v.dims[0] * v.dims[1]) * 2;
   for (int64_t z = 0; z < v.dims[2]; ++z) {
     const std::string name = fmt(folder, "/img", z, ".png");
-    OIIO::ImageSpec spec(int(v.dims[0]), int(v.dims[1]), 1, OIIO::TypeDesc::UINT16);
-    auto out = OIIO::ImageOutput::create(name);
-    if (!out || !out->open(name, spec) || !out->write_image(OIIO::TypeDesc::UINT16, v.bytes.data() + size_t(z) * slice))
-      throw std::runtime_error("cannot write " + name);
-    out->close();
+    const auto* px = reinterpret_cast<const uint16_t*>(v.bytes.data() + size_t(z) * slice);
+    if (const std::string err = test::writeImage(name, int(v.dims[0]), int(v.dims[1]), 1, px); !err.empty())
+      throw std::runtime_error("cannot write " + name + ": " + err);
   }
 }
 

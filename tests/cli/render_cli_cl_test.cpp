@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <iostream>
 
-#include <OpenImageIO/imageio.h>
 
 #include <filesystem>
 #include <fstream>
@@ -20,6 +19,7 @@
 #include "io/memory_region_reader.h"
 #include "io/procedural.h"
 #include "store/volume_divider.h"
+#include "support/image_files.h"
 #include "support/run_clvr.h"
 #include "support/temp_dir.h"
 
@@ -27,13 +27,10 @@ namespace clvr {
 namespace {
 
 std::vector<uint8_t> readPng(const std::string& path, int* w, int* h) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) return {};
-  const OIIO::ImageSpec& spec = in->spec();
+  ImageFileSpec spec;
+  std::vector<uint8_t> px = test::readImage<uint8_t>(path, &spec);
   *w = spec.width;
   *h = spec.height;
-  std::vector<uint8_t> px(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-  in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, px.data());
   return px;
 }
 

@@ -2,7 +2,6 @@
 // conversion's debris, run as a user runs them.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>

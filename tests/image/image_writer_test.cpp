@@ -2,11 +2,11 @@
 // stays within JPEG's error of it, and a failed write leaves nothing behind.
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
 
 #include <cmath>
 
 #include "image/image_writer.h"
+#include "support/image_files.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -26,14 +26,11 @@ ImageRGBA testImage(int w, int h) {
 }
 
 std::vector<uint8_t> readBack(const std::string& path, int& w, int& h) {
-  auto in = OIIO::ImageInput::open(path);
-  EXPECT_TRUE(in) << path;
-  if (!in) return {};
-  const OIIO::ImageSpec& spec = in->spec();
+  ImageFileSpec spec;
+  std::vector<uint8_t> px = test::readImage<uint8_t>(path, &spec);
+  EXPECT_FALSE(px.empty()) << path;
   w = spec.width, h = spec.height;
-  EXPECT_EQ(spec.nchannels, 3);
-  std::vector<uint8_t> px(size_t(w) * size_t(h) * 3);
-  EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()));
+  EXPECT_EQ(spec.channels, 3);
   return px;
 }
 

@@ -5,14 +5,13 @@
 
 #include <gtest/gtest.h>
 
-#include <OpenImageIO/imageio.h>
-
 #include <cstring>
 #include <filesystem>
 
 #include "io/open_volume.h"
 #include "support/expect_throw.h"
 #include "support/format_files.h"
+#include "support/image_files.h"
 #include "support/temp_dir.h"
 #include "util/error.h"
 
@@ -25,27 +24,14 @@ using test::messageOf;
 void writeSlices(const test::FileVolume& v, const std::string& path_or_pattern, bool multipage) {
   const int w = int(v.dims[0]), h = int(v.dims[1]);
   const size_t slice = size_t(w) * size_t(h) * 2;
-  OIIO::ImageSpec spec(w, h, 1, OIIO::TypeDesc::UINT16);
+  const auto* px = reinterpret_cast<const uint16_t*>(v.bytes.data());
   if (multipage) {
-    auto out = OIIO::ImageOutput::create(path_or_pattern);
-    ASSERT_TRUE(out && out->supports("multiimage"));
-    std::vector<OIIO::ImageSpec> specs(size_t(v.dims[2]), spec);
-    ASSERT_TRUE(out->open(path_or_pattern, int(specs.size()), specs.data()));
-    for (int64_t z = 0; z < v.dims[2]; ++z) {
-      if (z > 0) {
-        ASSERT_TRUE(out->open(path_or_pattern, spec, OIIO::ImageOutput::AppendSubimage));
-      }
-      ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, v.bytes.data() + size_t(z) * slice));
-    }
-    out->close();
+    ASSERT_EQ(test::writeImage(path_or_pattern, w, h, 1, px, int(v.dims[2])), "");
     return;
   }
   for (int64_t z = 0; z < v.dims[2]; ++z) {
     const std::string name = fmt(path_or_pattern, z, ".png");  // slice0 ... slice11: natural order matters
-    auto out = OIIO::ImageOutput::create(name);
-    ASSERT_TRUE(out && out->open(name, spec));
-    ASSERT_TRUE(out->write_image(OIIO::TypeDesc::UINT16, v.bytes.data() + size_t(z) * slice));
-    out->close();
+    ASSERT_EQ(test::writeImage(name, w, h, 1, px + size_t(z) * slice / 2), "");
   }
 }
 
@@ -91,20 +77,12 @@ TEST(ImageStack, ASliceOfAnotherSizeOrTypeIsNamed) {
   std::filesystem::create_directory(dir.file("s"));
   writeSlices(v, dir.file("s/a"), false);
   {
-    OIIO::ImageSpec spec(8, 7, 1, OIIO::TypeDesc::UINT16);
-    auto out = OIIO::ImageOutput::create(dir.file("s/a3.png"));
-    ASSERT_TRUE(out->open(dir.file("s/a3.png"), spec));
-    out->write_image(OIIO::TypeDesc::UINT16, v.bytes.data());
-    out->close();
+    ASSERT_EQ(test::writeImage(dir.file("s/a3.png"), 8, 7, 1, reinterpret_cast<const uint16_t*>(v.bytes.data())), "");
   }
   std::string msg = messageOf<InputError>([&] { openVolume(dir.file("s"), RawFlags{}); });
   EXPECT_NE(msg.find("a3.png: slice is 8x7 but slice 0 is 8x8"), std::string::npos) << msg;
   {
-    OIIO::ImageSpec spec(8, 8, 1, OIIO::TypeDesc::UINT8);
-    auto out = OIIO::ImageOutput::create(dir.file("s/a3.png"));
-    ASSERT_TRUE(out->open(dir.file("s/a3.png"), spec));
-    out->write_image(OIIO::TypeDesc::UINT8, v.bytes.data());
-    out->close();
+    ASSERT_EQ(test::writeImage(dir.file("s/a3.png"), 8, 8, 1, reinterpret_cast<const uint8_t*>(v.bytes.data())), "");
   }
   msg = messageOf<InputError>([&] { openVolume(dir.file("s"), RawFlags{}); });
   EXPECT_NE(msg.find("a3.png: slice has 1 channels of uint8 but slice 0 has 1 of uint16"), std::string::npos) << msg;
