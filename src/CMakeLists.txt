@@ -21,7 +21,7 @@ target_include_directories(clvr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJEC
 target_compile_definitions(clvr_core PUBLIC CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120
   CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_TARGET_OPENCL_VERSION=120)
 target_link_libraries(clvr_core PUBLIC clvr_options OpenCL::OpenCL glm::glm
-  nlohmann_json::nlohmann_json PkgConfig::XXHASH ZLIB::ZLIB ${CMAKE_DL_LIBS})
+  nlohmann_json::nlohmann_json PkgConfig::XXHASH ZLIB::ZLIB PNG::PNG ${CMAKE_DL_LIBS})
 
 # The image module (image/image_module_abi.h): the one part of clvr that links
 # OpenImageIO, loaded by the core (image/image_files.cpp) when an image is

@@ -11,7 +11,7 @@ build=${CLVR_BUILD_DIR:-build}
 
 packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-headers
           opencl-clhpp-headers libglm-dev libopenimageio-dev libgtest-dev nlohmann-json3-dev
-          libcli11-dev libxxhash-dev zlib1g-dev pybind11-dev python3-dev python3-numpy python3-pytest
+          libcli11-dev libxxhash-dev zlib1g-dev libpng-dev pybind11-dev python3-dev python3-numpy python3-pytest
           python3-matplotlib libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do

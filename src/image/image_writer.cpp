@@ -1,4 +1,5 @@
-// Image output through the image module (image_files.h).
+// Image output: PNG through libpng (png_writer.h), the other formats through
+// the image module (image_files.h).
 #include "image/image_writer.h"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <unistd.h>
 
 #include "image/image_files.h"
+#include "image/png_writer.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -27,7 +29,7 @@ void checkImagePath(const std::string& path) {
   if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
     throw InputError(
         fmt("-o '", path, "': unsupported image format '", ext, "' (expected .png, .jpg, .exr or .tif)"));
-  loadImageModule();
+  if (ext != ".png") loadImageModule();  // PNG is written by libpng (png_writer.h)
 }
 
 std::vector<float> compositeOverBackground(const ImageRGBA& img, const glm::dvec3& bg) {
@@ -65,7 +67,9 @@ void writeImage(const std::string& path, const ImageRGBA& img, const glm::dvec3&
     pixels = u16.data();
   }
   // JPEG quality 95: visually lossless, ~1/8 the PNG size.
-  const std::string err = writeImageFile(tmp.string(), img.width, img.height, 3, type, pixels, 1, jpeg ? 95 : 0);
+  const std::string err = ext == ".png" ? writePngRgb8(tmp.string(), img.width, img.height, u8.data())
+                                        : writeImageFile(tmp.string(), img.width, img.height, 3, type, pixels, 1,
+                                                         jpeg ? 95 : 0);
   if (!err.empty()) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

@@ -1,7 +1,7 @@
 // The image module (src/image/image_module_abi.h) is loaded only by what
-// reads or writes an image: without it, commands that touch no image run,
-// and a render that would write one fails before it starts, in one line,
-// leaving nothing behind.
+// reads an image or writes one other than PNG (libpng writes those): without
+// it, convert, info, verify and a render to PNG run, and a render to EXR
+// fails before it starts, in one line, leaving nothing behind.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(ImageModule, CommandsThatTouchNoImageRunWithoutItAndARenderFailsBeforeItStarts) {
+TEST(ImageModule, CommandsThatReadOrWriteNoImageFileOfItsKindRunWithoutIt) {
   test::TempDir dir;
   const VolumeInfo info = test::makeInfo(24, 20, 16, DType::U8);
   test::writeRawFile(dir.file("v.raw"), test::randomVolume(info, 5), DType::U8);
@@ -30,13 +30,18 @@ TEST(ImageModule, CommandsThatTouchNoImageRunWithoutItAndARenderFailsBeforeItSta
   const test::CommandResult verify = test::runClvr({"verify", store});
   EXPECT_EQ(verify.exit_code, 0) << verify.err;
 
-  const test::CommandResult render = test::runClvr({"render", store, "-o", dir.file("out.png"), "--quiet"});
-  EXPECT_NE(render.exit_code, 0);
-  EXPECT_NE(render.err.find("cannot load clvr's image module"), std::string::npos) << render.err;
-  EXPECT_NE(render.err.find("missing/libclvr_image.so"), std::string::npos) << render.err;
-  EXPECT_EQ(render.err.find('\n'), render.err.size() - 1) << "one line: " << render.err;
+  // PNG is written by libpng, without the module.
+  const test::CommandResult png = test::runClvr({"render", store, "-o", dir.file("out.png"), "--quiet"});
+  EXPECT_EQ(png.exit_code, 0) << png.err;
+  EXPECT_TRUE(fs::exists(dir.file("out.png")));
+  // EXR needs the module: the render fails before it starts.
+  const test::CommandResult exr = test::runClvr({"render", store, "-o", dir.file("out.exr"), "--quiet"});
+  EXPECT_NE(exr.exit_code, 0);
+  EXPECT_NE(exr.err.find("cannot load clvr's image module"), std::string::npos) << exr.err;
+  EXPECT_NE(exr.err.find("missing/libclvr_image.so"), std::string::npos) << exr.err;
+  EXPECT_EQ(exr.err.find('\n'), exr.err.size() - 1) << "one line: " << exr.err;
   for (const auto& e : fs::directory_iterator(dir.path()))
-    EXPECT_NE(e.path().extension(), ".png") << "left behind: " << e.path();
+    EXPECT_NE(e.path().extension(), ".exr") << "left behind: " << e.path();
 }
 
 TEST(ImageModule, IsFoundBesideTheBuildTreesCli) {
