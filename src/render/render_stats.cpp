@@ -9,7 +9,8 @@ nlohmann::json RenderStats::toJson() const {
   nlohmann::json j;
   j["time_s"] = {{"total", total_s},   {"io", io_s},           {"upload", upload_s},
                  {"kernel", kernel_s}, {"composite", composite_s}, {"partition", partition_s},
-                 {"fetch_wait", fetch_wait_s}, {"assemble", assemble_s}, {"cells", cells_s}};
+                 {"fetch_wait", fetch_wait_s}, {"assemble", assemble_s}, {"cells", cells_s},
+                 {"setup", setup_s}};
   j["bytes_read"] = bytes_read;
   j["bricks_filled"] = bricks_filled;
   j["bytes_uploaded"] = bytes_uploaded;
@@ -57,6 +58,7 @@ nlohmann::json sequenceJson(const std::vector<RenderStats>& frames) {
     sum.total_s += f.total_s, sum.io_s += f.io_s, sum.upload_s += f.upload_s, sum.kernel_s += f.kernel_s;
     sum.composite_s += f.composite_s, sum.partition_s += f.partition_s;
     sum.fetch_wait_s += f.fetch_wait_s, sum.assemble_s += f.assemble_s, sum.cells_s += f.cells_s;
+    sum.setup_s += f.setup_s;
     sum.bytes_read += f.bytes_read, sum.bricks_filled += f.bricks_filled, sum.bytes_uploaded += f.bytes_uploaded;
     sum.bytes_contributing += f.bytes_contributing, sum.samples += f.samples;
     sum.blocks_total = f.blocks_total;

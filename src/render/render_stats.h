@@ -29,6 +29,7 @@ struct RenderStats {
   double total_s = 0, io_s = 0, upload_s = 0, kernel_s = 0, composite_s = 0, partition_s = 0;
   double assemble_s = 0, cells_s = 0;  ///< read-ahead threads: blocks assembled (reads included), macro-cells made
   double fetch_wait_s = 0;  ///< the cast loop waiting for the read-ahead (the device may starve meanwhile)
+  double setup_s = 0;  ///< one-time set-up in the frame (the ray-casting program loaded: a renderer's first frame), outside the blocks' times and the model's refit
   uint64_t bytes_read = 0;
   int64_t bricks_filled = 0;         ///< bricks holding one value, written from their range instead of read
   uint64_t bytes_uploaded = 0;       ///< block bytes written to the device

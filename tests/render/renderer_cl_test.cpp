@@ -34,12 +34,16 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
     EXPECT_GT(test::meanAlpha(img), 0.05);
     EXPECT_EQ(st.blocks_rendered, fresh_st.blocks_rendered);
     if (k == 0) {
+      // Its program load is the frame's one-time set-up, kept out of the
+      // blocks' times (which refine the cost model).
+      EXPECT_GT(st.setup_s, 0.0);
       EXPECT_EQ(st.bytes_read, fresh_st.bytes_read);
       EXPECT_GT(st.bytes_uploaded, 0u);
     } else {
       EXPECT_EQ(st.bytes_read, 0u) << "frame " << k << " should find every block resident";
       EXPECT_EQ(st.bytes_uploaded, 0u) << "frame " << k;
       EXPECT_EQ(st.partition_s, 0.0) << "the partition is planned once";
+      EXPECT_EQ(st.setup_s, 0.0) << "the ray-casting program is loaded once, in the first frame";
     }
   }
 }

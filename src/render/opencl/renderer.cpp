@@ -132,6 +132,9 @@ struct Renderer::Impl {
   void hintBlock(const BlockTask& t) const;
   std::shared_ptr<const BlockCells> blockCells(const std::byte* data, const BlockTask& t) const;
   cl::Memory& uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done);
+  /// Creates the ray-casting kernel (loading its program) if this renderer
+  /// has none yet; false if it had one (or projects instead).
+  bool prepareCast();
   void castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc);
   /// Records the cost model's prediction and the events of a block just cast.
   void timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const;
@@ -445,15 +448,18 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   f.timed.push_back(timed);
 }
 
+bool Renderer::Impl::prepareCast() {
+  if (projection || raycast()) return false;
+  const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
+  const std::string defines =
+      kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
+      shadingDefines(s);
+  raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
+  return true;
+}
+
 void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc) {
   const VolumeInfo& v = src.info();
-  if (!projection && !raycast()) {
-    const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
-    const std::string defines =
-        kernelDefines(plan.kernel, v.dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
-        shadingDefines(s);
-    raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
-  }
   cl::CommandQueue& q = dev.queue();
   if (!projection) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
   ClvrBlock blk{};
@@ -582,7 +588,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   // planned with their per-block figures and chose 3 blocks one run, 42 the
   // next).
   if (!s.cost && !(s.block_cost_s > 0.0) && s.partition == "semi")
-    refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start));
+    refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s);
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
@@ -662,6 +668,13 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
       try {
         if (b.error) std::rethrow_exception(b.error);
         const size_t uploads_before = f.uploads.size();
+        // The program is loaded (from the binary cache, or built: 10-25 ms)
+        // once per renderer, at its first block: outside the block's time,
+        // which refines the cost model by what every block costs. Counted
+        // in, it made each CLI render (one frame a process) price its first
+        // block at 20x and moved the model's per-sample terms up by half.
+        const auto setup0 = std::chrono::steady_clock::now();
+        if (r.prepareCast()) f.st.setup_s += seconds(setup0);
         const auto host0 = std::chrono::steady_clock::now();
         cl::Memory& mem = r.uploadBlock(f, t, b, &upload);
         r.castBlock(f, t, mem, *r.cells.at(t.key));
