@@ -428,7 +428,7 @@ int main(int argc, char** argv) {
         std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f\n", sc.name.c_str(), p.c_str(),
                      st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples, time,
                      st.predicted_s, measuredBlocks(st), block_err, st.frame_predicted_s, frame_err, spread);
-      if (print_blocks && p == "semi") printBlocks(st);
+      if (print_blocks && (p == "semi" || st.blocks_rendered <= 16)) printBlocks(st);
     }
     std::printf("\n");
   }
