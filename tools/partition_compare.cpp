@@ -12,8 +12,9 @@
 // of the store: first-frame and turntable time (medians of --repeats rounds,
 // 1 unless given, each round every partition in turn), bytes read and uploaded.
 // With --blocks it also prints every rendered block's predicted and measured
-// terms for the semi-adaptive partition (where the model errs), and out of
-// core every round of every partition; --scene S keeps the scenes whose name
+// terms for the semi-adaptive partition (where the model errs) and for every
+// partition of at most 16 blocks, and out of core every round of every
+// partition; --scene S keeps the scenes whose name
 // contains S (out of core).
 //   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]
 //                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]
