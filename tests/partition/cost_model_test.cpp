@@ -288,6 +288,22 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   EXPECT_EQ(counted.read_byte_s, used.read_byte_s);
 }
 
+TEST(CostModel, AFramesRefitWeightFollowsTheScheduleAndShrinksWithItsWork) {
+  const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
+  // Two blocks of 1000 rays, 1e6 samples and 1e6 skipped: 2 x 5.01 ms = 10.02 ms
+  // of per-ray, per-sample and per-skip work, over the 10 ms of full weight.
+  std::vector<BlockTiming> blocks(2);
+  for (BlockTiming& b : blocks) b.rays = 1000, b.samples = 1e6, b.skipped = 1e6;
+  EXPECT_DOUBLE_EQ(refitWeight(0, used, blocks), 1.0);         // the first frame replaces the probes
+  EXPECT_DOUBLE_EQ(refitWeight(3, used, blocks), 0.25);        // then 1/(n+1)
+  EXPECT_DOUBLE_EQ(refitWeight(40, used, blocks), 0.1);        // down to 0.1
+  // A tenth of the work (a small render): a tenth of the weight.
+  for (BlockTiming& b : blocks) b.rays /= 10, b.samples /= 10, b.skipped /= 10;
+  EXPECT_NEAR(refitWeight(0, used, blocks), 0.1002, 1e-12);
+  EXPECT_NEAR(refitWeight(3, used, blocks), 0.02505, 1e-12);
+  EXPECT_EQ(refitWeight(3, used, {}), 0.0);  // no blocks, nothing to learn
+}
+
 TEST(CostModel, BlocksOfDifferentReadsAndBytesFitBothDiskTerms) {
   // Cold blocks timed as 0.2 ms per read plus 2 ns per byte (page-cache
   // bytes at 1 ns on top): the fit recovers both, and the refinement moves

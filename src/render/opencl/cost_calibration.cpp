@@ -32,6 +32,9 @@ namespace {
 
 /// The least weight a frame gets in the running mean of refinements.
 constexpr double kMinRefitWeight = 0.1;
+/// A frame with less predicted per-ray, per-sample and per-skip work than
+/// this refits in proportion to its work.
+constexpr double kFullRefitWork = 0.01;
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -476,6 +479,13 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   return c;
 }
 
+double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks) {
+  double work = 0.0;
+  for (const BlockTiming& b : blocks) work += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+  const double schedule = refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(refits + 1));
+  return schedule * std::min(1.0, work / kFullRefitWork);
+}
+
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src, double frame_s) {
   Models& m = models();
@@ -490,7 +500,7 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   // load. A heavier weight let single noisy frames swing the model by tens
   // of percent, so the same scene was partitioned differently from one
   // render to the next.
-  const double w = e.refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(e.refits + 1));
+  const double w = refitWeight(e.refits, used, blocks);
   double disk_fit = 0.0;
   e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit, frame_s);
   if (src && disk_fit > 0.0) {

@@ -36,6 +36,14 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
                            const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr,
                            double frame_s = 0.0);
 
+/// How much a frame moves the model: the running mean's weight for frame
+/// `refits` (1 for the first, then 1/(n+1), at least 0.1), times the frame's
+/// predicted per-ray, per-sample and per-skip work over 10 ms when it has
+/// less. Small frames' blocks are mostly launch and hand-over, which those
+/// terms do not model: twenty 64x64 renders at full weight moved the
+/// per-sample term by 1.7x, and the next large frames were priced by it.
+double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks);
+
 /// The refinement's arithmetic: `current` moved by `weight` (0..1) towards
 /// what `blocks` measured against `used`'s predictions; `disk_fit` (if
 /// given) receives the disk's seconds per byte the frame measured, 0 when it
