@@ -32,6 +32,12 @@ function(expand_nested text_var)
   set(done "${done}" PARENT_SCOPE)
 endfunction()
 
+# #line markers name files relative to the project root ("kernels/x.cl"):
+# an absolute path made the text, and so the program-binary and cost-model
+# cache keys hashed from it, differ between two checkouts of the same source.
+get_filename_component(root "${SHARED_DIR}/.." ABSOLUTE)
+file(RELATIVE_PATH in_name "${root}" "${IN}")
+file(RELATIVE_PATH shared_name "${root}" "${SHARED_DIR}")
 file(READ ${IN} source)
 set(out "")
 set(line 1)
@@ -56,7 +62,7 @@ while(TRUE)
     file(READ ${SHARED_DIR}/${rel} body)
     expand_nested(body)
     math(EXPR next "${line} + 1")
-    string(APPEND out "#line 1 \"${SHARED_DIR}/${rel}\"\n${body}\n#line ${line} \"${IN}\"")
+    string(APPEND out "#line 1 \"${shared_name}/${rel}\"\n${body}\n#line ${line} \"${in_name}\"")
   endif()
 endwhile()
-file(WRITE ${OUT} "// Generated from ${IN} by cmake/embed_kernel.cmake.\nnamespace clvr {\nextern const char* const kKernel_${NAME};\nconst char* const kKernel_${NAME} = R\"CLVR_KERNEL(#line 1 \"${IN}\"\n${out})CLVR_KERNEL\";\n}  // namespace clvr\n")
+file(WRITE ${OUT} "// Generated from ${IN} by cmake/embed_kernel.cmake.\nnamespace clvr {\nextern const char* const kKernel_${NAME};\nconst char* const kKernel_${NAME} = R\"CLVR_KERNEL(#line 1 \"${in_name}\"\n${out})CLVR_KERNEL\";\n}  // namespace clvr\n")
