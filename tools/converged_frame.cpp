@@ -14,7 +14,6 @@
 // reference's step and convergence).
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -139,11 +138,8 @@ int image(const std::string& in, const std::string& out) {
   const auto inp = ImageFile::open(in, error);
   if (!inp) throw InputError(clvr::fmt("cannot read image '", in, "': ", error));
   ImageFileSpec spec;
-  std::vector<std::byte> bytes;
-  if (!inp->readAll(PixelType::F32, bytes, spec, error))
-    throw InputError(clvr::fmt("cannot read image '", in, "': ", error));
-  std::vector<float> px(bytes.size() / sizeof(float));
-  std::memcpy(px.data(), bytes.data(), bytes.size());
+  std::vector<float> px;
+  if (!readAllAs(*inp, px, spec, error)) throw InputError(clvr::fmt("cannot read image '", in, "': ", error));
   if (spec.channels < 3) throw InputError(clvr::fmt("image '", in, "': expected RGB"));
   std::vector<float> rgb(size_t(spec.width) * size_t(spec.height) * 3);
   for (size_t i = 0; i < rgb.size() / 3; ++i)

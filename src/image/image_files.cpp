@@ -4,7 +4,6 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -15,7 +14,11 @@
 namespace clvr {
 namespace {
 
-std::atomic<bool> g_loaded{false};
+// PixelType mirrors clvr_pixel value for value: calls pass one as the other.
+static_assert(int(PixelType::U8) == CLVR_PIXEL_U8 && int(PixelType::I16) == CLVR_PIXEL_I16 &&
+              int(PixelType::Half) == CLVR_PIXEL_HALF && int(PixelType::F64) == CLVR_PIXEL_F64 &&
+              int(PixelType::Other) == CLVR_PIXEL_OTHER);
+
 /// An object in the binary that holds this code, for dladdr.
 const char g_anchor = 0;
 
@@ -60,10 +63,7 @@ const clvr_image_module* load() {
     using Entry = const clvr_image_module* (*)();
     const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "clvr_image_module_v1"));
     const clvr_image_module* m = entry ? entry() : nullptr;
-    if (m && m->abi == CLVR_IMAGE_MODULE_ABI) {
-      g_loaded = true;
-      return m;  // kept loaded for the process's life
-    }
+    if (m && m->abi == CLVR_IMAGE_MODULE_ABI) return m;  // kept loaded for the process's life
     reason = fmt(path, " is another clvr's image module");
     ::dlclose(handle);
   }
@@ -155,7 +155,5 @@ bool imageFormatAvailable(const std::string& name) {
 }
 
 void loadImageModule() { (void)module(); }
-
-bool imageModuleLoaded() { return g_loaded; }
 
 }  // namespace clvr

@@ -5,9 +5,12 @@
 // through here; nothing else includes OpenImageIO.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace clvr {
@@ -62,9 +65,25 @@ bool imageFormatAvailable(const std::string& name);
 /// naming where it looked, when it cannot.
 void loadImageModule();
 
-/// Whether the image module is loaded in this process (it is loaded by the
-/// first call above): start-up tests check that a process that touches no
-/// image never loads it.
-bool imageModuleLoaded();
+/// The PixelType of T (uint8_t, uint16_t or float).
+template <class T>
+constexpr PixelType pixelTypeFor() {
+  if constexpr (std::is_same_v<T, uint8_t>) return PixelType::U8;
+  else if constexpr (std::is_same_v<T, uint16_t>) return PixelType::U16;
+  else {
+    static_assert(std::is_same_v<T, float>, "uint8_t, uint16_t or float");
+    return PixelType::F32;
+  }
+}
+
+/// ImageFile::readAll as T values.
+template <class T>
+bool readAllAs(ImageFile& in, std::vector<T>& out, ImageFileSpec& spec, std::string& error) {
+  std::vector<std::byte> bytes;
+  if (!in.readAll(pixelTypeFor<T>(), bytes, spec, error)) return false;
+  out.resize(bytes.size() / sizeof(T));
+  std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
+  return true;
+}
 
 }  // namespace clvr

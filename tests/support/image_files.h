@@ -2,25 +2,12 @@
 // (image/image_files.h), the way clvr itself reads and writes them.
 #pragma once
 
-#include <cstdint>
-#include <cstring>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "image/image_files.h"
 
 namespace clvr::test {
-
-template <class T>
-constexpr PixelType pixelTypeFor() {
-  if constexpr (std::is_same_v<T, uint8_t>) return PixelType::U8;
-  else if constexpr (std::is_same_v<T, uint16_t>) return PixelType::U16;
-  else {
-    static_assert(std::is_same_v<T, float>, "uint8_t, uint16_t or float");
-    return PixelType::F32;
-  }
-}
 
 /// Every channel of the first image in `path` as T; empty when it cannot be
 /// read. `spec` (if given) receives its size and channel count.
@@ -28,13 +15,10 @@ template <class T>
 std::vector<T> readImage(const std::string& path, ImageFileSpec* spec = nullptr) {
   std::string error;
   const auto in = ImageFile::open(path, error);
-  if (!in) return {};
   ImageFileSpec s;
-  std::vector<std::byte> bytes;
-  if (!in->readAll(pixelTypeFor<T>(), bytes, s, error)) return {};
+  std::vector<T> px;
+  if (!in || !readAllAs(*in, px, s, error)) return {};
   if (spec) *spec = s;
-  std::vector<T> px(bytes.size() / sizeof(T));
-  std::memcpy(px.data(), bytes.data(), px.size() * sizeof(T));
   return px;
 }
 
