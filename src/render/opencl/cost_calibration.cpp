@@ -36,6 +36,11 @@ constexpr double kMinRefitWeight = 0.1;
 /// this refits in proportion to its work.
 constexpr double kFullRefitWork = 0.01;
 
+/// What `used` predicts for a block's per-ray, per-sample and per-skip work.
+double variableSeconds(const CostModel& used, const BlockTiming& b) {
+  return b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+}
+
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -406,7 +411,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
   for (const BlockTiming& b : blocks) {
     compute.push_back(b.kernel_s + b.composite_s + b.host_s);
-    var.push_back(b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s);
+    var.push_back(variableSeconds(used, b));
     compute_meas += compute.back() - used.block_s;
     compute_var += var.back();
     if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0) {
@@ -481,7 +486,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 
 double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks) {
   double work = 0.0;
-  for (const BlockTiming& b : blocks) work += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+  for (const BlockTiming& b : blocks) work += variableSeconds(used, b);
   const double schedule = refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(refits + 1));
   return schedule * std::min(1.0, work / kFullRefitWork);
 }
