@@ -180,21 +180,14 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   EXPECT_NEAR(ideal, 12e-3, 1e-12);
   blocks[2].gated = false;
 
-  // The refit: the same blocks measured so, in a frame of 13 ms, got
-  // (16 - 13) / (16 - 11) = 3/5 of the overlap they could have had.
+  // The same blocks measured so, as the frame terms' fit sees them: 16 ms
+  // serially, 5 ms of it the ideal pipeline's overlap.
   std::vector<BlockTiming> measured(3);
   for (int i = 0; i < 3; ++i) measured[size_t(i)].io_s = reads[i] * 1e-9, measured[size_t(i)].kernel_s = casts[i] * 1e-9;
-  EXPECT_NEAR(refinedCostModel(c, c, measured, 1.0, nullptr, 13e-3).overlap, 0.6, 1e-12);
-  EXPECT_NEAR(refinedCostModel(c, c, measured, 0.5, nullptr, 13e-3).overlap, 0.5 * 0.25 + 0.5 * 0.6, 1e-12);
-  EXPECT_EQ(refinedCostModel(c, c, measured, 1.0, nullptr, 20e-3).overlap, 0.0);  // slower than serial: none
-  EXPECT_EQ(refinedCostModel(c, c, measured, 1.0).overlap, c.overlap);           // no frame time: unchanged
-  // A frame that could not overlap (one block) fits the frame's fixed cost;
-  // with it known, the overlap is what remains: (16 + 1 - 14) / 5.
-  const std::vector<BlockTiming> one(measured.begin(), measured.begin() + 1);
-  const CostModel fixed = refinedCostModel(c, c, one, 1.0, nullptr, 5e-3);
-  EXPECT_NEAR(fixed.frame_s, 1e-3, 1e-12);
-  EXPECT_EQ(fixed.overlap, c.overlap);
-  EXPECT_NEAR(refinedCostModel(fixed, fixed, measured, 1.0, nullptr, 14e-3).overlap, 0.6, 1e-12);
+  const FrameSample f = frameSample(measured, 13e-3);
+  EXPECT_NEAR(f.serial, 16e-3, 1e-12);
+  EXPECT_NEAR(f.possible, 5e-3, 1e-12);
+  EXPECT_EQ(f.seconds, 13e-3);
   CostModel with_fixed = c;
   with_fixed.frame_s = 1e-3;
   EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 1e-3 + 16e-3 - 0.25 * 5e-3, 1e-12);
@@ -248,7 +241,7 @@ TEST(CostModel, ConstantBricksAreNeitherReadNorPricedForReading) {
   EXPECT_EQ(b.bytes_uploaded, uint64_t(34 * 33 * 33)) << "the device still gets every sample";
 }
 
-TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
+TEST(CostModel, RefinementMovesTheByteTermsTowardsWhatBlocksMeasured) {
   const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
   // Two blocks whose kernels took twice the variable terms' prediction,
   // whose assembly from memory took 1 ns per byte and whose upload 0.5 ns.
@@ -264,17 +257,16 @@ TEST(CostModel, RefinementMovesTermsTowardsWhatBlocksMeasured) {
   }
   double disk = -1.0;
   const CostModel full = refinedCostModel(used, used, blocks, 1.0, &disk);
-  EXPECT_DOUBLE_EQ(full.block_s, used.block_s);
-  EXPECT_NEAR(full.ray_s, 2e-8, 1e-20);
-  EXPECT_NEAR(full.sample_s, 8e-9, 1e-20);
-  EXPECT_NEAR(full.skip_s, 2e-9, 1e-20);
+  // The cast terms are the history's (CostHistory.*), not one frame's.
+  EXPECT_EQ(full.block_s, used.block_s);
+  EXPECT_EQ(full.sample_s, used.sample_s);
   EXPECT_NEAR(full.cache_byte_s, 1e-9, 1e-21);
   EXPECT_NEAR(full.upload_byte_s, 0.5e-9, 1e-21);
   EXPECT_EQ(full.read_byte_s, used.read_byte_s);
   EXPECT_EQ(disk, 0.0);  // nothing came from disk
   // Half weight averages; a frame from disk fits the disk's speed instead.
   const CostModel half = refinedCostModel(used, used, blocks, 0.5);
-  EXPECT_NEAR(half.sample_s, 6e-9, 1e-20);
+  EXPECT_NEAR(half.upload_byte_s, 0.5 * 1e-10 + 0.5 * 0.5e-9, 1e-21);
   for (BlockTiming& b : blocks) b.bytes_read = b.bytes_cached, b.bytes_cached = 0;
   const CostModel from_disk = refinedCostModel(used, used, blocks, 1.0, &disk);
   EXPECT_EQ(from_disk.cache_byte_s, used.cache_byte_s);
@@ -327,28 +319,6 @@ TEST(CostModel, BlocksOfDifferentReadsAndBytesFitBothDiskTerms) {
   // Reads and bytes in proportion cannot be told apart: no fit.
   for (BlockTiming& b : blocks) b.bytes_read = uint64_t(1e5 * b.disk_reads);
   EXPECT_FALSE(fitDiskTerms(blocks, 1e-9, per_read, per_byte));
-}
-
-TEST(CostModel, RefinementFitsTheBlockTermFromBlocksOfDifferentWork) {
-  const CostModel used{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
-  // Blocks costing exactly 3e-4 s each plus 1.5x their predicted variable
-  // work: the relative least-squares line recovers both.
-  std::vector<BlockTiming> blocks;
-  for (const double samples : {1e4, 1e5, 1e6, 3e6}) {
-    BlockTiming b;
-    b.rays = 500, b.samples = samples, b.skipped = samples / 4;
-    const double var = b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
-    b.host_s = 1e-4;
-    b.kernel_s = 3e-4 + 1.5 * var - b.host_s;
-    blocks.push_back(b);
-  }
-  const CostModel c = refinedCostModel(used, used, blocks, 1.0);
-  EXPECT_NEAR(c.block_s, 3e-4, 1e-12);
-  EXPECT_NEAR(c.sample_s, 1.5 * used.sample_s, 1e-18);
-  EXPECT_NEAR(c.ray_s, 1.5 * used.ray_s, 1e-18);
-  // Two blocks do not determine the line: block_s stays, k is the ratio.
-  blocks.resize(2);
-  EXPECT_EQ(refinedCostModel(used, used, blocks, 1.0).block_s, used.block_s);
 }
 
 /// Occupied x-bricks 0, 3 and 4 (the face), empty 1 and 2: the choice is

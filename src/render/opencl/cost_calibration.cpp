@@ -20,6 +20,7 @@
 #include <xxhash.h>
 
 #include "cl/kernel_sources.h"
+#include "partition/cost_history.h"
 #include "render/opencl/cl_renderer.h"
 #include "store/manifest.h"
 #include "util/cache_dir.h"
@@ -208,14 +209,28 @@ std::filesystem::path cachedModelPath(DeviceContext& dev, const RenderSettings& 
   return root / "costs" / (hashHex(XXH3_64bits(text.data(), text.size())) + ".json");
 }
 
-bool readCachedModel(const std::filesystem::path& path, CostModel& c, int& refits) {
+/// A model as the process keeps it: the terms, the frames that refined
+/// them, the probes' cast terms and the history of measured blocks.
+struct CachedModel {
+  CostModel model;
+  int refits = 0;
+  CostModel probe;
+  std::vector<CastSample> history;
+  std::vector<FrameSample> frames;
+};
+
+bool readCachedModel(const std::filesystem::path& path, CachedModel& m) {
   if (path.empty()) return false;
   std::ifstream in(path);
   if (!in) return false;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
-    c = costModelFromJson(j);
-    refits = j.value("refits", 0);
+    m.model = costModelFromJson(j);
+    m.refits = j.value("refits", 0);
+    // Models cached before the history kept no probes: their terms stand in.
+    m.probe = j.contains("probe") ? costModelFromJson(j.at("probe")) : m.model;
+    m.history = castHistoryFromJson(j.value("history", nlohmann::json::array()));
+    m.frames = frameHistoryFromJson(j.value("frames", nlohmann::json::array()));
     return true;
   } catch (const std::exception&) {
     return false;  // a damaged cache entry: measure again
@@ -235,9 +250,12 @@ void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json
   if (ec) std::filesystem::remove(tmp, ec);
 }
 
-void writeCachedModel(const std::filesystem::path& path, const CostModel& c, int refits) {
-  nlohmann::json j = costModelJson(c);
-  j["refits"] = refits;  // frames whose measured blocks refined the probes' figures
+void writeCachedModel(const std::filesystem::path& path, const CachedModel& m) {
+  nlohmann::json j = costModelJson(m.model);
+  j["refits"] = m.refits;  // frames whose measured blocks refined the probes' figures
+  j["probe"] = costModelJson(m.probe);
+  j["history"] = castHistoryJson(m.history);
+  j["frames"] = frameHistoryJson(m.frames);
   writeJsonAtomically(path, j);
 }
 
@@ -248,13 +266,8 @@ namespace {
 /// The models in use in this process, by device and configuration, with how
 /// many frames have refined each; and the disk speed of each store read.
 struct Models {
-  struct Entry {
-    CostModel model;
-    int refits = 0;
-    CostModel written;  ///< as last written to the disk cache
-  };
   std::mutex mutex;
-  std::map<std::string, Entry> by_key;
+  std::map<std::string, CachedModel> by_key;
   std::map<std::string, double> disk_by_store;  ///< read_byte_s by bricks.bin path
 };
 Models& models() {
@@ -278,17 +291,6 @@ std::string modelKey(DeviceContext& dev, const RenderSettings& s, const BrickSou
 std::string bricksPath(const BrickSource& src) {
   const auto* store = dynamic_cast<const StoreSource*>(&src);
   return store ? (std::filesystem::path(store->path()) / kBricksFile).string() : std::string();
-}
-
-/// Whether any term moved by more than `rel` of itself.
-bool movedBy(const CostModel& a, const CostModel& b, double rel) {
-  const double ta[] = {a.block_s,       a.ray_s,     a.sample_s, a.skip_s, a.cache_byte_s,
-                       a.upload_byte_s, a.read_op_s, a.overlap,  a.frame_s};
-  const double tb[] = {b.block_s,       b.ray_s,     b.sample_s, b.skip_s, b.cache_byte_s,
-                       b.upload_byte_s, b.read_op_s, b.overlap,  b.frame_s};
-  for (int i = 0; i < 9; ++i)
-    if (std::abs(ta[i] - tb[i]) > rel * std::max(std::abs(ta[i]), std::abs(tb[i]))) return true;
-  return false;
 }
 
 }  // namespace
@@ -346,39 +348,14 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
   const auto it = m.by_key.find(key);
   if (it != m.by_key.end()) return it->second.model;
   const std::filesystem::path path = cachedModelPath(dev, s, key);
-  Models::Entry e;
-  int refits = 0;
-  if (!readCachedModel(path, e.model, refits)) {
-    e.model = measureComputeCosts(dev, s);
-    writeCachedModel(path, e.model, 0);
+  CachedModel e;
+  if (!readCachedModel(path, e)) {
+    e.model = e.probe = measureComputeCosts(dev, s);
+    writeCachedModel(path, e);
   }
-  e.refits = refits;
-  e.written = e.model;
   m.by_key[key] = e;
   return e.model;
 }
-
-namespace {
-
-/// y = a + k x by least squares weighted 1 / y^2, i.e. in relative error
-/// (what the prediction is judged by: a 0.2 ms block counts as much as a
-/// 50 ms one). False when the points do not determine a line with a >= 0,
-/// k > 0.
-bool fitRelative(const std::vector<double>& x, const std::vector<double>& y, double& a, double& k) {
-  double W = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
-  for (size_t i = 0; i < x.size(); ++i) {
-    if (!(y[i] > 0.0)) continue;
-    const double w = 1.0 / (y[i] * y[i]);
-    W += w, Sx += w * x[i], Sy += w * y[i], Sxx += w * x[i] * x[i], Sxy += w * x[i] * y[i];
-  }
-  const double det = W * Sxx - Sx * Sx;
-  if (x.size() < 3 || !(det > 1e-9 * W * Sxx)) return false;
-  k = (W * Sxy - Sx * Sy) / det;
-  a = (Sy - k * Sx) / W;
-  return std::isfinite(a) && std::isfinite(k) && a >= 0.0 && k > 0.0;
-}
-
-}  // namespace
 
 bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, double& per_read, double& per_byte) {
   // y_i = a r_i + k b_i over the blocks that read from disk, least squares
@@ -402,18 +379,12 @@ bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, d
 }
 
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
-                           double weight, double* disk_fit, double frame_s) {
-  // What the frame measured against what `used` predicted, per group of terms:
-  // per block the cast loop's own time plus its kernel and composite events
-  // against the per-ray, per-sample and per-skip prediction; the reads; the
-  // uploads.
-  std::vector<double> var, compute;
-  double compute_meas = 0, compute_var = 0, io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
+                           double weight, double* disk_fit) {
+  // What the frame measured against what `used` predicted, per group of
+  // terms: the reads; the uploads. (The cast terms are fitted to the history
+  // of blocks: castSamples, fitCastTerms.)
+  double io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
   for (const BlockTiming& b : blocks) {
-    compute.push_back(b.kernel_s + b.composite_s + b.host_s);
-    var.push_back(variableSeconds(used, b));
-    compute_meas += compute.back() - used.block_s;
-    compute_var += var.back();
     if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0) {
       io += b.io_s;
       cached += double(b.bytes_cached);
@@ -426,23 +397,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   const auto blend = [&](double& term, double fit) {
     if (std::isfinite(fit) && fit > 0.0) term = (1.0 - weight) * term + weight * fit;
   };
-  // One factor k for the per-ray, per-sample and per-skip terms (a frame's
-  // blocks rarely separate them, and the probes fix their proportions) and,
-  // where three or more blocks of different work determine it, the per-block
-  // term as the intercept; else block_s stays and k is the ratio of sums.
   // Frames with under 0.1 ms of a kind of work are too short to time it.
-  if (compute_var > 1e-4) {
-    double a = used.block_s, k = 0.0;
-    if (fitRelative(var, compute, a, k))
-      blend(c.block_s, a);
-    else
-      k = compute_meas > 0.0 ? compute_meas / compute_var : 0.0;
-    if (k > 0.0) {
-      blend(c.ray_s, used.ray_s * k);
-      blend(c.sample_s, used.sample_s * k);
-      blend(c.skip_s, used.skip_s * k);
-    }
-  }
   if (read == 0.0 && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
   // From disk, where the frame counted its reads: blocks of different reads
   // and bytes fit both terms (fitDiskTerms: what the disk does under this
@@ -462,25 +417,6 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   }
   if (disk_fit) *disk_fit = fit;
   if (up_bytes > 0.0 && up > 1e-4) blend(c.upload_byte_s, up / up_bytes);
-  if (frame_s > 0.0 && !blocks.empty()) {
-    // The frame as pipelinedSeconds sees it, from what the blocks measured.
-    std::vector<double> reads, casts;
-    double serial = 0.0;
-    for (const BlockTiming& b : blocks) {
-      reads.push_back(b.io_s);
-      casts.push_back(b.kernel_s + b.composite_s + b.upload_s + b.host_s);
-      serial += reads.back() + casts.back();
-    }
-    const double cast = pipelineEnd(reads, casts, kReadAheadThreads);
-    // Where the blocks could not overlap, what the frame took beyond them is
-    // its fixed cost; elsewhere that cost (as known) is taken off first.
-    const double possible = serial - cast;
-    if (possible > 0.05 * serial)
-      c.overlap = (1.0 - weight) * c.overlap +
-                  weight * std::clamp((serial + c.frame_s - frame_s) / possible, 0.0, 1.0);
-    else
-      c.frame_s = (1.0 - weight) * c.frame_s + weight * std::max(0.0, frame_s - serial);
-  }
   return c;
 }
 
@@ -491,32 +427,64 @@ double refitWeight(int refits, const CostModel& used, const std::vector<BlockTim
   return schedule * std::min(1.0, work / kFullRefitWork);
 }
 
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s) {
+  // The frame as pipelinedSeconds sees it, from what the blocks measured.
+  std::vector<double> reads, casts;
+  FrameSample f;
+  for (const BlockTiming& b : blocks) {
+    reads.push_back(b.io_s);
+    casts.push_back(b.kernel_s + b.composite_s + b.upload_s + b.host_s);
+    f.serial += reads.back() + casts.back();
+  }
+  f.possible = f.serial - pipelineEnd(reads, casts, kReadAheadThreads);
+  f.seconds = frame_s;
+  return f;
+}
+
+std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks) {
+  std::vector<CastSample> rows;
+  for (const BlockTiming& b : blocks)
+    rows.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s});
+  return rows;
+}
+
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
-                           const std::vector<BlockTiming>& blocks, const BrickSource* src, double frame_s) {
+                           const std::vector<BlockTiming>& blocks, const BrickSource* src, double frame_s,
+                           bool chosen) {
   Models& m = models();
   const std::string key = modelKey(dev, s, src);
   std::lock_guard<std::mutex> lock(m.mutex);
   const auto it = m.by_key.find(key);
   if (it == m.by_key.end()) return;
-  Models::Entry& e = it->second;
-  // The probes' figures are idealised (one block, nothing else running):
-  // the first frame replaces them; later frames make a running mean (weight
-  // 1/(n+1) for frame n), down to a floor that still follows a change of
-  // load. A heavier weight let single noisy frames swing the model by tens
-  // of percent, so the same scene was partitioned differently from one
-  // render to the next.
-  const double w = refitWeight(e.refits, used, blocks);
-  double disk_fit = 0.0;
-  e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit, frame_s);
-  if (src && disk_fit > 0.0) {
-    const auto d = m.disk_by_store.find(bricksPath(*src));
-    if (d != m.disk_by_store.end()) d->second = d->second > 0.0 ? (1.0 - w) * d->second + w * disk_fit : disk_fit;
+  CachedModel& e = it->second;
+  if (chosen) {
+    // The probes' figures are idealised (one block, nothing else running):
+    // the first frame replaces them; later frames make a running mean
+    // (weight 1/(n+1) for frame n), down to a floor that still follows a
+    // change of load. A heavier weight let single noisy frames swing the
+    // model by tens of percent, so the same scene was partitioned
+    // differently from one render to the next.
+    const double w = refitWeight(e.refits, used, blocks);
+    double disk_fit = 0.0;
+    e.model = refinedCostModel(e.model, used, blocks, w, &disk_fit);
+    if (src && disk_fit > 0.0) {
+      const auto d = m.disk_by_store.find(bricksPath(*src));
+      if (d != m.disk_by_store.end()) d->second = d->second > 0.0 ? (1.0 - w) * d->second + w * disk_fit : disk_fit;
+    }
+    ++e.refits;
   }
-  ++e.refits;
-  if (movedBy(e.model, e.written, 0.05)) {
-    writeCachedModel(cachedModelPath(dev, s, key), e.model, e.refits);
-    e.written = e.model;
+  // Every partition's blocks and frames are measurements of what a block of
+  // that work, and a frame of those blocks, cost on this device; pooled (the
+  // blocks with the probes) they fit the cast and the frame terms.
+  appendCastSamples(e.history, castSamples(blocks));
+  std::vector<CastSample> rows = probeCastSamples(e.probe);
+  rows.insert(rows.end(), e.history.begin(), e.history.end());
+  fitCastTerms(rows, e.model);
+  if (frame_s > 0.0 && !blocks.empty()) {
+    appendFrameSample(e.frames, frameSample(blocks, frame_s));
+    fitFrameTerms(e.frames, e.model);
   }
+  writeCachedModel(cachedModelPath(dev, s, key), e);
 }
 
 }  // namespace clvr

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cl/device_context.h"
+#include "partition/cost_history.h"
 #include "partition/cost_model.h"
 #include "render/render_stats.h"
 #include "render/scene/render_settings.h"
@@ -26,15 +27,22 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 
 /// Refines the cached model of `dev` and `s` by one frame's measured blocks
 /// (`used`: the model that predicted them; `src`: the source read, for its
-/// disk speed): the per-ray, per-sample and per-skip terms by one factor, the
-/// page-cache, disk and upload terms by bytes over measured seconds. The
-/// first frame replaces the probes' figures, later ones make a running mean
-/// (weight 1/(n+1), at least 0.1); the disk cache is rewritten when a term
-/// moves by more than 5%.
-/// `frame_s` (0: unknown) is the frame's wall time, for the overlap term.
+/// disk speed). The blocks join the model's history of blocks and the frame
+/// its history of frames (cost_history.h): the per-block, per-ray,
+/// per-sample and per-skip terms are fitted to the blocks with the probes,
+/// the overlap and per-frame terms to the frames (`frame_s`: the frame's
+/// wall time, 0 if unknown). Where the partition was the model's own choice
+/// (`chosen`; not one forced for comparison), the page-cache, disk and
+/// upload terms move too (refinedCostModel), the first frame replacing the
+/// probes' figures, later ones making a running mean (refitWeight). The
+/// disk cache is rewritten.
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr,
-                           double frame_s = 0.0);
+                           double frame_s = 0.0, bool chosen = true);
+
+/// The blocks' casts as the history keeps them: predicted rays, samples and
+/// skipped samples, and kernel + composite + host seconds.
+std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks);
 
 /// How much a frame moves the model: the running mean's weight for frame
 /// `refits` (1 for the first, then 1/(n+1), at least 0.1), times the frame's
@@ -44,21 +52,20 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
 /// per-sample term by 1.7x, and the next large frames were priced by it.
 double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks);
 
-/// The refinement's arithmetic: `current` moved by `weight` (0..1) towards
-/// what `blocks` measured against `used`'s predictions; `disk_fit` (if
-/// given) receives the disk's seconds per byte the frame measured, 0 when it
-/// read nothing from disk. Where it counted its reads, fitDiskTerms gives
-/// that figure and read_op_s; where that fit fails, 0, and what the reads
-/// took over the disk's bandwidth, `used.read_byte_s`, refits read_op_s per
-/// read.
-/// With `frame_s` > 0 (the frame's wall time), by the blocks' measured
-/// reads (io_s) and casts (the rest): where the possible overlap (serial -
-/// ideal) is at least 5% of the serial sum, the overlap term moves towards
-/// the share of it the frame got, (serial + current.frame_s - frame) /
-/// (serial - ideal) clamped to 0..1; elsewhere the frame's fixed cost moves
-/// towards what it took beyond its blocks, max(0, frame - serial).
+/// The refinement's arithmetic for the page-cache, disk and upload terms:
+/// `current` moved by `weight` (0..1) towards what `blocks` measured against
+/// `used`'s predictions; `disk_fit` (if given) receives the disk's seconds
+/// per byte the frame measured, 0 when it read nothing from disk. Where it
+/// counted its reads, fitDiskTerms gives that figure and read_op_s; where
+/// that fit fails, 0, and what the reads took over the disk's bandwidth,
+/// `used.read_byte_s`, refits read_op_s per read.
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
-                           double weight, double* disk_fit = nullptr, double frame_s = 0.0);
+                           double weight, double* disk_fit = nullptr);
+
+/// A frame as the frame terms' fit sees it (cost_history.h): the blocks'
+/// measured reads (io_s) and casts (the rest) in cast order, serial and
+/// through the ideal pipeline, and `frame_s`, the frame's wall time.
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s);
 
 /// The disk's terms from one frame's blocks that read from disk: each
 /// block's read (io_s less its page-cache bytes at cache_byte_s) as

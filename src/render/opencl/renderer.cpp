@@ -581,14 +581,15 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   std::vector<BlockWork> works;
   for (const auto& b : f.timed) works.push_back(b.work);
   st.frame_predicted_s = pipelinedSeconds(plan.cost, works);
-  // The model is refined by the blocks it chose: a partition forced for
-  // comparison (--partition octree, uniform:E) is priced by it but does not
-  // move it, or the partition rendered last would tune the model for the
-  // next render's choice (out of core, semi after uniform 128^3 blocks was
-  // planned with their per-block figures and chose 3 blocks one run, 42 the
-  // next).
-  if (!s.cost && !(s.block_cost_s > 0.0) && s.partition == "semi")
-    refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s);
+  // A partition forced for comparison (--partition octree, uniform:E) adds
+  // its blocks to the history the cast terms are fitted to, but moves no
+  // other term: the running means of reads, uploads and overlap would tune
+  // the model for the next render's choice by the partition rendered last
+  // (out of core, semi after uniform 128^3 blocks was planned with their
+  // per-block figures and chose 3 blocks one run, 42 the next).
+  if (!s.cost && !(s.block_cost_s > 0.0))
+    refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
+                          s.partition == "semi");
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);

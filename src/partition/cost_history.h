@@ -1,0 +1,85 @@
+// The cost model's cast terms (per block, ray, sample and skipped sample)
+// and its frame terms (overlap, per frame) fitted to histories of measured
+// blocks and frames, pooled over frames, scenes and partitions. One frame's blocks rarely separate the terms
+// (within a scene rays, samples and skips grow together), so a per-frame
+// refit can only scale them by one factor and keeps the calibration probes'
+// proportions for good; blocks of many frames and shapes determine each
+// term. The probes stay in the fit as pinned rows, a prior for what the
+// history does not determine.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "partition/cost_model.h"
+
+namespace clvr {
+
+/// One block's cast: its predicted work and what it took (kernel and
+/// composite events plus the cast loop's own time), with its weight in the
+/// fit (1 for a measured block).
+struct CastSample {
+  double rays = 0.0, samples = 0.0, skipped = 0.0;
+  double seconds = 0.0;
+  double weight = 1.0;
+};
+
+/// The newest blocks the fit keeps, and how many of one frame's blocks enter
+/// (evenly spread over its cast order): a frame of 500 small blocks would
+/// otherwise fill the history with one shape.
+constexpr size_t kCastHistoryCap = 512;
+constexpr size_t kCastSamplesPerFrame = 32;
+
+/// Appends at most `per_frame` of `frame` (every ceil(n / per_frame)-th, from
+/// the first) to `history` and drops its oldest rows beyond `cap`.
+void appendCastSamples(std::vector<CastSample>& history, const std::vector<CastSample>& frame,
+                       size_t cap = kCastHistoryCap, size_t per_frame = kCastSamplesPerFrame);
+
+/// The probes' blocks priced by `probe`'s cast terms, each of weight 4: a
+/// thick block (64x64 rays of 128 samples), a thin one over the same rays (8
+/// samples), one empty but for a corner (128 skipped a ray) and a block of no
+/// work (the per-block term alone). With no history the fit returns
+/// `probe`'s terms.
+std::vector<CastSample> probeCastSamples(const CostModel& probe);
+
+/// Sets `c`'s block_s, ray_s, sample_s and skip_s to the non-negative least
+/// squares fit, in relative error (each row weighted weight / seconds^2), of
+/// seconds = block_s + rays ray_s + samples sample_s + skipped skip_s over
+/// `rows`. False (c unchanged) when no non-negative set of terms fits.
+bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c);
+
+/// One frame as pipelinedSeconds sees it, from its blocks' measured reads
+/// and casts: their serial sum, how much of it the ideal pipeline overlaps
+/// (serial - ideal), and what the frame took (from its first block's set-up
+/// to the image: not the partition's planning nor the program's load).
+struct FrameSample {
+  double serial = 0.0, possible = 0.0, seconds = 0.0;
+};
+
+/// The newest frames the frame terms are fitted to.
+constexpr size_t kFrameHistoryCap = 64;
+
+/// Appends `f` and drops the oldest frames beyond `cap`.
+void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f, size_t cap = kFrameHistoryCap);
+
+/// Sets `c`'s frame_s and overlap to the least-squares fit, in relative
+/// error, of seconds = frame_s + serial - overlap possible over `frames`,
+/// with frame_s >= 0 and overlap in [0, 1]. Small frames (little to
+/// overlap) fix frame_s, large ones the overlap: one frame alone determines
+/// neither, and a running mean of each frame's own figure pulled the overlap
+/// between 0 (small frames took longer than their blocks' sum) and 0.8.
+/// False (c unchanged) unless two or more frames of different shares of
+/// possible overlap determine both.
+bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c);
+
+/// The histories as JSON rows [rays, samples, skipped, seconds] and back
+/// (rows that are not four non-negative numbers are dropped).
+nlohmann::json castHistoryJson(const std::vector<CastSample>& history);
+std::vector<CastSample> castHistoryFromJson(const nlohmann::json& j);
+/// ... and [serial, possible, seconds].
+nlohmann::json frameHistoryJson(const std::vector<FrameSample>& history);
+std::vector<FrameSample> frameHistoryFromJson(const nlohmann::json& j);
+
+}  // namespace clvr

@@ -1,0 +1,121 @@
+// The cost model's cast and frame terms fitted to histories of blocks and
+// frames: exact recoveries, the non-negativity and box constraints solved by
+// hand, the history's bounds and its JSON.
+#include <gtest/gtest.h>
+
+#include "partition/cost_history.h"
+
+namespace clvr {
+namespace {
+
+/// A block of the given work timed exactly by `c`'s cast terms.
+CastSample timed(const CostModel& c, double rays, double samples, double skipped) {
+  return {rays, samples, skipped, c.block_s + rays * c.ray_s + samples * c.sample_s + skipped * c.skip_s};
+}
+
+TEST(CostHistory, BlocksOfDifferentShapesDetermineEveryCastTerm) {
+  CostModel truth;
+  truth.block_s = 5e-5, truth.ray_s = 2e-8, truth.sample_s = 5e-9, truth.skip_s = 1.5e-9;
+  const std::vector<CastSample> rows = {timed(truth, 1000, 1e5, 0), timed(truth, 4000, 2e4, 3e5),
+                                        timed(truth, 500, 3e6, 1e6), timed(truth, 20000, 1e6, 0),
+                                        timed(truth, 100, 0, 0)};
+  CostModel c;
+  ASSERT_TRUE(fitCastTerms(rows, c));
+  EXPECT_NEAR(c.block_s, truth.block_s, 1e-12);
+  EXPECT_NEAR(c.ray_s, truth.ray_s, 1e-15);
+  EXPECT_NEAR(c.sample_s, truth.sample_s, 1e-16);
+  EXPECT_NEAR(c.skip_s, truth.skip_s, 1e-16);
+}
+
+TEST(CostHistory, ANegativeTermIsHeldAtZeroAndTheOthersRefitted) {
+  // Blocks of 1000 and 2000 rays that took 0.1 and 0.05 ms: the free line
+  // has -5e-8 s per ray. With the ray term at 0 the per-block term minimises
+  // ((b - 1e-4) / 1e-4)^2 + ((b - 5e-5) / 5e-5)^2: b = 6e-5, residual 0.2;
+  // the ray term alone fits worse (2.94e-8 s per ray, residual 0.53).
+  CostModel c;
+  c.sample_s = c.skip_s = 7.0;  // no samples in the rows: these terms are 0 in the fit
+  ASSERT_TRUE(fitCastTerms({{1000, 0, 0, 1e-4}, {2000, 0, 0, 5e-5}}, c));
+  EXPECT_NEAR(c.block_s, 6e-5, 1e-15);
+  EXPECT_EQ(c.ray_s, 0.0);
+  EXPECT_EQ(c.sample_s, 0.0);
+  EXPECT_EQ(c.skip_s, 0.0);
+  CostModel unchanged;
+  unchanged.block_s = 3.0;
+  EXPECT_FALSE(fitCastTerms({}, unchanged));
+  EXPECT_EQ(unchanged.block_s, 3.0);
+}
+
+TEST(CostHistory, TheProbesAloneGiveTheProbesTermsAndBlocksMoveThem) {
+  CostModel probe;
+  probe.block_s = 6e-5, probe.ray_s = 4e-8, probe.sample_s = 6e-9, probe.skip_s = 1e-9;
+  std::vector<CastSample> rows = probeCastSamples(probe);
+  ASSERT_EQ(rows.size(), 4u);
+  for (const CastSample& r : rows) EXPECT_EQ(r.weight, 4.0);
+  CostModel c;
+  ASSERT_TRUE(fitCastTerms(rows, c));
+  EXPECT_NEAR(c.block_s, probe.block_s, 1e-12);
+  EXPECT_NEAR(c.ray_s, probe.ray_s, 1e-15);
+  EXPECT_NEAR(c.sample_s, probe.sample_s, 1e-16);
+  EXPECT_NEAR(c.skip_s, probe.skip_s, 1e-16);
+  // Many real blocks whose samples cost 5 ns: the fit follows them.
+  CostModel real = probe;
+  real.sample_s = 5e-9;
+  for (int i = 1; i <= 200; ++i) rows.push_back(timed(real, 1000.0 * i, 4e4 * i * (1 + i % 3), 2e4 * (i % 5)));
+  ASSERT_TRUE(fitCastTerms(rows, c));
+  EXPECT_NEAR(c.sample_s, 5e-9, 0.05e-9);
+}
+
+TEST(CostHistory, AFrameAddsEvenlySpreadBlocksAndTheOldestLeave) {
+  std::vector<CastSample> frame;
+  for (int i = 0; i < 100; ++i) frame.push_back({double(i), 0, 0, 1e-3});
+  std::vector<CastSample> history;
+  appendCastSamples(history, frame, 512, 32);  // every 4th: 0, 4, ..., 96
+  ASSERT_EQ(history.size(), 25u);
+  EXPECT_EQ(history[1].rays, 4.0);
+  EXPECT_EQ(history.back().rays, 96.0);
+  appendCastSamples(history, std::vector<CastSample>(10, CastSample{-1, 0, 0, 1e-3}), 30, 32);
+  ASSERT_EQ(history.size(), 30u);  // the cap: 25 + 10 - 5 oldest
+  EXPECT_EQ(history.front().rays, 20.0);
+  EXPECT_EQ(history.back().rays, -1.0);
+}
+
+TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
+  // Frames timed as 1 ms + serial - 0.6 x possible overlap.
+  const std::vector<FrameSample> frames = {{4e-3, 0.0, 5e-3}, {16e-3, 5e-3, 14e-3}, {80e-3, 20e-3, 69e-3}};
+  CostModel c;
+  ASSERT_TRUE(fitFrameTerms(frames, c));
+  EXPECT_NEAR(c.frame_s, 1e-3, 1e-12);
+  EXPECT_NEAR(c.overlap, 0.6, 1e-9);
+  // Frames slower than their blocks' sum overlap nothing: overlap 0, and the
+  // fixed cost is the weighted mean of what they took beyond serial,
+  // (4e-3 / 20e-3^2 + 1e-3 / 5e-3^2) / (1 / 20e-3^2 + 1 / 5e-3^2) = 20/17 ms.
+  ASSERT_TRUE(fitFrameTerms({{4e-3, 0.0, 5e-3}, {16e-3, 5e-3, 20e-3}}, c));
+  EXPECT_EQ(c.overlap, 0.0);
+  EXPECT_NEAR(c.frame_s, 20e-3 / 17.0, 1e-12);
+  // One frame, or frames of one share of overlap, determine neither term.
+  c.overlap = 0.5;
+  EXPECT_FALSE(fitFrameTerms({{16e-3, 5e-3, 14e-3}}, c));
+  EXPECT_FALSE(fitFrameTerms({{16e-3, 5e-3, 14e-3}, {16e-3, 5e-3, 13e-3}}, c));
+  EXPECT_EQ(c.overlap, 0.5);
+  std::vector<FrameSample> history;
+  for (int i = 0; i < 70; ++i) appendFrameSample(history, {double(i), 0, 1});
+  ASSERT_EQ(history.size(), kFrameHistoryCap);
+  EXPECT_EQ(history.front().serial, 70.0 - double(kFrameHistoryCap));
+}
+
+TEST(CostHistory, TheHistoriesRoundTripThroughJsonAndDamagedRowsAreDropped) {
+  const std::vector<CastSample> blocks = {{1000, 2e5, 3e4, 1.5e-3}, {64, 0, 9e3, 2e-4}};
+  const std::vector<CastSample> back = castHistoryFromJson(castHistoryJson(blocks));
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].samples, 2e5);
+  EXPECT_EQ(back[1].seconds, 2e-4);
+  const std::vector<FrameSample> frames = frameHistoryFromJson(frameHistoryJson({{16e-3, 5e-3, 14e-3}}));
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].possible, 5e-3);
+  const nlohmann::json damaged = nlohmann::json::parse(R"([[1, 2, 3, 4], [1, 2, 3], [1, -2, 3, 4], [1, "x", 3, 4], 5])");
+  EXPECT_EQ(castHistoryFromJson(damaged).size(), 1u);
+  EXPECT_TRUE(castHistoryFromJson(nlohmann::json::object()).empty());
+}
+
+}  // namespace
+}  // namespace clvr
