@@ -15,8 +15,9 @@
 // terms for the semi-adaptive partition (where the model errs) and for every
 // partition of at most 16 blocks, and out of core every round of every
 // partition; --scene S keeps the scenes whose name
-// contains S (out of core).
-//   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]
+// contains S (out of core). --stats FILE writes every in-core frame's
+// --stats JSON, one line a frame, with its scene, partition and round.
+//   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE] [--stats FILE]
 //                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]
 #include <algorithm>
 #include <chrono>
@@ -96,6 +97,15 @@ double medianBlockError(const RenderStats& st) {
   if (e.empty()) return 0.0;
   std::sort(e.begin(), e.end());
   return e[e.size() / 2];
+}
+
+/// |frame prediction - frame| / frame, the frame as the model prices it:
+/// from its first block's set-up to the image, without the partition's
+/// planning (time_s.partition) or the program's load (time_s.setup), which
+/// are measured, not predicted.
+double frameError(const RenderStats& st) {
+  const double frame = st.total_s - st.partition_s - st.setup_s;
+  return frame > 0.0 ? std::abs(st.frame_predicted_s - frame) / frame : 0.0;
 }
 
 /// The frame's measured block time: what the model predicts (blocks' kernel,
@@ -207,13 +217,13 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
   }
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err\n");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
               "quarter of the store, --device-mem half; medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
-  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s\n", "scene", "partition", "blocks", "first s",
-              "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err");
+  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "first s",
+              "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err", "frame err");
   std::vector<std::string> partitions{"semi", "octree"};
   for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
   {
@@ -230,7 +240,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     bool ok = false;
     std::string error;
     int blocks = 0;
-    double first = 0, all = 0, pred = 0, meas = 0, err = 0;
+    double first = 0, all = 0, pred = 0, meas = 0, err = 0, frame_err = 0;
     uint64_t read = 0, uploaded = 0;
   };
   const auto turntableRun = [&](const OocScene& sc, const std::string& p) {
@@ -254,7 +264,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         r.render(cams[k], &st);
         if (print_rounds && p == "semi" && k < 2) printBlocks(st);
         if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.frame_predicted_s,
-                    run.meas = measuredBlocks(st), run.err = medianBlockError(st);
+                    run.meas = measuredBlocks(st), run.err = medianBlockError(st), run.frame_err = frameError(st);
         run.all += st.total_s;
         run.read += st.bytes_read;
         run.uploaded += st.bytes_uploaded;
@@ -291,17 +301,18 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         continue;
       }
       // Medians over the rounds; pred, meas and block err are the first frame's.
-      std::vector<double> first, all, pred, meas, err;
+      std::vector<double> first, all, pred, meas, err, frame_err;
       for (const Run& r : runs[k])
         first.push_back(r.first), all.push_back(r.all), pred.push_back(r.pred), meas.push_back(r.meas),
-            err.push_back(r.err);
-      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%%\n", sc.name.c_str(), p.c_str(),
-                  last.blocks, median(first), median(all), (unsigned long long)last.read,
-                  (unsigned long long)last.uploaded, median(pred), median(meas), 100.0 * median(err));
+            err.push_back(r.err), frame_err.push_back(r.frame_err);
+      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%%\n", sc.name.c_str(),
+                  p.c_str(), last.blocks, median(first), median(all), (unsigned long long)last.read,
+                  (unsigned long long)last.uploaded, median(pred), median(meas), 100.0 * median(err),
+                  100.0 * median(frame_err));
       if (csv)
-        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f\n", sc.name.c_str(), p.c_str(), last.blocks,
-                     median(first), median(all), (unsigned long long)last.read, (unsigned long long)last.uploaded,
-                     median(pred), median(meas), median(err));
+        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f\n", sc.name.c_str(), p.c_str(),
+                     last.blocks, median(first), median(all), (unsigned long long)last.read,
+                     (unsigned long long)last.uploaded, median(pred), median(meas), median(err), median(frame_err));
       std::fflush(stdout);
     }
     std::printf("\n");
@@ -316,11 +327,11 @@ int main(int argc, char** argv) {
   int64_t n = 256;
   int repeats = 3, frames = 8, ooc_repeats = 0;
   bool print_blocks = false;
-  std::string ooc, real, csv, only;
+  std::string ooc, real, csv, only, stats;
   // A mistyped option must not start a run of many minutes.
   const auto usage = [](std::FILE* to) {
     std::fprintf(to,
-                 "usage: partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE]\n"
+                 "usage: partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE] [--stats FILE]\n"
                  "                         [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]\n");
   };
   for (int i = 1; i < argc; ++i) {
@@ -335,6 +346,7 @@ int main(int argc, char** argv) {
     else if (has && !std::strcmp(argv[i], "--real")) real = argv[++i];
     else if (has && !std::strcmp(argv[i], "--scene")) only = argv[++i];
     else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
+    else if (has && !std::strcmp(argv[i], "--stats")) stats = argv[++i];
     else {
       std::fprintf(stderr, "partition_compare: unknown argument '%s' (or a missing value)\n", argv[i]);
       return usage(stderr), 2;
@@ -344,6 +356,7 @@ int main(int argc, char** argv) {
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
     std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread\n");
+  std::FILE* stats_file = stats.empty() ? nullptr : std::fopen(stats.c_str(), "w");
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
               dev.limits().name.c_str(), (long long)n, repeats);
@@ -401,8 +414,13 @@ int main(int argc, char** argv) {
         renderOpenCL(*sc.src, dev, settingsFor(partitions[k]), &last[k]);
         round_times[k].push_back(last[k].total_s);
         round_errors[k].push_back(medianBlockError(last[k]));
-        round_frame_errors[k].push_back(std::abs(last[k].frame_predicted_s - last[k].total_s) / last[k].total_s);
+        round_frame_errors[k].push_back(frameError(last[k]));
         rounds[k].push_back(last[k]);
+        if (stats_file) {
+          nlohmann::json j = last[k].toJson();
+          j["scene"] = sc.name, j["partition"] = partitions[k], j["round"] = r;
+          std::fprintf(stats_file, "%s\n", j.dump().c_str());
+        }
       }
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
@@ -478,5 +496,6 @@ int main(int argc, char** argv) {
     s.device_mem = 4u << 20;
     report("dense front hides back", src, s);
   }
+  if (stats_file) std::fclose(stats_file);
   return 0;
 }
