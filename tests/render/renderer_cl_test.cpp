@@ -3,7 +3,9 @@
 // once; read-ahead stays within --host-mem; hidden blocks are still not read.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "render/scene/camera_path.h"
 #include "render/check/reference_renderer.h"
@@ -46,6 +48,41 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
       EXPECT_EQ(st.setup_s, 0.0) << "the ray-casting program is loaded once, in the first frame";
     }
   }
+}
+
+TEST(Renderer, EachFramesBlocksArePredictedForItsOwnView) {
+  // The partition is planned for the settings' camera; a later frame's
+  // blocks must be priced for the frame's camera (their rays and samples as
+  // a fresh render of that camera predicts them), not for the first view's.
+  auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 16);
+  RenderSettings s = test::baseSettings(64, 64);
+  s.block_cost_s = 0.0;
+  s.cost = CostModel{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};  // fixed, with the view's work
+  s.partition = "uniform:32";
+  const std::vector<CameraSpec> cams = turntable(s.camera, 3);
+  Renderer renderer({src.get()}, test::testDevice(), s);
+  std::map<int, double> first_rays;
+  int moved = 0;
+  for (size_t k = 0; k < cams.size(); ++k) {
+    RenderStats st, fresh_st;
+    renderer.render(cams[k], &st);
+    RenderSettings fs = s;
+    fs.camera = cams[k];
+    renderOpenCL(*src, test::testDevice(), fs, &fresh_st);
+    std::map<int, const BlockTiming*> fresh;
+    for (const BlockTiming& b : fresh_st.block_times) fresh[b.leaf] = &b;
+    ASSERT_EQ(st.block_times.size(), fresh.size());
+    for (const BlockTiming& b : st.block_times) {
+      ASSERT_TRUE(fresh.count(b.leaf)) << "leaf " << b.leaf;
+      const BlockTiming& f = *fresh[b.leaf];
+      EXPECT_NEAR(b.rays, f.rays, 1e-9 * f.rays) << "frame " << k << " leaf " << b.leaf;
+      EXPECT_NEAR(b.samples, f.samples, 1e-9 * f.samples) << "frame " << k << " leaf " << b.leaf;
+      EXPECT_NEAR(b.skipped, f.skipped, 1e-9 * f.skipped + 1e-9) << "frame " << k << " leaf " << b.leaf;
+      if (k == 0) first_rays[b.leaf] = b.rays;
+      else moved += first_rays.count(b.leaf) && std::abs(b.rays - first_rays[b.leaf]) > 1.0;
+    }
+  }
+  EXPECT_GT(moved, 0) << "the views should differ in some block's rays";
 }
 
 TEST(Renderer, ReadAheadStaysWithinHostMemoryAndMatchesTheReference) {

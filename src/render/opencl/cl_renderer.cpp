@@ -106,6 +106,10 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
   pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s, &src);
   std::unique_ptr<ViewWork> view;
+  // What a view's work is estimated from, kept for later frames' cameras.
+  std::vector<float> occupied;
+  Attenuation att;
+  const bool attenuated = s.mode == RenderMode::Composite;
   if (!blocks_only) {
     const std::vector<float> on_disk = brickBytesOnDisk(src);
     // The disk is timed only when some brick must come from it.
@@ -113,13 +117,12 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
     // Opacity stops rays in composite mode only (projections take every
     // sample; an isosurface stops at its hit, which no transfer function says).
-    Attenuation att;
     att.extinction = brickExtinction(src, empty, s.tf);
     att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
+    occupied = isProjection(s.mode) ? std::vector<float>(size_t(src.brickCount()), 1.0f)
+                                    : brickOccupancy(src, empty, table);
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
-                                      isProjection(s.mode) ? std::vector<float>(size_t(src.brickCount()), 1.0f)
-                                                           : brickOccupancy(src, empty, table),
-                                      on_disk, s.mode == RenderMode::Composite ? &att : nullptr);
+                                      occupied, on_disk, attenuated ? &att : nullptr);
     pl.view = view.get();
   }
   plan.cost = pl.cost;
@@ -173,6 +176,24 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       for (const BspLeaf& leaf : plan.tree.leaves) rendered += leaf.empty ? 0 : 1;
       plan.slots = int(std::max<uint64_t>(
           1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), (block_budget - cells) / bytes)));
+      if (view) {
+        std::vector<Box3> boxes;
+        for (const BspLeaf& leaf : plan.tree.leaves) boxes.push_back(leaf.empty ? Box3{} : leaf.bricks);
+        plan.leaf_work = [&src, boxes, occupied, att, attenuated,
+                          step = s.stepFor(v.spacing)](const ResolvedCamera& cam) {
+          const ViewWork frame_view(src, cam, step, occupied, brickBytesOnDisk(src), attenuated ? &att : nullptr);
+          PartitionLimits l;
+          l.view = &frame_view;
+          std::vector<BlockWork> work(boxes.size());
+          for (size_t i = 0; i < boxes.size(); ++i)
+            if (boxes[i].count() > 0) {
+              work[i] = blockWork(src, l, boxes[i]);
+              const double reach = frame_view.attenuated() ? frame_view.reach(boxes[i]) : -1.0;
+              work[i].gated = reach >= 0.0 && reach < kHiddenReach;  // as predictLeaf has it
+            }
+          return work;
+        };
+      }
       return plan;
     }
     if (s.partition.rfind("uniform:", 0) == 0)

@@ -6,6 +6,9 @@
 // composites that under the frame.
 #pragma once
 
+#include <functional>
+#include <vector>
+
 #include "cl/device_context.h"
 #include "partition/bsp.h"
 #include "render/opencl/footprint.h"
@@ -30,6 +33,13 @@ struct RenderPlan {
   uint64_t macro_bytes = 0;   ///< the macro-cell occupancy buffer (largest block's cells)
   uint64_t device_mem = 0;    ///< the limit all device memory stays under
   CostModel cost;             ///< the terms the partition was chosen by
+  /// The model's work of every leaf of `tree` (by index; none for empty
+  /// leaves) seen by another camera, with the page cache as it is then;
+  /// empty where the model has no view (fixed block costs). The partition is
+  /// chosen for the settings' camera; a renderer's later frames see the
+  /// volume from elsewhere, and their blocks' predictions (and the history
+  /// the model is refitted from) must be of their own view.
+  std::function<std::vector<BlockWork>(const ResolvedCamera&)> leaf_work;
 };
 
 /// Derives the partition and slot pool for `src` on `dev` under `settings`.

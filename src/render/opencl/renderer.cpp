@@ -93,6 +93,7 @@ struct Renderer::Impl {
       long upload = -1;
     };
     std::vector<Timed> timed;
+    std::vector<BlockWork> work;  ///< per leaf, the model's work for this frame's view (RenderPlan::leaf_work)
     RenderStats st;
     std::chrono::steady_clock::time_point start;
     uint64_t read0 = 0, uploaded0 = 0;
@@ -249,6 +250,7 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera) {
   const VolumeInfo& v = src.info();
   f.rc = resolveCamera(camera, v, s.width, s.height);
   f.cam = toDevice(f.rc, v);
+  if (plan.leaf_work) f.work = plan.leaf_work(f.rc);
   for (const auto& c : caches) f.read0 += c->bytesRead(), f.io0 += c->ioSeconds();
   f.uploaded0 = residency->bytesUploaded();
   cl::CommandQueue& q = dev.queue();
@@ -364,8 +366,10 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   for (size_t k = 0; k < n; ++k) {
     BlockTask& t = f.tasks[k];
     if (!t.fetch) continue;
+    // Rays are expected to reach it (by this frame's view where the model has one).
     const bool expected_visible =
-        !projection && s.mode == RenderMode::Composite && plan.tree.leaves[size_t(t.leaf)].reach >= kHiddenReach;
+        !projection && s.mode == RenderMode::Composite &&
+        (f.work.empty() ? plan.tree.leaves[size_t(t.leaf)].reach >= kHiddenReach : !f.work[size_t(t.leaf)].gated);
     // A projection's test waits for every earlier block that can raise
     // (lower) the frame over the footprint: the last one that overlaps it.
     for (size_t j = k; j-- > 0;) {
@@ -431,7 +435,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   // The model's prediction for this frame: a block already resident reads
   // and uploads nothing.
   const BspLeaf& leaf = plan.tree.leaves[size_t(t.leaf)];
-  BlockWork w = leaf.work;
+  BlockWork w = f.work.empty() ? leaf.work : f.work[size_t(t.leaf)];
   if (!uploaded) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0, w.disk_reads = 0.0;
   Frame::Timed timed;
   timed.t.leaf = t.leaf;
