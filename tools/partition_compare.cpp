@@ -323,7 +323,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int compareMain(int argc, char** argv) {
   int64_t n = 256;
   int repeats = 3, frames = 8, ooc_repeats = 0;
   bool print_blocks = false;
@@ -352,6 +352,9 @@ int main(int argc, char** argv) {
       return usage(stderr), 2;
     }
   }
+  // Before any store is written under DIR: a missing real volume stops the run at once.
+  if (!real.empty() && !std::filesystem::is_regular_file(real))
+    throw InputError(fmt("--real '", real, "': no such file"));
   if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks);
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
@@ -498,4 +501,13 @@ int main(int argc, char** argv) {
   }
   if (stats_file) std::fclose(stats_file);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return compareMain(argc, argv);
+  } catch (const std::exception& e) {  // a missing --real file, a full disk: one line, not an abort
+    std::fprintf(stderr, "partition_compare: error: %s\n", e.what());
+    return 1;
+  }
 }
