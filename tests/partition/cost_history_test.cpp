@@ -13,6 +13,13 @@ CastSample timed(const CostModel& c, double rays, double samples, double skipped
   return {rays, samples, skipped, c.block_s + rays * c.ray_s + samples * c.sample_s + skipped * c.skip_s};
 }
 
+void expectCastTerms(const CostModel& c, const CostModel& want) {
+  EXPECT_NEAR(c.block_s, want.block_s, 1e-12);
+  EXPECT_NEAR(c.ray_s, want.ray_s, 1e-15);
+  EXPECT_NEAR(c.sample_s, want.sample_s, 1e-16);
+  EXPECT_NEAR(c.skip_s, want.skip_s, 1e-16);
+}
+
 TEST(CostHistory, BlocksOfDifferentShapesDetermineEveryCastTerm) {
   CostModel truth;
   truth.block_s = 5e-5, truth.ray_s = 2e-8, truth.sample_s = 5e-9, truth.skip_s = 1.5e-9;
@@ -21,10 +28,7 @@ TEST(CostHistory, BlocksOfDifferentShapesDetermineEveryCastTerm) {
                                         timed(truth, 100, 0, 0)};
   CostModel c;
   ASSERT_TRUE(fitCastTerms(rows, c));
-  EXPECT_NEAR(c.block_s, truth.block_s, 1e-12);
-  EXPECT_NEAR(c.ray_s, truth.ray_s, 1e-15);
-  EXPECT_NEAR(c.sample_s, truth.sample_s, 1e-16);
-  EXPECT_NEAR(c.skip_s, truth.skip_s, 1e-16);
+  expectCastTerms(c, truth);
 }
 
 TEST(CostHistory, ANegativeTermIsHeldAtZeroAndTheOthersRefitted) {
@@ -53,10 +57,7 @@ TEST(CostHistory, TheProbesAloneGiveTheProbesTermsAndBlocksMoveThem) {
   for (const CastSample& r : rows) EXPECT_EQ(r.weight, 4.0);
   CostModel c;
   ASSERT_TRUE(fitCastTerms(rows, c));
-  EXPECT_NEAR(c.block_s, probe.block_s, 1e-12);
-  EXPECT_NEAR(c.ray_s, probe.ray_s, 1e-15);
-  EXPECT_NEAR(c.sample_s, probe.sample_s, 1e-16);
-  EXPECT_NEAR(c.skip_s, probe.skip_s, 1e-16);
+  expectCastTerms(c, probe);
   // Many real blocks whose samples cost 5 ns: the fit follows them.
   CostModel real = probe;
   real.sample_s = 5e-9;
