@@ -8,13 +8,32 @@
 
 namespace clvr {
 
-void appendCastSamples(std::vector<CastSample>& history, const std::vector<CastSample>& frame, size_t cap,
-                       size_t per_frame) {
+namespace {
+
+/// Drops the oldest rows while the rows weigh more than `cap_weight` or
+/// number more than `cap_rows`.
+template <class Row>
+void dropOldest(std::vector<Row>& rows, double cap_weight, size_t cap_rows) {
+  double total = 0.0;
+  size_t keep = 0;  // the newest rows within both caps
+  for (auto it = rows.rbegin(); it != rows.rend() && keep < cap_rows; ++it, ++keep) {
+    if (total + it->weight > cap_weight && keep > 0) break;
+    total += it->weight;
+  }
+  rows.erase(rows.begin(), rows.end() - std::ptrdiff_t(keep));
+}
+
+}  // namespace
+
+void appendCastSamples(std::vector<CastSample>& history, const std::vector<CastSample>& frame, double cap_weight,
+                       size_t cap_rows, size_t per_frame) {
   if (frame.empty() || per_frame == 0) return;
   const size_t stride = (frame.size() + per_frame - 1) / per_frame;
   for (size_t i = 0; i < frame.size(); i += stride) history.push_back(frame[i]);
-  if (history.size() > cap) history.erase(history.begin(), history.end() - std::ptrdiff_t(cap));
+  dropOldest(history, cap_weight, cap_rows);
 }
+
+double frameWeight(double variable_s) { return std::clamp(variable_s / 0.01, 0.0, 1.0); }
 
 std::vector<CastSample> probeCastSamples(const CostModel& probe) {
   // The calibration's scenes (cost_calibration.cpp): 64x64 rays at step 0.5
@@ -116,9 +135,10 @@ bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c) {
   return true;
 }
 
-void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f, size_t cap) {
+void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f, double cap_weight,
+                       size_t cap_rows) {
   history.push_back(f);
-  if (history.size() > cap) history.erase(history.begin(), history.end() - std::ptrdiff_t(cap));
+  dropOldest(history, cap_weight, cap_rows);
 }
 
 bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c) {
@@ -128,9 +148,12 @@ bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c) {
   // on an edge (frame_s = 0, overlap = 0 or overlap = 1), each a 1D fit.
   double W = 0, Sp = 0, Spp = 0, Sr = 0, Spr = 0;
   int n = 0;
+  const auto usable = [](const FrameSample& f) {
+    return f.seconds > 0.0 && f.serial > 0.0 && f.possible >= 0.0 && f.weight > 0.0;
+  };
   for (const FrameSample& f : frames) {
-    if (!(f.seconds > 0.0) || !(f.serial > 0.0) || f.possible < 0.0) continue;
-    const double w = 1.0 / (f.seconds * f.seconds), r = f.seconds - f.serial;
+    if (!usable(f)) continue;
+    const double w = f.weight / (f.seconds * f.seconds), r = f.seconds - f.serial;
     W += w, Sp += w * f.possible, Spp += w * f.possible * f.possible, Sr += w * r, Spr += w * f.possible * r;
     ++n;
   }
@@ -139,8 +162,7 @@ bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c) {
   const auto residual = [&](double fs, double ov) {
     double e = 0.0;
     for (const FrameSample& f : frames)
-      if (f.seconds > 0.0 && f.serial > 0.0 && f.possible >= 0.0)
-        e += std::pow((fs + f.serial - ov * f.possible - f.seconds) / f.seconds, 2);
+      if (usable(f)) e += f.weight * std::pow((fs + f.serial - ov * f.possible - f.seconds) / f.seconds, 2);
     return e;
   };
   // The free fit: frame_s = a, overlap = -k for the line r = a + k p.
@@ -160,16 +182,19 @@ bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c) {
 
 namespace {
 
-/// The rows of `j` that are `width` non-negative numbers.
+/// The rows of `j` that are `width` non-negative numbers, or `width` - 1 (a
+/// history written before rows had weights: weight 1 is appended).
 std::vector<std::vector<double>> numberRows(const nlohmann::json& j, size_t width) {
   std::vector<std::vector<double>> rows;
   if (!j.is_array()) return rows;
   for (const nlohmann::json& r : j) {
-    if (!r.is_array() || r.size() != width) continue;
+    if (!r.is_array() || (r.size() != width && r.size() != width - 1)) continue;
     std::vector<double> v;
     for (const nlohmann::json& x : r)
       if (x.is_number() && x.get<double>() >= 0.0) v.push_back(x.get<double>());
-    if (v.size() == width) rows.push_back(v);
+    if (v.size() != r.size()) continue;
+    if (v.size() == width - 1) v.push_back(1.0);
+    rows.push_back(v);
   }
   return rows;
 }
@@ -178,25 +203,25 @@ std::vector<std::vector<double>> numberRows(const nlohmann::json& j, size_t widt
 
 nlohmann::json castHistoryJson(const std::vector<CastSample>& history) {
   nlohmann::json rows = nlohmann::json::array();
-  for (const CastSample& r : history) rows.push_back({r.rays, r.samples, r.skipped, r.seconds});
+  for (const CastSample& r : history) rows.push_back({r.rays, r.samples, r.skipped, r.seconds, r.weight});
   return rows;
 }
 
 std::vector<CastSample> castHistoryFromJson(const nlohmann::json& j) {
   std::vector<CastSample> rows;
-  for (const auto& v : numberRows(j, 4)) rows.push_back({v[0], v[1], v[2], v[3]});
+  for (const auto& v : numberRows(j, 5)) rows.push_back({v[0], v[1], v[2], v[3], v[4]});
   return rows;
 }
 
 nlohmann::json frameHistoryJson(const std::vector<FrameSample>& history) {
   nlohmann::json rows = nlohmann::json::array();
-  for (const FrameSample& f : history) rows.push_back({f.serial, f.possible, f.seconds});
+  for (const FrameSample& f : history) rows.push_back({f.serial, f.possible, f.seconds, f.weight});
   return rows;
 }
 
 std::vector<FrameSample> frameHistoryFromJson(const nlohmann::json& j) {
   std::vector<FrameSample> rows;
-  for (const auto& v : numberRows(j, 3)) rows.push_back({v[0], v[1], v[2]});
+  for (const auto& v : numberRows(j, 4)) rows.push_back({v[0], v[1], v[2], v[3]});
   return rows;
 }
 

@@ -19,23 +19,29 @@ namespace clvr {
 
 /// One block's cast: its predicted work and what it took (kernel and
 /// composite events plus the cast loop's own time), with its weight in the
-/// fit (1 for a measured block).
+/// fit (1 for a block of a frame of 10 ms or more of work, less for smaller
+/// frames: frameWeight).
 struct CastSample {
   double rays = 0.0, samples = 0.0, skipped = 0.0;
   double seconds = 0.0;
   double weight = 1.0;
 };
 
-/// The newest blocks the fit keeps, and how many of one frame's blocks enter
-/// (evenly spread over its cast order): a frame of 500 small blocks would
-/// otherwise fill the history with one shape.
-constexpr size_t kCastHistoryCap = 512;
+/// The newest blocks the fit keeps, by weight (512 full blocks' worth, and
+/// at most 2048 rows), and how many of one frame's blocks enter (evenly
+/// spread over its cast order): a frame of 500 small blocks would otherwise
+/// fill the history with one shape.
+constexpr double kCastHistoryWeight = 512.0;
+constexpr size_t kCastHistoryRows = 2048;
 constexpr size_t kCastSamplesPerFrame = 32;
 
 /// Appends at most `per_frame` of `frame` (every ceil(n / per_frame)-th, from
-/// the first) to `history` and drops its oldest rows beyond `cap`.
+/// the first) to `history` and drops its oldest rows while their weights
+/// sum to more than `cap_weight` or they number more than `cap_rows`: light
+/// rows (small frames) take little of the history.
 void appendCastSamples(std::vector<CastSample>& history, const std::vector<CastSample>& frame,
-                       size_t cap = kCastHistoryCap, size_t per_frame = kCastSamplesPerFrame);
+                       double cap_weight = kCastHistoryWeight, size_t cap_rows = kCastHistoryRows,
+                       size_t per_frame = kCastSamplesPerFrame);
 
 /// The probes' blocks priced by `probe`'s cast terms, each of weight 4: a
 /// thick block (64x64 rays of 128 samples), a thin one over the same rays (8
@@ -56,16 +62,27 @@ bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c);
 /// to the image: not the partition's planning nor the program's load).
 struct FrameSample {
   double serial = 0.0, possible = 0.0, seconds = 0.0;
+  double weight = 1.0;  ///< as CastSample's
 };
 
-/// The newest frames the frame terms are fitted to.
-constexpr size_t kFrameHistoryCap = 64;
+/// The newest frames the frame terms are fitted to, by weight, and at most
+/// 256 of them.
+constexpr double kFrameHistoryWeight = 64.0;
+constexpr size_t kFrameHistoryRows = 256;
 
-/// Appends `f` and drops the oldest frames beyond `cap`.
-void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f, size_t cap = kFrameHistoryCap);
+/// Appends `f` and drops the oldest frames as appendCastSamples does.
+void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f,
+                       double cap_weight = kFrameHistoryWeight, size_t cap_rows = kFrameHistoryRows);
+
+/// A frame's weight in the histories: 1 for 10 ms or more of predicted
+/// per-ray, per-sample and per-skip work (`variable_s`), in proportion
+/// below. Small frames' blocks are mostly launch and hand-over: twenty
+/// 64x64 demo renders at full weight took most of the history and raised
+/// the next benchmark's median block error from 12/25/25% to 22/27/34%.
+double frameWeight(double variable_s);
 
 /// Sets `c`'s frame_s and overlap to the least-squares fit, in relative
-/// error, of seconds = frame_s + serial - overlap possible over `frames`,
+/// error (times each frame's weight), of seconds = frame_s + serial - overlap possible over `frames`,
 /// with frame_s >= 0 and overlap in [0, 1]. Small frames (little to
 /// overlap) fix frame_s, large ones the overlap: one frame alone determines
 /// neither, and a running mean of each frame's own figure pulled the overlap
@@ -74,11 +91,12 @@ void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f, 
 /// possible overlap determine both.
 bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c);
 
-/// The histories as JSON rows [rays, samples, skipped, seconds] and back
-/// (rows that are not four non-negative numbers are dropped).
+/// The histories as JSON rows [rays, samples, skipped, seconds, weight] and
+/// back (rows of four numbers have weight 1; rows that are not four or five
+/// non-negative numbers are dropped).
 nlohmann::json castHistoryJson(const std::vector<CastSample>& history);
 std::vector<CastSample> castHistoryFromJson(const nlohmann::json& j);
-/// ... and [serial, possible, seconds].
+/// ... and [serial, possible, seconds, weight].
 nlohmann::json frameHistoryJson(const std::vector<FrameSample>& history);
 std::vector<FrameSample> frameHistoryFromJson(const nlohmann::json& j);
 

@@ -66,18 +66,29 @@ TEST(CostHistory, TheProbesAloneGiveTheProbesTermsAndBlocksMoveThem) {
   EXPECT_NEAR(c.sample_s, 5e-9, 0.05e-9);
 }
 
-TEST(CostHistory, AFrameAddsEvenlySpreadBlocksAndTheOldestLeave) {
+TEST(CostHistory, AFrameAddsEvenlySpreadBlocksAndTheOldestLeaveByWeight) {
   std::vector<CastSample> frame;
   for (int i = 0; i < 100; ++i) frame.push_back({double(i), 0, 0, 1e-3});
   std::vector<CastSample> history;
-  appendCastSamples(history, frame, 512, 32);  // every 4th: 0, 4, ..., 96
+  appendCastSamples(history, frame, 512, 2048, 32);  // every 4th: 0, 4, ..., 96
   ASSERT_EQ(history.size(), 25u);
   EXPECT_EQ(history[1].rays, 4.0);
   EXPECT_EQ(history.back().rays, 96.0);
-  appendCastSamples(history, std::vector<CastSample>(10, CastSample{-1, 0, 0, 1e-3}), 30, 32);
-  ASSERT_EQ(history.size(), 30u);  // the cap: 25 + 10 - 5 oldest
+  appendCastSamples(history, std::vector<CastSample>(10, CastSample{-1, 0, 0, 1e-3}), 30, 2048, 32);
+  ASSERT_EQ(history.size(), 30u);  // 30 blocks' weight: 25 + 10 - 5 oldest
   EXPECT_EQ(history.front().rays, 20.0);
   EXPECT_EQ(history.back().rays, -1.0);
+  // Rows of a small frame (weight 0.1) take a tenth of the room: 40 of them
+  // and 26 full rows weigh 30; the row cap holds whatever the weights.
+  appendCastSamples(history, std::vector<CastSample>(40, CastSample{-2, 0, 0, 1e-3, 0.1}), 30, 2048, 40);
+  ASSERT_EQ(history.size(), 66u);
+  EXPECT_EQ(history.front().rays, 36.0);
+  appendCastSamples(history, std::vector<CastSample>(40, CastSample{-3, 0, 0, 1e-3, 0.1}), 30, 50, 40);
+  EXPECT_EQ(history.size(), 50u);
+  // A frame's weight: its predicted variable work over 10 ms, at most 1.
+  EXPECT_DOUBLE_EQ(frameWeight(0.02), 1.0);
+  EXPECT_DOUBLE_EQ(frameWeight(0.001), 0.1);
+  EXPECT_EQ(frameWeight(0.0), 0.0);
 }
 
 TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
@@ -98,10 +109,28 @@ TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
   EXPECT_FALSE(fitFrameTerms({{16e-3, 5e-3, 14e-3}}, c));
   EXPECT_FALSE(fitFrameTerms({{16e-3, 5e-3, 14e-3}, {16e-3, 5e-3, 13e-3}}, c));
   EXPECT_EQ(c.overlap, 0.5);
+  // Weights count. Two large frames of one share of overlap that took 14 and
+  // 12 ms: the line passes through the small frame (frame_s 1 ms) and their
+  // mean of seconds - serial weighted weight / seconds^2, so the overlap is
+  // (1 ms - that mean) / 5 ms: 0.65 with the 14 ms frame weighing 10, 0.83
+  // unweighted.
+  const auto overlapFor = [](double w14) {
+    const double a = w14 / (14e-3 * 14e-3), b = 1.0 / (12e-3 * 12e-3);
+    const double mean = (a * -2e-3 + b * -4e-3) / (a + b);
+    return (1e-3 - mean) / 5e-3;
+  };
+  for (const double w14 : {10.0, 1.0}) {
+    CostModel f;
+    ASSERT_TRUE(fitFrameTerms({{4e-3, 0.0, 5e-3}, {16e-3, 5e-3, 14e-3, w14}, {16e-3, 5e-3, 12e-3}}, f));
+    EXPECT_NEAR(f.frame_s, 1e-3, 1e-12);
+    EXPECT_NEAR(f.overlap, overlapFor(w14), 1e-9);
+  }
+  EXPECT_NEAR(overlapFor(10.0), 0.648, 1e-3);
+  EXPECT_NEAR(overlapFor(1.0), 0.831, 1e-3);
   std::vector<FrameSample> history;
   for (int i = 0; i < 70; ++i) appendFrameSample(history, {double(i), 0, 1});
-  ASSERT_EQ(history.size(), kFrameHistoryCap);
-  EXPECT_EQ(history.front().serial, 70.0 - double(kFrameHistoryCap));
+  ASSERT_EQ(size_t(history.size()), size_t(kFrameHistoryWeight));
+  EXPECT_EQ(history.front().serial, 70.0 - kFrameHistoryWeight);
 }
 
 TEST(CostHistory, TheHistoriesRoundTripThroughJsonAndDamagedRowsAreDropped) {
@@ -113,8 +142,14 @@ TEST(CostHistory, TheHistoriesRoundTripThroughJsonAndDamagedRowsAreDropped) {
   const std::vector<FrameSample> frames = frameHistoryFromJson(frameHistoryJson({{16e-3, 5e-3, 14e-3}}));
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(frames[0].possible, 5e-3);
-  const nlohmann::json damaged = nlohmann::json::parse(R"([[1, 2, 3, 4], [1, 2, 3], [1, -2, 3, 4], [1, "x", 3, 4], 5])");
-  EXPECT_EQ(castHistoryFromJson(damaged).size(), 1u);
+  EXPECT_EQ(frames[0].weight, 1.0);
+  // Rows of four numbers (written before rows had weights) weigh 1.
+  const nlohmann::json damaged =
+      nlohmann::json::parse(R"([[1, 2, 3, 4], [1, 2, 3, 4, 0.25], [1, 2, 3], [1, -2, 3, 4], [1, "x", 3, 4], 5])");
+  const std::vector<CastSample> kept = castHistoryFromJson(damaged);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].weight, 1.0);
+  EXPECT_EQ(kept[1].weight, 0.25);
   EXPECT_TRUE(castHistoryFromJson(nlohmann::json::object()).empty());
 }
 

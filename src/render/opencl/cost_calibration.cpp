@@ -33,13 +33,11 @@ namespace {
 
 /// The least weight a frame gets in the running mean of refinements.
 constexpr double kMinRefitWeight = 0.1;
-/// A frame with less predicted per-ray, per-sample and per-skip work than
-/// this refits in proportion to its work.
-constexpr double kFullRefitWork = 0.01;
-
-/// What `used` predicts for a block's per-ray, per-sample and per-skip work.
-double variableSeconds(const CostModel& used, const BlockTiming& b) {
-  return b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+/// What `used` predicts for the blocks' per-ray, per-sample and per-skip work.
+double variableSeconds(const CostModel& used, const std::vector<BlockTiming>& blocks) {
+  double work = 0.0;
+  for (const BlockTiming& b : blocks) work += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+  return work;
 }
 
 double since(std::chrono::steady_clock::time_point t0) {
@@ -421,13 +419,11 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 }
 
 double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks) {
-  double work = 0.0;
-  for (const BlockTiming& b : blocks) work += variableSeconds(used, b);
   const double schedule = refits == 0 ? 1.0 : std::max(kMinRefitWeight, 1.0 / double(refits + 1));
-  return schedule * std::min(1.0, work / kFullRefitWork);
+  return schedule * frameWeight(variableSeconds(used, blocks));
 }
 
-FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s) {
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight) {
   // The frame as pipelinedSeconds sees it, from what the blocks measured.
   std::vector<double> reads, casts;
   FrameSample f;
@@ -438,13 +434,14 @@ FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s) 
   }
   f.possible = f.serial - pipelineEnd(reads, casts, kReadAheadThreads);
   f.seconds = frame_s;
+  f.weight = weight;
   return f;
 }
 
-std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks) {
+std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, double weight) {
   std::vector<CastSample> rows;
   for (const BlockTiming& b : blocks)
-    rows.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s});
+    rows.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s, weight});
   return rows;
 }
 
@@ -476,12 +473,14 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   // Every partition's blocks and frames are measurements of what a block of
   // that work, and a frame of those blocks, cost on this device; pooled (the
   // blocks with the probes) they fit the cast and the frame terms.
-  appendCastSamples(e.history, castSamples(blocks));
+  // Small frames weigh in proportion to their work (frameWeight).
+  const double weight = frameWeight(variableSeconds(used, blocks));
+  appendCastSamples(e.history, castSamples(blocks, weight));
   std::vector<CastSample> rows = probeCastSamples(e.probe);
   rows.insert(rows.end(), e.history.begin(), e.history.end());
   fitCastTerms(rows, e.model);
   if (frame_s > 0.0 && !blocks.empty()) {
-    appendFrameSample(e.frames, frameSample(blocks, frame_s));
+    appendFrameSample(e.frames, frameSample(blocks, frame_s, weight));
     fitFrameTerms(e.frames, e.model);
   }
   writeCachedModel(cachedModelPath(dev, s, key), e);

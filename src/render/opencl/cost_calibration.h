@@ -41,15 +41,12 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
                            double frame_s = 0.0, bool chosen = true);
 
 /// The blocks' casts as the history keeps them: predicted rays, samples and
-/// skipped samples, and kernel + composite + host seconds.
-std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks);
+/// skipped samples, and kernel + composite + host seconds, each of `weight`.
+std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, double weight = 1.0);
 
-/// How much a frame moves the model: the running mean's weight for frame
-/// `refits` (1 for the first, then 1/(n+1), at least 0.1), times the frame's
-/// predicted per-ray, per-sample and per-skip work over 10 ms when it has
-/// less. Small frames' blocks are mostly launch and hand-over, which those
-/// terms do not model: twenty 64x64 renders at full weight moved the
-/// per-sample term by 1.7x, and the next large frames were priced by it.
+/// How much a frame moves the byte terms: the running mean's weight for
+/// frame `refits` (1 for the first, then 1/(n+1), at least 0.1), times the
+/// frame's weight by its predicted work (frameWeight, cost_history.h).
 double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks);
 
 /// The refinement's arithmetic for the page-cache, disk and upload terms:
@@ -64,8 +61,9 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 
 /// A frame as the frame terms' fit sees it (cost_history.h): the blocks'
 /// measured reads (io_s) and casts (the rest) in cast order, serial and
-/// through the ideal pipeline, and `frame_s`, the frame's wall time.
-FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s);
+/// through the ideal pipeline, and `frame_s`, the frame's wall time, of
+/// `weight`.
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight = 1.0);
 
 /// The disk's terms from one frame's blocks that read from disk: each
 /// block's read (io_s less its page-cache bytes at cache_byte_s) as
