@@ -94,6 +94,7 @@ struct Renderer::Impl {
     };
     std::vector<Timed> timed;
     std::vector<BlockWork> work;  ///< per leaf, the model's work for this frame's view (RenderPlan::leaf_work)
+    bool priced = false;          ///< `work` is this frame's: its blocks may refine the model
     RenderStats st;
     std::chrono::steady_clock::time_point start;
     uint64_t read0 = 0, uploaded0 = 0;
@@ -119,12 +120,14 @@ struct Renderer::Impl {
   std::vector<uint8_t> saturating;  ///< per leaf: may turn a ray opaque (ert) on its own
   std::map<int, std::shared_ptr<const BlockCells>> cells;  ///< per residency key, kept across frames
   bool first = true;
+  double price_s = 0.0;       ///< what pricing the last priced frame's view took
+  double last_frame_s = 0.0;  ///< the last frame's wall time
 
   Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const RenderSettings& settings);
   void allocateDevice();
   void openCaches();
   void findSaturating();
-  Frame beginFrame(const CameraSpec& camera);
+  Frame beginFrame(const CameraSpec& camera, bool stats);
   void cull(Frame& f);
   bool placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const;
   void gateOcclusion(Frame& f);
@@ -244,13 +247,22 @@ void Renderer::Impl::findSaturating() {
   }
 }
 
-Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera) {
+Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool stats) {
   Frame f;
   f.start = std::chrono::steady_clock::now();
   const VolumeInfo& v = src.info();
   f.rc = resolveCamera(camera, v, s.width, s.height);
   f.cam = toDevice(f.rc, v);
-  if (plan.leaf_work) f.work = plan.leaf_work(f.rc);
+  // Pricing the frame's own view is O(bricks) (~0.5 us a brick here, where
+  // a GPU may cast a brick in a few): a later frame does it while that
+  // costs under 5% of a frame, or when its stats are asked for. A frame not
+  // priced so keeps the first view's figures and refines nothing.
+  if (plan.leaf_work && (first || stats || price_s <= 0.05 * last_frame_s)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f.work = plan.leaf_work(f.rc);
+    f.priced = true;
+    price_s = seconds(t0);
+  }
   for (const auto& c : caches) f.read0 += c->bytesRead(), f.io0 += c->ioSeconds();
   f.uploaded0 = residency->bytesUploaded();
   cl::CommandQueue& q = dev.queue();
@@ -591,7 +603,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   // the model for the next render's choice by the partition rendered last
   // (out of core, semi after uniform 128^3 blocks was planned with their
   // per-block figures and chose 3 blocks one run, 42 the next).
-  if (!s.cost && !(s.block_cost_s > 0.0))
+  if (!s.cost && !(s.block_cost_s > 0.0) && f.priced)
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
                           s.partition == "semi");
   if (stats) {
@@ -620,6 +632,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
     *stats = st;
   }
   first = false;
+  last_frame_s = seconds(f.start);
   return img;
 }
 
@@ -637,7 +650,7 @@ const RenderPlan& Renderer::plan() const { return impl_->plan; }
 
 ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   Impl& r = *impl_;
-  Impl::Frame f = r.beginFrame(camera);
+  Impl::Frame f = r.beginFrame(camera, stats != nullptr);
   r.cull(f);
   Prefetcher::Plan pp;
   pp.count = f.tasks.size();
