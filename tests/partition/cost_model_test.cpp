@@ -278,6 +278,16 @@ TEST(CostModel, RefinementMovesTheByteTermsTowardsWhatBlocksMeasured) {
   EXPECT_EQ(disk, 0.0);
   EXPECT_NEAR(counted.read_op_s, 8e-5, 1e-15);
   EXPECT_EQ(counted.read_byte_s, used.read_byte_s);
+  // Blocks mostly in the page cache (one brick of 20 on disk, a twentieth of
+  // a read each) do not time the disk: their copies' excess over the
+  // page-cache term, 1e-4 s a block, had made 1e-3 s a read.
+  for (BlockTiming& b : blocks)
+    b.bytes_read = 10000, b.bytes_cached = 190000, b.disk_reads = 0.05,
+    b.io_s = 190000 * used.cache_byte_s + 1e-4;
+  const CostModel mostly_cached = refinedCostModel(used, used, blocks, 1.0, &disk);
+  EXPECT_EQ(mostly_cached.read_op_s, used.read_op_s);
+  EXPECT_EQ(disk, 0.0);
+  EXPECT_EQ(mostly_cached.cache_byte_s, used.cache_byte_s) << "a frame that read from disk does not time the page cache";
 }
 
 TEST(CostModel, AFramesRefitWeightFollowsTheScheduleAndShrinksWithItsWork) {

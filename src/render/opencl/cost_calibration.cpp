@@ -356,13 +356,13 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 }
 
 bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, double& per_read, double& per_byte) {
-  // y_i = a r_i + k b_i over the blocks that read from disk, least squares
+  // y_i = a r_i + k b_i over the blocks read mostly from disk, least squares
   // weighted 1 / y_i^2 (relative error), a >= 0 and k > 0.
   double Srr = 0, Srb = 0, Sbb = 0, Sry = 0, Sby = 0;
   int n = 0;
   for (const BlockTiming& b : blocks) {
     const double y = b.io_s - double(b.bytes_cached) * cache_byte_s;
-    if (!(b.bytes_read > 0 && b.disk_reads > 0.0 && y > 0.0)) continue;
+    if (!(b.bytes_read > 0 && b.bytes_read >= b.bytes_cached && b.disk_reads > 0.0 && y > 0.0)) continue;
     const double w = 1.0 / (y * y), r = b.disk_reads, x = double(b.bytes_read);
     Srr += w * r * r, Srb += w * r * x, Sbb += w * x * x, Sry += w * r * y, Sby += w * x * y;
     ++n;
@@ -381,13 +381,22 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // What the frame measured against what `used` predicted, per group of
   // terms: the reads; the uploads. (The cast terms are fitted to the history
   // of blocks: castSamples, fitCastTerms.)
+  // The disk's terms are timed by the blocks read mostly from disk: a
+  // block of one brick on disk among many in the page cache is its cached
+  // bytes' copy, and whatever that took beyond the page-cache term, shared
+  // over a hundredth of a read, had set read_op_s to 35 ms.
   double io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
+  bool any_disk = false;
   for (const BlockTiming& b : blocks) {
-    if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0) {
+    any_disk |= b.bytes_read > 0;
+    if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0 && b.bytes_read >= b.bytes_cached) {
       io += b.io_s;
       cached += double(b.bytes_cached);
       read += double(b.bytes_read);
       disk_reads += b.disk_reads;
+    } else if (b.io_s > 0 && b.bytes_read == 0 && b.bytes_cached > 0) {
+      io += b.io_s;
+      cached += double(b.bytes_cached);
     }
     if (b.upload_s > 0 && b.bytes_uploaded > 0) up += b.upload_s, up_bytes += double(b.bytes_uploaded);
   }
@@ -396,7 +405,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
     if (std::isfinite(fit) && fit > 0.0) term = (1.0 - weight) * term + weight * fit;
   };
   // Frames with under 0.1 ms of a kind of work are too short to time it.
-  if (read == 0.0 && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
+  if (!any_disk && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
   // From disk, where the frame counted its reads: blocks of different reads
   // and bytes fit both terms (fitDiskTerms: what the disk does under this
   // pattern, not O_DIRECT's long reads); else the bandwidth stays what
@@ -405,12 +414,12 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // disk's seconds per byte.
   const double from_disk = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) : 0.0;
   double fit = 0.0;
-  if (from_disk > 0.0 && disk_reads > 0.0) {
+  if (from_disk > 0.0 && disk_reads >= 1.0) {
     double per_read = 0.0;
     if (!fitDiskTerms(blocks, c.cache_byte_s, per_read, fit))
       per_read = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads, fit = 0.0;
     c.read_op_s = (1.0 - weight) * c.read_op_s + weight * per_read;
-  } else if (from_disk > 0.0) {
+  } else if (from_disk > 0.0 && disk_reads == 0.0) {
     fit = from_disk / read;
   }
   if (disk_fit) *disk_fit = fit;

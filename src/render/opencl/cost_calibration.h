@@ -52,10 +52,12 @@ double refitWeight(int refits, const CostModel& used, const std::vector<BlockTim
 /// The refinement's arithmetic for the page-cache, disk and upload terms:
 /// `current` moved by `weight` (0..1) towards what `blocks` measured against
 /// `used`'s predictions; `disk_fit` (if given) receives the disk's seconds
-/// per byte the frame measured, 0 when it read nothing from disk. Where it
-/// counted its reads, fitDiskTerms gives that figure and read_op_s; where
-/// that fit fails, 0, and what the reads took over the disk's bandwidth,
-/// `used.read_byte_s`, refits read_op_s per read.
+/// per byte the frame measured, 0 when it read nothing from disk. The disk
+/// terms are timed by the blocks read mostly from disk. Where they counted
+/// their reads, fitDiskTerms gives that figure and read_op_s; where that fit
+/// fails, 0, and what the reads took over the disk's bandwidth,
+/// `used.read_byte_s`, refits read_op_s per read, if they add up to one
+/// whole read or more.
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit = nullptr);
 
@@ -65,7 +67,8 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 /// `weight`.
 FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight = 1.0);
 
-/// The disk's terms from one frame's blocks that read from disk: each
+/// The disk's terms from one frame's blocks read mostly from disk (no fewer
+/// bytes from disk than from the page cache): each
 /// block's read (io_s less its page-cache bytes at cache_byte_s) as
 /// per_read * disk_reads + per_byte * bytes_read, least squares in relative
 /// error (per_read >= 0, per_byte > 0). False unless three or more such
