@@ -1,4 +1,5 @@
-// The cast terms fitted to a history of measured blocks.
+// The cost model's cast and frame terms fitted to histories of measured
+// blocks and frames.
 #include "partition/cost_history.h"
 
 #include <algorithm>
@@ -33,11 +34,15 @@ void appendCastSamples(std::vector<CastSample>& history, const std::vector<CastS
   dropOldest(history, cap_weight, cap_rows);
 }
 
-double frameWeight(double variable_s) { return std::clamp(variable_s / 0.01, 0.0, 1.0); }
+double frameWeight(double variable_s) {
+  constexpr double kFullWeightWork = 0.01;  // 10 ms of per-ray, per-sample and per-skip work
+  return std::clamp(variable_s / kFullWeightWork, 0.0, 1.0);
+}
 
 std::vector<CastSample> probeCastSamples(const CostModel& probe) {
   // The calibration's scenes (cost_calibration.cpp): 64x64 rays at step 0.5
-  // through 64 voxels of depth, through 4, and through 64 empty but for a corner.
+  // through 64 voxels of depth, through 4, and through 64 voxels empty but
+  // for a corner cell.
   const double rays = 64.0 * 64.0;
   std::vector<CastSample> rows = {{rays, rays * 128.0, 0.0}, {rays, rays * 8.0, 0.0}, {rays, 0.0, rays * 128.0},
                                   {0.0, 0.0, 0.0}};
