@@ -125,9 +125,10 @@ if(CLVR_BUILD_TOOLS)
   set_tests_properties(PeerBench.QuickRunMatchesVtk PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300)
   # The partition benchmark's quick modes: in core, and out of core from
   # stores with a 2-frame turntable (caches not dropped); every partition
-  # must render every scene.
+  # must render every scene, and --stats keeps one line per in-core frame
+  # (3 scenes x 4 partitions x 1 round), each with its blocks' predictions.
   add_test(NAME PartitionCompare.QuickRunsInCoreAndOutOfCore
-    COMMAND sh -c "$<TARGET_FILE:partition_compare> --quick > pc.txt && $<TARGET_FILE:partition_compare> --quick --ooc pc-ooc --csv pc-ooc.csv > pc-ooc.txt && cat pc.txt pc-ooc.txt && test $(grep -c ',' pc-ooc.csv) -eq 16 && ! grep -q 'too small' pc-ooc.txt"
+    COMMAND sh -c "$<TARGET_FILE:partition_compare> --quick --stats pc.jsonl > pc.txt && test $(grep -c '\"frame_predicted_s\"' pc.jsonl) -eq 12 && test $(wc -l < pc.jsonl) -eq 12 && $<TARGET_FILE:partition_compare> --quick --ooc pc-ooc --csv pc-ooc.csv > pc-ooc.txt && cat pc.txt pc-ooc.txt && test $(grep -c ',' pc-ooc.csv) -eq 16 && ! grep -q 'too small' pc-ooc.txt"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(PartitionCompare.QuickRunsInCoreAndOutOfCore PROPERTIES LABELS opencl)
 endif()
