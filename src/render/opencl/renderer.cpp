@@ -598,11 +598,12 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   for (const auto& b : f.timed) works.push_back(b.work);
   st.frame_predicted_s = pipelinedSeconds(plan.cost, works);
   // A partition forced for comparison (--partition octree, uniform:E) adds
-  // its blocks to the history the cast terms are fitted to, but moves no
-  // other term: the running means of reads, uploads and overlap would tune
-  // the model for the next render's choice by the partition rendered last
-  // (out of core, semi after uniform 128^3 blocks was planned with their
-  // per-block figures and chose 3 blocks one run, 42 the next).
+  // its blocks and its frame to the histories the cast and frame terms are
+  // fitted to, but moves no byte term: those running means would tune the
+  // model for the next render's choice by the partition rendered last (out
+  // of core, semi after uniform 128^3 blocks was planned with their
+  // per-block figures and chose 3 blocks one run, 42 the next). A frame
+  // whose view was not priced would feed the histories stale work.
   if (!s.cost && !(s.block_cost_s > 0.0) && f.priced)
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
                           s.partition == "semi");
