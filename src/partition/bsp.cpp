@@ -78,14 +78,19 @@ double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits) {
 namespace {
 
 void predictLeaf(BspLeaf& l, const BrickSource& src, const PartitionLimits& limits) {
-  l.work = blockWork(src, limits, l.bricks);
+  l.work = leafWork(src, limits, l.bricks, &l.reach);
   l.predicted_s = predictSeconds(limits.cost, l.work);
-  l.reach = limits.view && limits.view->attenuated() ? limits.view->reach(l.bricks) : -1.0;
-  // As the renderer gates it (composite mode, where reach is known).
-  l.work.gated = l.reach >= 0.0 && l.reach < kHiddenReach;
 }
 
 }  // namespace
+
+BlockWork leafWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks, double* reach) {
+  BlockWork w = blockWork(src, limits, bricks);
+  *reach = limits.view && limits.view->attenuated() ? limits.view->reach(bricks) : -1.0;
+  // As the renderer gates it (composite mode, where reach is known).
+  w.gated = *reach >= 0.0 && *reach < kHiddenReach;
+  return w;
+}
 
 void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits) {
   for (BspLeaf& l : tree.leaves)

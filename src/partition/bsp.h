@@ -130,6 +130,10 @@ double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits);
 /// The cost model's work for a block of `bricks` (its bytes, and with
 /// limits.view its rays, samples and reads for that view).
 BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks);
+/// blockWork of a leaf, gated as the renderer gates it: `reach` receives
+/// ViewWork::reach of its bricks where limits.view knows attenuation (else
+/// -1), and the work is gated when that is below kHiddenReach.
+BlockWork leafWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks, double* reach);
 /// Fills every non-empty leaf's `work`, `predicted_s` and `reach` (any
 /// partition; buildBsp's leaves come predicted).
 void predictLeaves(BspTree& tree, const BrickSource& src, const PartitionLimits& limits);

@@ -185,12 +185,9 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
           PartitionLimits l;
           l.view = &frame_view;
           std::vector<BlockWork> work(boxes.size());
+          double reach = 0.0;
           for (size_t i = 0; i < boxes.size(); ++i)
-            if (boxes[i].count() > 0) {
-              work[i] = blockWork(src, l, boxes[i]);
-              const double reach = frame_view.attenuated() ? frame_view.reach(boxes[i]) : -1.0;
-              work[i].gated = reach >= 0.0 && reach < kHiddenReach;  // as predictLeaf has it
-            }
+            if (boxes[i].count() > 0) work[i] = leafWork(src, l, boxes[i], &reach);
           return work;
         };
       }
