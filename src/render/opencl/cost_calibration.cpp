@@ -215,6 +215,9 @@ struct CachedModel {
   CostModel probe;
   std::vector<CastSample> history;
   std::vector<FrameSample> frames;
+  std::filesystem::path path;  ///< its disk cache file (cachedModelPath), empty for none
+  std::chrono::steady_clock::time_point written;  ///< when last written
+  bool unwritten = false;      ///< refined since
 };
 
 bool readCachedModel(const std::filesystem::path& path, CachedModel& m) {
@@ -267,6 +270,10 @@ struct Models {
   std::mutex mutex;
   std::map<std::string, CachedModel> by_key;
   std::map<std::string, double> disk_by_store;  ///< read_byte_s by bricks.bin path
+  ~Models() {  // what the last second of frames refined, at the process's exit
+    for (const auto& [key, e] : by_key)
+      if (e.unwritten) writeCachedModel(e.path, e);
+  }
 };
 Models& models() {
   static Models m;
@@ -351,6 +358,7 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
     e.model = e.probe = measureComputeCosts(dev, s);
     writeCachedModel(path, e);
   }
+  e.path = path;
   m.by_key[key] = e;
   return e.model;
 }
@@ -492,7 +500,16 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
     appendFrameSample(e.frames, frameSample(blocks, frame_s, weight));
     fitFrameTerms(e.frames, e.model);
   }
-  writeCachedModel(cachedModelPath(dev, s, key), e);
+  // Written at most once a second (and at exit): each write serialises the
+  // histories (40-150 KB) under the models' lock, which a turntable of tens
+  // of frames a second would pay every frame.
+  const auto now = std::chrono::steady_clock::now();
+  if (now - e.written >= std::chrono::seconds(1)) {  // the first refinement of the process writes
+    writeCachedModel(e.path, e);
+    e.written = now, e.unwritten = false;
+  } else {
+    e.unwritten = true;
+  }
 }
 
 }  // namespace clvr
