@@ -85,14 +85,16 @@ bool solve(std::array<std::array<double, kTerms>, kTerms>& a, std::array<double,
 
 }  // namespace
 
-bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c) {
+bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
+  // The rows that count, each with its weight in relative error.
+  std::vector<std::pair<const CastSample*, double>> rows;
+  for (const CastSample& r : all)
+    if (r.seconds > 0.0 && r.weight > 0.0) rows.push_back({&r, r.weight / (r.seconds * r.seconds)});
   // Columns scaled to unit weighted norm, so one pivot threshold suits terms
   // of 1e-4 s per block and 1e-9 s per sample alike.
   std::array<double, kTerms> scale{};
-  for (const CastSample& r : rows) {
-    if (!(r.seconds > 0.0) || !(r.weight > 0.0)) continue;
-    const double w = r.weight / (r.seconds * r.seconds);
-    const auto x = columns(r);
+  for (const auto& [r, w] : rows) {
+    const auto x = columns(*r);
     for (int j = 0; j < kTerms; ++j) scale[j] += w * x[j] * x[j];
   }
   for (double& s : scale) s = s > 0.0 ? std::sqrt(s) : 0.0;
@@ -110,13 +112,11 @@ bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c) {
     if (!usable) continue;
     std::array<std::array<double, kTerms>, kTerms> a{};
     std::array<double, kTerms> b{};
-    for (const CastSample& r : rows) {
-      if (!(r.seconds > 0.0) || !(r.weight > 0.0)) continue;
-      const double w = r.weight / (r.seconds * r.seconds);
-      const auto x = columns(r);
+    for (const auto& [r, w] : rows) {
+      const auto x = columns(*r);
       for (int p = 0; p < k; ++p) {
         const double xp = x[term[p]] / scale[term[p]];
-        b[p] += w * xp * r.seconds;
+        b[p] += w * xp * r->seconds;
         for (int q = 0; q < k; ++q) a[p][q] += w * xp * x[term[q]] / scale[term[q]];
       }
     }
@@ -125,13 +125,12 @@ bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c) {
     bool feasible = true;
     for (int p = 0; p < k; ++p) feasible &= std::isfinite(b[p]) && b[p] >= 0.0, t[term[p]] = b[p] / scale[term[p]];
     if (!feasible) continue;
-    double residual = 0.0;
-    for (const CastSample& r : rows) {
-      if (!(r.seconds > 0.0) || !(r.weight > 0.0)) continue;
-      const auto x = columns(r);
+    double residual = 0.0;  // sum of weight x (relative error)^2
+    for (const auto& [r, w] : rows) {
+      const auto x = columns(*r);
       double pred = 0.0;
       for (int j = 0; j < kTerms; ++j) pred += t[j] * x[j];
-      residual += r.weight * std::pow((pred - r.seconds) / r.seconds, 2);
+      residual += w * (pred - r->seconds) * (pred - r->seconds);
     }
     if (residual < best) best = residual, fit = t;
   }

@@ -1,10 +1,10 @@
 // The cost model's cast terms (per block, ray, sample and skipped sample)
 // and its frame terms (overlap, per frame) fitted to histories of measured
-// blocks and frames, pooled over frames, scenes and partitions. One frame's blocks rarely separate the terms
-// (within a scene rays, samples and skips grow together), so a per-frame
-// refit can only scale them by one factor and keeps the calibration probes'
-// proportions for good; blocks of many frames and shapes determine each
-// term. The probes stay in the fit as pinned rows, a prior for what the
+// blocks and frames, pooled over frames, scenes and partitions. One frame's
+// blocks rarely separate the terms (within a scene rays, samples and skips
+// grow together), so a per-frame refit can only scale them by one factor
+// and keeps the calibration probes' proportions for good; blocks of many
+// frames and shapes determine each term. The probes stay in the fit as pinned rows, a prior for what the
 // history does not determine.
 #pragma once
 

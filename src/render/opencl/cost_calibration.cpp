@@ -392,7 +392,7 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // The disk's terms are timed by the blocks read mostly from disk: a
   // block of one brick on disk among many in the page cache is its cached
   // bytes' copy, and whatever that took beyond the page-cache term, shared
-  // over a hundredth of a read, had set read_op_s to 35 ms.
+  // over a small share of one read, had set read_op_s to 35 ms.
   double io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
   bool any_disk = false;
   for (const BlockTiming& b : blocks) {
