@@ -15,10 +15,11 @@
 // terms for the semi-adaptive partition (where the model errs) and for every
 // partition of at most 16 blocks, and out of core every round of every
 // partition; --scene S keeps the scenes whose name
-// contains S (out of core). --stats FILE writes every in-core frame's
-// --stats JSON, one line a frame, with its scene, partition and round.
+// contains S (out of core). --stats FILE writes every frame's --stats JSON,
+// one line a frame, with its scene, partition and round (out of core also
+// its frame of the turntable).
 //   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE] [--stats FILE]
-//                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]
+//                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE] [--stats FILE]]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -191,7 +192,8 @@ std::unique_ptr<StoreSource> storeOf(const std::string& dir, const RegionReader&
 /// The out-of-core comparison: each scene from disk, every partition, an
 /// F-frame turntable, cold page cache per partition.
 int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int frames, int repeats,
-                 const std::string& csv_path, const std::string& only, bool print_rounds) {
+                 const std::string& csv_path, const std::string& only, bool print_rounds,
+                 std::FILE* stats_file) {
   DeviceContext dev;
   std::filesystem::create_directories(dir);
   struct OocScene {
@@ -243,7 +245,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     double first = 0, all = 0, pred = 0, meas = 0, err = 0, frame_err = 0;
     uint64_t read = 0, uploaded = 0;
   };
-  const auto turntableRun = [&](const OocScene& sc, const std::string& p) {
+  const auto turntableRun = [&](const OocScene& sc, const std::string& p, int round) {
     const uint64_t bytes = sc.store->info().bytes();
     RenderSettings s;
     s.width = s.height = 256;
@@ -263,6 +265,11 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         RenderStats st;
         r.render(cams[k], &st);
         if (print_rounds && p == "semi" && k < 2) printBlocks(st);
+        if (stats_file) {
+          nlohmann::json j = st.toJson();
+          j["scene"] = sc.name, j["partition"] = p, j["round"] = round, j["frame"] = k;
+          std::fprintf(stats_file, "%s\n", j.dump().c_str());
+        }
         if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.frame_predicted_s,
                     run.meas = measuredBlocks(st), run.err = medianBlockError(st), run.frame_err = frameError(st);
         run.all += st.total_s;
@@ -286,7 +293,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // Each round in its own order (as in core).
     for (int round = 0; round < repeats; ++round)
       for (const size_t k : roundOrder(partitions.size(), round)) {
-        runs[k].push_back(turntableRun(sc, partitions[k]));
+        runs[k].push_back(turntableRun(sc, partitions[k], round));
         const Run& r = runs[k].back();
         if (print_rounds)
           std::printf("  round %d %-12s %3d blocks, first %.4f s (predicted %.4f), turntable %.4f s, %llu B read, "
@@ -332,7 +339,7 @@ static int compareMain(int argc, char** argv) {
   const auto usage = [](std::FILE* to) {
     std::fprintf(to,
                  "usage: partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE] [--stats FILE]\n"
-                 "                         [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE]]\n");
+                 "                         [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE] [--stats FILE]]\n");
   };
   for (int i = 1; i < argc; ++i) {
     const bool has = i + 1 < argc;
@@ -355,11 +362,17 @@ static int compareMain(int argc, char** argv) {
   // Before any store is written under DIR: a missing real volume stops the run at once.
   if (!real.empty() && !std::filesystem::is_regular_file(real))
     throw InputError(fmt("--real '", real, "': no such file"));
-  if (!ooc.empty()) return runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks);
+  std::FILE* stats_file = stats.empty() ? nullptr : std::fopen(stats.c_str(), "w");
+  if (!stats.empty() && !stats_file) throw InputError(fmt("--stats '", stats, "': cannot write"));
+  if (!ooc.empty()) {
+    const int rc = runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks,
+                                stats_file);
+    if (stats_file) std::fclose(stats_file);
+    return rc;
+  }
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
     std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread\n");
-  std::FILE* stats_file = stats.empty() ? nullptr : std::fopen(stats.c_str(), "w");
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
               dev.limits().name.c_str(), (long long)n, repeats);
