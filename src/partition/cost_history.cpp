@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace clvr {
 
@@ -83,26 +84,45 @@ bool solve(std::array<std::array<double, kTerms>, kTerms>& a, std::array<double,
   return true;
 }
 
-}  // namespace
+double predicted(const std::array<double, kTerms>& t, const CastSample& r) {
+  const auto x = columns(r);
+  double p = 0.0;
+  for (int j = 0; j < kTerms; ++j) p += t[j] * x[j];
+  return p;
+}
 
-bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
-  // The rows that count, each with its weight in relative error.
-  std::vector<std::pair<const CastSample*, double>> rows;
-  for (const CastSample& r : all)
-    if (r.seconds > 0.0 && r.weight > 0.0) rows.push_back({&r, r.weight / (r.seconds * r.seconds)});
-  // Columns scaled to unit weighted norm, so one pivot threshold suits terms
-  // of 1e-4 s per block and 1e-9 s per sample alike.
-  std::array<double, kTerms> scale{};
-  for (const auto& [r, w] : rows) {
-    const auto x = columns(*r);
-    for (int j = 0; j < kTerms; ++j) scale[j] += w * x[j] * x[j];
+/// The weighted least squares of targets ~ columns(rows), as its normal
+/// equations over the scaled columns (gram = X'WX, moment = X'Wt) and
+/// sum(w t^2): one pass over the rows serves every subset of terms.
+struct NormalEquations {
+  std::array<std::array<double, kTerms>, kTerms> gram{};
+  std::array<double, kTerms> moment{};
+  double targets2 = 0.0;
+};
+
+NormalEquations normalEquations(const std::vector<const CastSample*>& rows, const std::vector<double>& targets,
+                                const std::vector<double>& weights, const std::array<double, kTerms>& scale) {
+  NormalEquations n;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    auto x = columns(*rows[i]);
+    for (int j = 0; j < kTerms; ++j) x[j] = scale[j] > 0.0 ? x[j] / scale[j] : 0.0;
+    for (int p = 0; p < kTerms; ++p) {
+      n.moment[p] += weights[i] * x[p] * targets[i];
+      for (int q = 0; q < kTerms; ++q) n.gram[p][q] += weights[i] * x[p] * x[q];
+    }
+    n.targets2 += weights[i] * targets[i] * targets[i];
   }
-  for (double& s : scale) s = s > 0.0 ? std::sqrt(s) : 0.0;
-  // Non-negative least squares with four unknowns: the least-squares fit on
-  // every subset of the terms (the others held at zero), the best of those
-  // whose terms are all non-negative. Exact, and 15 small solves.
+  return n;
+}
+
+/// The non-negative least-squares fit from its normal equations: the
+/// least-squares fit on every subset of the terms (the others held at
+/// zero), the best of those whose terms are all non-negative. Exact, and 15
+/// small solves. Empty when no subset is determined and non-negative.
+std::optional<std::array<double, kTerms>> nonNegativeFit(const NormalEquations& n,
+                                                         const std::array<double, kTerms>& scale) {
   double best = std::numeric_limits<double>::infinity();
-  std::array<double, kTerms> fit{};
+  std::optional<std::array<double, kTerms>> fit;
   for (int mask = 1; mask < (1 << kTerms); ++mask) {
     std::array<int, kTerms> term{};
     int k = 0;
@@ -112,30 +132,75 @@ bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
     if (!usable) continue;
     std::array<std::array<double, kTerms>, kTerms> a{};
     std::array<double, kTerms> b{};
-    for (const auto& [r, w] : rows) {
-      const auto x = columns(*r);
-      for (int p = 0; p < k; ++p) {
-        const double xp = x[term[p]] / scale[term[p]];
-        b[p] += w * xp * r->seconds;
-        for (int q = 0; q < k; ++q) a[p][q] += w * xp * x[term[q]] / scale[term[q]];
-      }
+    for (int p = 0; p < k; ++p) {
+      b[p] = n.moment[term[p]];
+      for (int q = 0; q < k; ++q) a[p][q] = n.gram[term[p]][term[q]];
     }
     if (!solve(a, b, k)) continue;
-    std::array<double, kTerms> t{};
     bool feasible = true;
-    for (int p = 0; p < k; ++p) feasible &= std::isfinite(b[p]) && b[p] >= 0.0, t[term[p]] = b[p] / scale[term[p]];
+    for (int p = 0; p < k; ++p) feasible &= std::isfinite(b[p]) && b[p] >= 0.0;
     if (!feasible) continue;
-    double residual = 0.0;  // sum of weight x (relative error)^2
-    for (const auto& [r, w] : rows) {
-      const auto x = columns(*r);
-      double pred = 0.0;
-      for (int j = 0; j < kTerms; ++j) pred += t[j] * x[j];
-      residual += w * (pred - r->seconds) * (pred - r->seconds);
+    // The weighted sum of squares at the subset's solution x: sum(w t^2) -
+    // x'moment (the normal equations make x'Gx = x'moment).
+    double residual = n.targets2;
+    for (int p = 0; p < k; ++p) residual -= b[p] * n.moment[term[p]];
+    if (residual < best) {
+      best = residual;
+      std::array<double, kTerms> t{};
+      for (int p = 0; p < k; ++p) t[term[p]] = b[p] / scale[term[p]];
+      fit = t;
     }
-    if (residual < best) best = residual, fit = t;
   }
-  if (!std::isfinite(best)) return false;
-  c.block_s = fit[0], c.ray_s = fit[1], c.sample_s = fit[2], c.skip_s = fit[3];
+  return fit;
+}
+
+}  // namespace
+
+LogErrorRow logErrorRow(double seconds, double predicted) {
+  // Linearised at the prediction p, log(p') ~ log(p) + (p' - p) / p, so
+  // (log p' - log y)^2 ~ (p' - p (1 + log(y / p)))^2 / p^2. A prediction of
+  // under a thousandth of the measurement (or none) counts as that.
+  const double p = std::max(predicted, 1e-3 * seconds), log_ratio = std::log(seconds / p);
+  return {p * (1.0 + log_ratio), 1.0 / (p * p), log_ratio * log_ratio};
+}
+
+bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
+  std::vector<const CastSample*> rows;
+  for (const CastSample& r : all)
+    if (r.seconds > 0.0 && r.weight > 0.0) rows.push_back(&r);
+  // Columns scaled to unit norm in relative error, so one pivot threshold
+  // suits terms of 1e-4 s per block and 1e-9 s per sample alike.
+  std::array<double, kTerms> scale{};
+  for (const CastSample* r : rows) {
+    const auto x = columns(*r);
+    for (int j = 0; j < kTerms; ++j) scale[j] += r->weight * x[j] * x[j] / (r->seconds * r->seconds);
+  }
+  for (double& s : scale) s = s > 0.0 ? std::sqrt(s) : 0.0;
+  // Gauss-Newton on the squared log error, from predictions equal to the
+  // measurements (whose step is the least squares of relative error).
+  std::vector<LogErrorRow> at(rows.size()), next_at(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) at[i] = logErrorRow(rows[i]->seconds, rows[i]->seconds);
+  std::vector<double> targets(rows.size()), weights(rows.size());
+  std::optional<std::array<double, kTerms>> fit;
+  double error = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < kLogFitPasses; ++pass) {
+    for (size_t i = 0; i < rows.size(); ++i) targets[i] = at[i].target, weights[i] = rows[i]->weight * at[i].weight;
+    const auto next = nonNegativeFit(normalEquations(rows, targets, weights, scale), scale);
+    if (!next) break;
+    double e = 0.0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      next_at[i] = logErrorRow(rows[i]->seconds, predicted(*next, *rows[i]));
+      e += rows[i]->weight * next_at[i].squared_error;
+    }
+    if (!(e < error)) break;  // converged (or a step that does not help)
+    bool moved = !fit;
+    for (int j = 0; fit && j < kTerms; ++j) moved |= std::abs((*next)[j] - (*fit)[j]) > 1e-9 * (*next)[j];
+    fit = next, error = e;
+    at.swap(next_at);
+    if (!moved) break;  // converged: Gauss-Newton's error is the square of its last step
+  }
+  if (!fit) return false;
+  c.block_s = (*fit)[0], c.ray_s = (*fit)[1], c.sample_s = (*fit)[2], c.skip_s = (*fit)[3];
   return true;
 }
 
@@ -145,28 +210,25 @@ void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f, 
   dropOldest(history, cap_weight, cap_rows);
 }
 
-bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c) {
-  // seconds - serial = frame_s - overlap possible: a line in `possible`,
-  // weighted 1 / seconds^2. The objective is a convex quadratic over the box
-  // frame_s >= 0, 0 <= overlap <= 1, so its minimum is the free one or lies
-  // on an edge (frame_s = 0, overlap = 0 or overlap = 1), each a 1D fit.
+namespace {
+
+/// The least squares of r_i ~ frame_s - overlap possible_i, weighted w_i,
+/// over the box frame_s >= 0, 0 <= overlap <= 1: a convex quadratic, so its
+/// minimum is the free one or lies on an edge (frame_s = 0, overlap = 0 or
+/// overlap = 1), each a 1D fit. Empty unless frames of different shares of
+/// possible overlap determine both terms.
+std::optional<std::pair<double, double>> boxedFrameFit(const std::vector<const FrameSample*>& frames,
+                                                      const std::vector<double>& r, const std::vector<double>& w) {
   double W = 0, Sp = 0, Spp = 0, Sr = 0, Spr = 0;
-  int n = 0;
-  const auto usable = [](const FrameSample& f) {
-    return f.seconds > 0.0 && f.serial > 0.0 && f.possible >= 0.0 && f.weight > 0.0;
-  };
-  for (const FrameSample& f : frames) {
-    if (!usable(f)) continue;
-    const double w = f.weight / (f.seconds * f.seconds), r = f.seconds - f.serial;
-    W += w, Sp += w * f.possible, Spp += w * f.possible * f.possible, Sr += w * r, Spr += w * f.possible * r;
-    ++n;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const double p = frames[i]->possible;
+    W += w[i], Sp += w[i] * p, Spp += w[i] * p * p, Sr += w[i] * r[i], Spr += w[i] * p * r[i];
   }
   const double det = W * Spp - Sp * Sp;
-  if (n < 2 || !(det > 1e-9 * W * Spp)) return false;
+  if (frames.size() < 2 || !(det > 1e-9 * W * Spp)) return std::nullopt;
   const auto residual = [&](double fs, double ov) {
     double e = 0.0;
-    for (const FrameSample& f : frames)
-      if (usable(f)) e += f.weight * std::pow((fs + f.serial - ov * f.possible - f.seconds) / f.seconds, 2);
+    for (size_t i = 0; i < frames.size(); ++i) e += w[i] * std::pow(fs - ov * frames[i]->possible - r[i], 2);
     return e;
   };
   // The free fit: frame_s = a, overlap = -k for the line r = a + k p.
@@ -177,11 +239,50 @@ bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c) {
       {std::max(0.0, (Sr + Sp) / W), 1.0}};                // overlap = 1
   if (a >= 0.0 && -k >= 0.0 && -k <= 1.0) candidates.push_back({a, -k});
   double best = std::numeric_limits<double>::infinity();
+  std::optional<std::pair<double, double>> fit;
   for (const auto& [fs, ov] : candidates) {
     const double e = residual(fs, ov);
-    if (e < best) best = e, c.frame_s = fs, c.overlap = ov;
+    if (e < best) best = e, fit = {fs, ov};
   }
-  return std::isfinite(best);
+  return fit;
+}
+
+}  // namespace
+
+bool fitFrameTerms(const std::vector<FrameSample>& all, CostModel& c) {
+  std::vector<const FrameSample*> frames;
+  for (const FrameSample& f : all)
+    if (f.seconds > 0.0 && f.serial > 0.0 && f.possible >= 0.0 && f.weight > 0.0) frames.push_back(&f);
+  const auto predictedFrame = [](const std::pair<double, double>& t, const FrameSample& f) {
+    return t.first + f.serial - t.second * f.possible;
+  };
+  // Gauss-Newton on the squared log error, as fitCastTerms: seconds - serial
+  // = frame_s - overlap possible, linearised at each pass's prediction.
+  std::vector<LogErrorRow> at(frames.size()), next_at(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) at[i] = logErrorRow(frames[i]->seconds, frames[i]->seconds);
+  std::vector<double> r(frames.size()), w(frames.size());
+  std::optional<std::pair<double, double>> fit;
+  double error = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < kLogFitPasses; ++pass) {
+    for (size_t i = 0; i < frames.size(); ++i)
+      r[i] = at[i].target - frames[i]->serial, w[i] = frames[i]->weight * at[i].weight;
+    const auto next = boxedFrameFit(frames, r, w);
+    if (!next) break;
+    double e = 0.0;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      next_at[i] = logErrorRow(frames[i]->seconds, predictedFrame(*next, *frames[i]));
+      e += frames[i]->weight * next_at[i].squared_error;
+    }
+    if (!(e < error)) break;
+    const bool moved = !fit || std::abs(next->first - fit->first) > 1e-9 * next->first ||
+                       std::abs(next->second - fit->second) > 1e-9 * next->second;
+    fit = next, error = e;
+    at.swap(next_at);
+    if (!moved) break;
+  }
+  if (!fit) return false;
+  c.frame_s = fit->first, c.overlap = fit->second;
+  return true;
 }
 
 namespace {

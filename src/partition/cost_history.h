@@ -50,10 +50,32 @@ void appendCastSamples(std::vector<CastSample>& history, const std::vector<CastS
 /// `probe`'s terms.
 std::vector<CastSample> probeCastSamples(const CostModel& probe);
 
-/// Sets `c`'s block_s, ray_s, sample_s and skip_s to the non-negative least
-/// squares fit, in relative error (each row weighted weight / seconds^2), of
-/// seconds = block_s + rays ray_s + samples sample_s + skipped skip_s over
-/// `rows`. False (c unchanged) when no non-negative set of terms fits.
+/// The fits minimise the weighted squared log error, sum w log^2(pred /
+/// seconds), by Gauss-Newton passes from the least squares of relative error
+/// (its first pass). Relative error alone sits below the typical time under
+/// multiplicative noise: for one term it is sum(1/y) / sum(1/y^2), the
+/// median times exp(-1.5 sigma^2) for log-normal noise of sigma (13% short
+/// at sigma = 0.3); on this machine's blocks it was 20-22% short in the
+/// median, in core and out. The log error's fit of one term is the
+/// geometric mean: over- and under-prediction by one factor weigh alike.
+constexpr int kLogFitPasses = 8;
+
+/// One Gauss-Newton pass's row: where the model predicts `predicted` for a
+/// row that took `seconds`, the weighted linear least squares with this
+/// target and weight (times the row's own) is the squared log error
+/// linearised at the prediction, and `squared_error` is log^2(predicted /
+/// seconds) (a prediction under a thousandth of the measurement, or none,
+/// counted as that). With predicted = seconds it is the row of relative
+/// error: target seconds, weight 1 / seconds^2.
+struct LogErrorRow {
+  double target = 0.0, weight = 0.0, squared_error = 0.0;
+};
+LogErrorRow logErrorRow(double seconds, double predicted);
+
+/// Sets `c`'s block_s, ray_s, sample_s and skip_s to the non-negative fit,
+/// in squared log error (each row weighted by its weight), of seconds =
+/// block_s + rays ray_s + samples sample_s + skipped skip_s over `rows`.
+/// False (c unchanged) when no non-negative set of terms fits.
 bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c);
 
 /// One frame as pipelinedSeconds sees it, from its blocks' measured reads
@@ -81,9 +103,9 @@ void appendFrameSample(std::vector<FrameSample>& history, const FrameSample& f,
 /// the next benchmark's median block error from 12/25/25% to 22/27/34%.
 double frameWeight(double variable_s);
 
-/// Sets `c`'s frame_s and overlap to the least-squares fit, in relative
-/// error (times each frame's weight), of seconds = frame_s + serial - overlap possible over `frames`,
-/// with frame_s >= 0 and overlap in [0, 1]. Small frames (little to
+/// Sets `c`'s frame_s and overlap to the fit, in squared log error (times
+/// each frame's weight), of seconds = frame_s + serial - overlap possible
+/// over `frames`, with frame_s >= 0 and overlap in [0, 1]. Small frames (little to
 /// overlap) fix frame_s, large ones the overlap: one frame alone determines
 /// neither, and a running mean of each frame's own figure pulled the overlap
 /// between 0 (small frames took longer than their blocks' sum) and 0.8.

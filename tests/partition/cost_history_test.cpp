@@ -1,6 +1,8 @@
 // The cost model's cast and frame terms fitted to histories of blocks and
 // frames: exact recoveries, the non-negativity and box constraints solved by
 // hand, the history's bounds and its JSON.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "partition/cost_history.h"
@@ -34,12 +36,13 @@ TEST(CostHistory, BlocksOfDifferentShapesDetermineEveryCastTerm) {
 TEST(CostHistory, ANegativeTermIsHeldAtZeroAndTheOthersRefitted) {
   // Blocks of 1000 and 2000 rays that took 0.1 and 0.05 ms: the free line
   // has -5e-8 s per ray. With the ray term at 0 the per-block term minimises
-  // ((b - 1e-4) / 1e-4)^2 + ((b - 5e-5) / 5e-5)^2: b = 6e-5, residual 0.2;
-  // the ray term alone fits worse (2.94e-8 s per ray, residual 0.53).
+  // log^2(b / 1e-4) + log^2(b / 5e-5): b = sqrt(1e-4 x 5e-5), the geometric
+  // mean, residual 2 log^2(sqrt 2) = 0.24; the ray term alone fits worse
+  // (5e-8 s per ray, residual 2 log^2 2 = 0.96).
   CostModel c;
   c.sample_s = c.skip_s = 7.0;  // no samples in the rows: these terms are 0 in the fit
   ASSERT_TRUE(fitCastTerms({{1000, 0, 0, 1e-4}, {2000, 0, 0, 5e-5}}, c));
-  EXPECT_NEAR(c.block_s, 6e-5, 1e-15);
+  EXPECT_NEAR(c.block_s, std::sqrt(1e-4 * 5e-5), 1e-12);  // to the passes' convergence
   EXPECT_EQ(c.ray_s, 0.0);
   EXPECT_EQ(c.sample_s, 0.0);
   EXPECT_EQ(c.skip_s, 0.0);
@@ -47,6 +50,29 @@ TEST(CostHistory, ANegativeTermIsHeldAtZeroAndTheOthersRefitted) {
   unchanged.block_s = 3.0;
   EXPECT_FALSE(fitCastTerms({}, unchanged));
   EXPECT_EQ(unchanged.block_s, 3.0);
+}
+
+TEST(CostHistory, MultiplicativeNoiseIsFittedToItsGeometricMeanNotBelowIt) {
+  // Blocks of 5 ns a sample, each shape timed once at twice and once at
+  // half its time (noise symmetric in log, as a loaded machine's): the log
+  // error's fit is the truth. The least squares of relative error would put
+  // the samples' term at sum(n / y) / sum(n^2 / y^2) = (1/2 + 2) / (1/4 + 4)
+  // x 5 ns = 2.94 ns, 41% short; the frames' fit alike.
+  std::vector<CastSample> rows;
+  for (const double n : {1e5, 1e6, 3e6})
+    for (const double noise : {2.0, 0.5}) rows.push_back({0, n, 0, noise * n * 5e-9});
+  CostModel c;
+  ASSERT_TRUE(fitCastTerms(rows, c));
+  EXPECT_NEAR(c.sample_s, 5e-9, 1e-12);
+  EXPECT_NEAR(c.block_s, 0.0, 1e-9);
+  // Frames of 1 ms + serial - 0.5 possible, each timed at 1.5x and 1/1.5x.
+  std::vector<FrameSample> frames;
+  for (const auto& [serial, possible] : std::vector<std::pair<double, double>>{{4e-3, 0.0}, {20e-3, 8e-3}, {60e-3, 30e-3}})
+    for (const double noise : {1.5, 1.0 / 1.5})
+      frames.push_back({serial, possible, noise * (1e-3 + serial - 0.5 * possible)});
+  ASSERT_TRUE(fitFrameTerms(frames, c));
+  EXPECT_NEAR(c.frame_s, 1e-3, 1e-8);
+  EXPECT_NEAR(c.overlap, 0.5, 1e-6);
 }
 
 TEST(CostHistory, TheProbesAloneGiveTheProbesTermsAndBlocksMoveThem) {
@@ -98,12 +124,15 @@ TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
   ASSERT_TRUE(fitFrameTerms(frames, c));
   EXPECT_NEAR(c.frame_s, 1e-3, 1e-12);
   EXPECT_NEAR(c.overlap, 0.6, 1e-9);
-  // Frames slower than their blocks' sum overlap nothing: overlap 0, and the
-  // fixed cost is the weighted mean of what they took beyond serial,
-  // (4e-3 / 20e-3^2 + 1e-3 / 5e-3^2) / (1 / 20e-3^2 + 1 / 5e-3^2) = 20/17 ms.
-  ASSERT_TRUE(fitFrameTerms({{4e-3, 0.0, 5e-3}, {16e-3, 5e-3, 20e-3}}, c));
+  // Frames slower than their blocks' sum overlap nothing. Two frames of 4
+  // ms of blocks, one of no overlap to gain that took 5 ms and one of 2 ms
+  // that took 8: the free line (1 ms, overlap -1.5) is out of the box, and
+  // on its edge overlap = 0 both are predicted frame_s + 4 ms, the geometric
+  // mean of 5 and 8 ms: frame_s = sqrt(40) - 4 ms (residual 0.11; on the
+  // edge frame_s = 0, 0.53).
+  ASSERT_TRUE(fitFrameTerms({{4e-3, 0.0, 5e-3}, {4e-3, 2e-3, 8e-3}}, c));
   EXPECT_EQ(c.overlap, 0.0);
-  EXPECT_NEAR(c.frame_s, 20e-3 / 17.0, 1e-12);
+  EXPECT_NEAR(c.frame_s, std::sqrt(40e-6) - 4e-3, 1e-12);
   // One frame, or frames of one share of overlap, determine neither term.
   c.overlap = 0.5;
   EXPECT_FALSE(fitFrameTerms({{16e-3, 5e-3, 14e-3}}, c));
@@ -111,13 +140,12 @@ TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
   EXPECT_EQ(c.overlap, 0.5);
   // Weights count. Two large frames of one share of overlap that took 14 and
   // 12 ms: the line passes through the small frame (frame_s 1 ms) and their
-  // mean of seconds - serial weighted weight / seconds^2, so the overlap is
-  // (1 ms - that mean) / 5 ms: 0.65 with the 14 ms frame weighing 10, 0.83
+  // mean of log seconds weighted by weight, so the overlap is (1 ms + 16 ms
+  // - that mean) / 5 ms: 0.64 with the 14 ms frame weighing 10, 0.81
   // unweighted.
   const auto overlapFor = [](double w14) {
-    const double a = w14 / (14e-3 * 14e-3), b = 1.0 / (12e-3 * 12e-3);
-    const double mean = (a * -2e-3 + b * -4e-3) / (a + b);
-    return (1e-3 - mean) / 5e-3;
+    const double mean = std::exp((w14 * std::log(14e-3) + std::log(12e-3)) / (w14 + 1.0));
+    return (17e-3 - mean) / 5e-3;
   };
   for (const double w14 : {10.0, 1.0}) {
     CostModel f;
@@ -125,8 +153,8 @@ TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
     EXPECT_NEAR(f.frame_s, 1e-3, 1e-12);
     EXPECT_NEAR(f.overlap, overlapFor(w14), 1e-9);
   }
-  EXPECT_NEAR(overlapFor(10.0), 0.648, 1e-3);
-  EXPECT_NEAR(overlapFor(1.0), 0.831, 1e-3);
+  EXPECT_NEAR(overlapFor(10.0), 0.638, 1e-3);
+  EXPECT_NEAR(overlapFor(1.0), 0.808, 1e-3);
   std::vector<FrameSample> history;
   for (int i = 0; i < 70; ++i) appendFrameSample(history, {double(i), 0, 1});
   ASSERT_EQ(size_t(history.size()), size_t(kFrameHistoryWeight));

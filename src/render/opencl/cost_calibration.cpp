@@ -365,7 +365,12 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 
 bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, double& per_read, double& per_byte) {
   // y_i = a r_i + k b_i over the blocks read mostly from disk, least squares
-  // weighted 1 / y_i^2 (relative error), a >= 0 and k > 0.
+  // weighted 1 / y_i^2 (relative error), a >= 0 and k > 0. Not the squared
+  // log error of the cast and frame terms (cost_history.h): a cold block's
+  // read is mostly where it queued among the read-ahead's other reads
+  // (0.02-1.3 ms for 47-314 KB), not its own cost times noise, and fitted
+  // to the log error one frame of such blocks put read_op_s at 1 ms and
+  // the blocks' reads 30-300% high in the median (0-50% in relative error).
   double Srr = 0, Srb = 0, Sbb = 0, Sry = 0, Sby = 0;
   int n = 0;
   for (const BlockTiming& b : blocks) {
