@@ -368,9 +368,10 @@ bool fitDiskTerms(const std::vector<BlockTiming>& blocks, double cache_byte_s, d
   // weighted 1 / y_i^2 (relative error), a >= 0 and k > 0. Not the squared
   // log error of the cast and frame terms (cost_history.h): a cold block's
   // read is mostly where it queued among the read-ahead's other reads
-  // (0.02-1.3 ms for 47-314 KB), not its own cost times noise, and fitted
-  // to the log error one frame of such blocks put read_op_s at 1 ms and
-  // the blocks' reads 30-300% high in the median (0-50% in relative error).
+  // (0.02-1.3 ms for 47-314 KB), not its own cost times noise: fitted to
+  // the log error, one run's first dense frames put read_op_s at 1 ms and
+  // the blocks' reads 2-7x high in the median (in relative error it swung
+  // from 0 to 0.56 ms between runs).
   double Srr = 0, Srb = 0, Sbb = 0, Sry = 0, Sby = 0;
   int n = 0;
   for (const BlockTiming& b : blocks) {
