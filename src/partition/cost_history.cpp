@@ -164,6 +164,41 @@ LogErrorRow logErrorRow(double seconds, double predicted) {
   return {p * (1.0 + log_ratio), 1.0 / (p * p), log_ratio * log_ratio};
 }
 
+namespace {
+
+/// Gauss-Newton on the squared log error over `rows` (each with its seconds
+/// and weight): solve(at) is the weighted linear least squares whose rows'
+/// targets and weights are `at`'s (times the rows' own weights), the log
+/// error linearised at the last pass's prediction (the first pass at the
+/// measurements: relative error); predict(terms, row) is the model. A pass
+/// is kept while the error falls; the passes stop when the terms stop
+/// moving (Gauss-Newton's error is then the square of its last step).
+template <size_t N, class Row, class Solve, class Predict>
+std::optional<std::array<double, N>> logErrorFit(const std::vector<const Row*>& rows, Solve solve, Predict predict) {
+  std::vector<LogErrorRow> at(rows.size()), next_at(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) at[i] = logErrorRow(rows[i]->seconds, rows[i]->seconds);
+  std::optional<std::array<double, N>> fit;
+  double error = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < kLogFitPasses; ++pass) {
+    const std::optional<std::array<double, N>> next = solve(at);
+    if (!next) break;
+    double e = 0.0;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      next_at[i] = logErrorRow(rows[i]->seconds, predict(*next, *rows[i]));
+      e += rows[i]->weight * next_at[i].squared_error;
+    }
+    if (!(e < error)) break;  // converged (or a step that does not help)
+    bool moved = !fit;
+    for (size_t j = 0; fit && j < N; ++j) moved |= std::abs((*next)[j] - (*fit)[j]) > 1e-9 * (*next)[j];
+    fit = next, error = e;
+    at.swap(next_at);
+    if (!moved) break;
+  }
+  return fit;
+}
+
+}  // namespace
+
 bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
   std::vector<const CastSample*> rows;
   for (const CastSample& r : all)
@@ -176,29 +211,14 @@ bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
     for (int j = 0; j < kTerms; ++j) scale[j] += r->weight * x[j] * x[j] / (r->seconds * r->seconds);
   }
   for (double& s : scale) s = s > 0.0 ? std::sqrt(s) : 0.0;
-  // Gauss-Newton on the squared log error, from predictions equal to the
-  // measurements (whose step is the least squares of relative error).
-  std::vector<LogErrorRow> at(rows.size()), next_at(rows.size());
-  for (size_t i = 0; i < rows.size(); ++i) at[i] = logErrorRow(rows[i]->seconds, rows[i]->seconds);
   std::vector<double> targets(rows.size()), weights(rows.size());
-  std::optional<std::array<double, kTerms>> fit;
-  double error = std::numeric_limits<double>::infinity();
-  for (int pass = 0; pass < kLogFitPasses; ++pass) {
-    for (size_t i = 0; i < rows.size(); ++i) targets[i] = at[i].target, weights[i] = rows[i]->weight * at[i].weight;
-    const auto next = nonNegativeFit(normalEquations(rows, targets, weights, scale), scale);
-    if (!next) break;
-    double e = 0.0;
-    for (size_t i = 0; i < rows.size(); ++i) {
-      next_at[i] = logErrorRow(rows[i]->seconds, predicted(*next, *rows[i]));
-      e += rows[i]->weight * next_at[i].squared_error;
-    }
-    if (!(e < error)) break;  // converged (or a step that does not help)
-    bool moved = !fit;
-    for (int j = 0; fit && j < kTerms; ++j) moved |= std::abs((*next)[j] - (*fit)[j]) > 1e-9 * (*next)[j];
-    fit = next, error = e;
-    at.swap(next_at);
-    if (!moved) break;  // converged: Gauss-Newton's error is the square of its last step
-  }
+  const auto fit = logErrorFit<kTerms>(
+      rows,
+      [&](const std::vector<LogErrorRow>& at) {
+        for (size_t i = 0; i < rows.size(); ++i) targets[i] = at[i].target, weights[i] = rows[i]->weight * at[i].weight;
+        return nonNegativeFit(normalEquations(rows, targets, weights, scale), scale);
+      },
+      [](const std::array<double, kTerms>& t, const CastSample& r) { return predicted(t, r); });
   if (!fit) return false;
   c.block_s = (*fit)[0], c.ray_s = (*fit)[1], c.sample_s = (*fit)[2], c.skip_s = (*fit)[3];
   return true;
@@ -217,8 +237,8 @@ namespace {
 /// minimum is the free one or lies on an edge (frame_s = 0, overlap = 0 or
 /// overlap = 1), each a 1D fit. Empty unless frames of different shares of
 /// possible overlap determine both terms.
-std::optional<std::pair<double, double>> boxedFrameFit(const std::vector<const FrameSample*>& frames,
-                                                      const std::vector<double>& r, const std::vector<double>& w) {
+std::optional<std::array<double, 2>> boxedFrameFit(const std::vector<const FrameSample*>& frames,
+                                                  const std::vector<double>& r, const std::vector<double>& w) {
   double W = 0, Sp = 0, Spp = 0, Sr = 0, Spr = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
     const double p = frames[i]->possible;
@@ -239,10 +259,10 @@ std::optional<std::pair<double, double>> boxedFrameFit(const std::vector<const F
       {std::max(0.0, (Sr + Sp) / W), 1.0}};                // overlap = 1
   if (a >= 0.0 && -k >= 0.0 && -k <= 1.0) candidates.push_back({a, -k});
   double best = std::numeric_limits<double>::infinity();
-  std::optional<std::pair<double, double>> fit;
+  std::optional<std::array<double, 2>> fit;  // frame_s, overlap
   for (const auto& [fs, ov] : candidates) {
     const double e = residual(fs, ov);
-    if (e < best) best = e, fit = {fs, ov};
+    if (e < best) best = e, fit = std::array<double, 2>{fs, ov};
   }
   return fit;
 }
@@ -253,35 +273,18 @@ bool fitFrameTerms(const std::vector<FrameSample>& all, CostModel& c) {
   std::vector<const FrameSample*> frames;
   for (const FrameSample& f : all)
     if (f.seconds > 0.0 && f.serial > 0.0 && f.possible >= 0.0 && f.weight > 0.0) frames.push_back(&f);
-  const auto predictedFrame = [](const std::pair<double, double>& t, const FrameSample& f) {
-    return t.first + f.serial - t.second * f.possible;
-  };
-  // Gauss-Newton on the squared log error, as fitCastTerms: seconds - serial
-  // = frame_s - overlap possible, linearised at each pass's prediction.
-  std::vector<LogErrorRow> at(frames.size()), next_at(frames.size());
-  for (size_t i = 0; i < frames.size(); ++i) at[i] = logErrorRow(frames[i]->seconds, frames[i]->seconds);
+  // seconds - serial = frame_s - overlap possible, in log error as the cast terms.
   std::vector<double> r(frames.size()), w(frames.size());
-  std::optional<std::pair<double, double>> fit;
-  double error = std::numeric_limits<double>::infinity();
-  for (int pass = 0; pass < kLogFitPasses; ++pass) {
-    for (size_t i = 0; i < frames.size(); ++i)
-      r[i] = at[i].target - frames[i]->serial, w[i] = frames[i]->weight * at[i].weight;
-    const auto next = boxedFrameFit(frames, r, w);
-    if (!next) break;
-    double e = 0.0;
-    for (size_t i = 0; i < frames.size(); ++i) {
-      next_at[i] = logErrorRow(frames[i]->seconds, predictedFrame(*next, *frames[i]));
-      e += frames[i]->weight * next_at[i].squared_error;
-    }
-    if (!(e < error)) break;
-    const bool moved = !fit || std::abs(next->first - fit->first) > 1e-9 * next->first ||
-                       std::abs(next->second - fit->second) > 1e-9 * next->second;
-    fit = next, error = e;
-    at.swap(next_at);
-    if (!moved) break;
-  }
+  const auto fit = logErrorFit<2>(
+      frames,
+      [&](const std::vector<LogErrorRow>& at) {
+        for (size_t i = 0; i < frames.size(); ++i)
+          r[i] = at[i].target - frames[i]->serial, w[i] = frames[i]->weight * at[i].weight;
+        return boxedFrameFit(frames, r, w);
+      },
+      [](const std::array<double, 2>& t, const FrameSample& f) { return t[0] + f.serial - t[1] * f.possible; });
   if (!fit) return false;
-  c.frame_s = fit->first, c.overlap = fit->second;
+  c.frame_s = (*fit)[0], c.overlap = (*fit)[1];
   return true;
 }
 
