@@ -35,6 +35,18 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
     EXPECT_LE(d, test::kOneLevel);
     EXPECT_GT(test::meanAlpha(img), 0.05);
     EXPECT_EQ(st.blocks_rendered, fresh_st.blocks_rendered);
+    // Each block read this frame says when (from the frame's start): its
+    // read's seconds, inside the frame; a resident block read nothing.
+    for (const BlockTiming& b : st.block_times) {
+      if (k == 0) {
+        EXPECT_GE(b.read_from_s, 0.0) << "leaf " << b.leaf;
+        EXPECT_LE(b.read_to_s, st.total_s) << "leaf " << b.leaf;
+        EXPECT_NEAR(b.read_to_s - b.read_from_s, b.io_s, 1e-9) << "leaf " << b.leaf;
+      } else {
+        EXPECT_EQ(b.read_from_s, 0.0) << "frame " << k << " leaf " << b.leaf;
+        EXPECT_EQ(b.read_to_s, 0.0) << "frame " << k << " leaf " << b.leaf;
+      }
+    }
     if (k == 0) {
       // Its program load is the frame's one-time set-up, kept out of the
       // blocks' times (which refine the cost model).

@@ -6,6 +6,7 @@
 // hidden blocks are not read ahead.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -61,6 +62,7 @@ struct Staged {
   std::shared_ptr<const void> cells;  ///< what the work function made of it (the renderer's macro-cells)
   bool occluded = false;       ///< the device said the frame hides the block: not read
   double assemble_s = 0.0, cells_s = 0.0;  ///< the work's seconds: bricks read and copied, macro-cells
+  std::chrono::steady_clock::time_point assembled_from, assembled_to;  ///< when the bricks were read and copied
   int64_t bricks_filled = 0;   ///< constant bricks written from their range, not read
   std::exception_ptr error;    ///< what reading it threw (rethrown or skipped by the caller)
 };

@@ -419,6 +419,7 @@ void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& stag
   const auto t1 = std::chrono::steady_clock::now();
   staged.cells = blockCells(out, t);
   staged.assemble_s += std::chrono::duration<double>(t1 - t0).count();
+  staged.assembled_from = t0, staged.assembled_to = t1;
   staged.cells_s += seconds(t1);
 }
 
@@ -458,6 +459,10 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   timed.work = w;
   timed.t.bytes = leaf.bytes;
   timed.t.io_s = uploaded ? b.assemble_s : 0.0;
+  if (uploaded) {
+    timed.t.read_from_s = std::chrono::duration<double>(b.assembled_from - f.start).count();
+    timed.t.read_to_s = std::chrono::duration<double>(b.assembled_to - f.start).count();
+  }
   timed.kernel = f.kernels.size() - 1;
   timed.composite = f.composites.size() - 1;
   timed.upload = uploaded ? long(f.uploads.size()) - 1 : -1;
