@@ -94,7 +94,7 @@ std::vector<std::byte> encodeCellRecord(const MacroRanges& r) {
   return out;
 }
 
-MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std::string& what) {
+MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std::function<std::string()>& what) {
   MacroRanges r;
   r.cells = macroCellGrid(core);
   const size_t count = size_t(r.cells[0] * r.cells[1] * r.cells[2]), n = count * sizeof(float);
@@ -102,7 +102,7 @@ MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std
   std::memcpy(&hash, bytes + 2 * n, sizeof hash);
   const uint64_t got = XXH3_64bits(bytes, 2 * n);
   if (got != hash)
-    throw CorruptDataError(fmt(what, " is corrupt (XXH3-64 ", hashHex(got), ", record says ", hashHex(hash),
+    throw CorruptDataError(fmt(what(), " is corrupt (XXH3-64 ", hashHex(got), ", record says ", hashHex(hash),
                                "); reconvert the volume"));
   r.lo.resize(count);
   r.hi.resize(count);

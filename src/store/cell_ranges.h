@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -54,9 +55,11 @@ void sampleRange(const std::byte* data, const Box3& data_box, const int64_t from
 /// then their hi values (float32, native order), then XXH3-64 of those.
 uint64_t cellRecordBytes(const Box3& core);
 /// The record of `r`, and back; decodeCellRecord throws CorruptDataError
-/// naming `what` when the record fails its hash.
+/// naming `what()` when the record fails its hash (made only then: a plan
+/// decodes every brick's record, and formatting each name took a fifth of
+/// the decoding).
 std::vector<std::byte> encodeCellRecord(const MacroRanges& r);
-MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std::string& what);
+MacroRanges decodeCellRecord(const std::byte* bytes, const Box3& core, const std::function<std::string()>& what);
 
 /// Cell ranges computed from a source's bricks the first time each is asked
 /// for, then kept: for sources that store none (in-place inputs, in-memory

@@ -1,6 +1,7 @@
 // Reading bricks from a store directory.
 #include "store/store_source.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include <xxhash.h>
@@ -52,13 +53,20 @@ void StoreSource::openCells() {
 MacroRanges StoreSource::cellRanges(int64_t index) const {
   if (!cells_file_) return computed_.get(*this, index);
   const BrickInfo& b = brick(index);
-  const uint64_t n = cellRecordBytes(b.core);
-  std::vector<std::byte> buf(n);
-  const uint64_t got = cells_file_->readAt(cell_offsets_[size_t(index)], buf.data(), n);
-  if (got != n)
-    throw InputError(fmt(cells_file_->path(), ": file ended inside the record of brick ", index,
-                         " (truncated after the store was opened?)"));
-  return decodeCellRecord(buf.data(), b.core, fmt(cells_file_->path(), ": brick ", index, "'s cell ranges"));
+  const uint64_t n = cellRecordBytes(b.core), offset = cell_offsets_[size_t(index)];
+  std::lock_guard<std::mutex> lock(chunk_mutex_);
+  if (offset < chunk_offset_ || offset + n > chunk_offset_ + chunk_.size()) {
+    chunk_.clear();  // nothing kept if the read throws
+    std::vector<std::byte> read(std::max(n, kCellChunkBytes));
+    read.resize(cells_file_->readAt(offset, read.data(), read.size()));
+    if (read.size() < n)
+      throw InputError(fmt(cells_file_->path(), ": file ended inside the record of brick ", index,
+                           " (truncated after the store was opened?)"));
+    chunk_ = std::move(read);
+    chunk_offset_ = offset;
+  }
+  return decodeCellRecord(chunk_.data() + (offset - chunk_offset_), b.core,
+                          [&] { return fmt(cells_file_->path(), ": brick ", index, "'s cell ranges"); });
 }
 
 std::string StoreSource::describe() const { return fmt("store '", dir_, "'"); }

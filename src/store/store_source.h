@@ -2,6 +2,7 @@
 // and reading its bricks with one positioned read each, checked by hash.
 #pragma once
 
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,9 @@
 #include "store/manifest.h"
 
 namespace clvr {
+
+/// Bytes of macro.bin a StoreSource reads at once (a 32^3 brick's record is 520).
+constexpr uint64_t kCellChunkBytes = 64 << 10;
 
 /// The BrickSource over a store directory: the out-of-core path.
 class StoreSource : public BrickSource {
@@ -29,9 +33,12 @@ class StoreSource : public BrickSource {
   /// Safe to call from several threads.
   void readBrick(int64_t index, std::vector<std::byte>& out) const override;
   void willNeed(const Box3& bricks) const override;
-  /// One pread of the brick's record in macro.bin, checked by its hash (a
-  /// mismatch throws CorruptDataError); computed from the brick once and kept
-  /// when the store has none (storesCellRanges() false).
+  /// The brick's record in macro.bin, checked by its hash (a mismatch
+  /// throws CorruptDataError), from the last chunk of the file read (one
+  /// pread of kCellChunkBytes serves the records after it: a plan's passes
+  /// over every brick read in brick order); computed from the brick once and
+  /// kept when the store has none (storesCellRanges() false). Safe to call
+  /// from several threads.
   MacroRanges cellRanges(int64_t index) const override;
   bool cellRangesReady(int64_t index) const override { return cells_file_ || computed_.known(*this, index); }
   void keepCellRanges(int64_t index, const MacroRanges& r) const override {
@@ -57,6 +64,12 @@ class StoreSource : public BrickSource {
   Manifest manifest_;
   std::optional<File> cells_file_;      ///< macro.bin, when stored
   std::vector<uint64_t> cell_offsets_;  ///< each brick's record in it
+  /// The chunk of macro.bin read last, from `chunk_offset_`: one pread a
+  /// record had cost a plan of 360 bricks 0.9 ms of its 4.6 (shell + core,
+  /// 256^3 in 32^3 bricks, page cache warm).
+  mutable std::mutex chunk_mutex_;
+  mutable std::vector<std::byte> chunk_;
+  mutable uint64_t chunk_offset_ = 0;
   ComputedCellRanges computed_;         ///< otherwise
 };
 

@@ -99,6 +99,28 @@ TEST_F(StoreSourceTest, StoresEveryBricksCellRangesAsComputedFromItsSamples) {
   for (int64_t i = 0; i < s.brickCount(); ++i) expectSameRanges(s.cellRanges(i), computedCells(s, i), i);
 }
 
+TEST(StoreSourceCells, ReadsEveryRecordAlikeInAnyOrderAcrossItsChunks) {
+  // 1000 bricks of 16^3: 72 KB of records, more than one chunk of
+  // kCellChunkBytes, with a record across the chunk's end.
+  TempDir dir;
+  const VolumeInfo v = test::makeInfo(160, 160, 160, DType::U8);
+  convertToStore(MemoryRegionReader(test::randomVolume(v, 9), v), dir.file("s"), ConvertOptions{16, 1, 8u << 20});
+  const StoreSource in_order(dir.file("s"));
+  ASSERT_EQ(in_order.brickCount(), 1000);
+  ASSERT_GT(cellRecordBytes(in_order.brick(0).core) * 1000, kCellChunkBytes);
+  ASSERT_NE(kCellChunkBytes % cellRecordBytes(in_order.brick(0).core), 0u);
+  std::vector<MacroRanges> expect;
+  for (int64_t i = 0; i < in_order.brickCount(); ++i) expect.push_back(in_order.cellRanges(i));
+  for (int64_t i = 0; i < in_order.brickCount(); i += 97) expectSameRanges(expect[size_t(i)], computedCells(in_order, i), i);
+  const StoreSource backwards(dir.file("s"));
+  for (int64_t i = backwards.brickCount(); i-- > 0;) expectSameRanges(backwards.cellRanges(i), expect[size_t(i)], i);
+  const StoreSource strided(dir.file("s"));
+  for (int64_t k = 0; k < strided.brickCount(); ++k) {
+    const int64_t i = (k * 379) % strided.brickCount();  // 379 is prime to 1000: every brick once
+    expectSameRanges(strided.cellRanges(i), expect[size_t(i)], i);
+  }
+}
+
 TEST(StoreSourceCells, FloatCellRangesSkipNaNAndKeepInfinities) {
   TempDir dir;
   const VolumeInfo v = test::makeInfo(40, 24, 20, DType::F32);
