@@ -64,13 +64,13 @@ class StoreSource : public BrickSource {
   Manifest manifest_;
   std::optional<File> cells_file_;      ///< macro.bin, when stored
   std::vector<uint64_t> cell_offsets_;  ///< each brick's record in it
+  ComputedCellRanges computed_;         ///< otherwise
   /// The chunk of macro.bin read last, from `chunk_offset_`: one pread a
   /// record had cost a plan of 360 bricks 0.9 ms of its 4.6 (shell + core,
   /// 256^3 in 32^3 bricks, page cache warm).
   mutable std::mutex chunk_mutex_;
   mutable std::vector<std::byte> chunk_;
   mutable uint64_t chunk_offset_ = 0;
-  ComputedCellRanges computed_;         ///< otherwise
 };
 
 /// True if `path` is a directory holding a manifest.json, i.e. looks like a

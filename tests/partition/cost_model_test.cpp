@@ -288,6 +288,18 @@ TEST(CostModel, RefinementMovesTheByteTermsTowardsWhatBlocksMeasured) {
   EXPECT_EQ(mostly_cached.read_op_s, used.read_op_s);
   EXPECT_EQ(disk, 0.0);
   EXPECT_EQ(mostly_cached.cache_byte_s, used.cache_byte_s) << "a frame that read from disk does not time the page cache";
+  // A warm frame: blocks from the page cache alone whose copies took 5x the
+  // page-cache term, and one small block from disk (two reads, 80000 bytes
+  // in 2e-4 s). Only that block times the disk: (2e-4 - 80000 x 1e-9) / 2
+  // a read, not the cached blocks' excess (8e-4 s) shared over its reads.
+  for (BlockTiming& b : blocks)
+    b.bytes_read = 0, b.bytes_cached = 1000000, b.disk_reads = 0, b.io_s = 5.0 * 1e6 * used.cache_byte_s;
+  BlockTiming cold;
+  cold.bytes_read = 80000, cold.disk_reads = 2, cold.io_s = 2e-4;
+  blocks.push_back(cold);
+  const CostModel warm = refinedCostModel(used, used, blocks, 1.0, &disk);
+  EXPECT_NEAR(warm.read_op_s, (2e-4 - 80000 * used.read_byte_s) / 2, 1e-15);
+  EXPECT_EQ(warm.cache_byte_s, used.cache_byte_s);
 }
 
 TEST(CostModel, AFramesRefitWeightFollowsTheScheduleAndShrinksWithItsWork) {

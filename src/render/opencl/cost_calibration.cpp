@@ -399,17 +399,23 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   // block of one brick on disk among many in the page cache is its cached
   // bytes' copy, and whatever that took beyond the page-cache term, shared
   // over a small share of one read, had set read_op_s to 35 ms.
-  double io = 0, cached = 0, read = 0, disk_reads = 0, up = 0, up_bytes = 0;
+  // The two kinds of block are summed apart: a warm frame's one block of
+  // two reads among 20 blocks from the page cache had put their copies'
+  // excess over cache_byte_s (8 ms) on those two reads, 4 ms each, and
+  // moved read_op_s from 7 us to 418 us for the next twenty cold frames.
+  double disk_io = 0, disk_cached = 0, read = 0, disk_reads = 0;  // blocks read mostly from disk
+  double cache_io = 0, cached = 0;                                // blocks read from the page cache alone
+  double up = 0, up_bytes = 0;
   bool any_disk = false;
   for (const BlockTiming& b : blocks) {
     any_disk |= b.bytes_read > 0;
     if (b.io_s > 0 && b.bytes_read + b.bytes_cached > 0 && b.bytes_read >= b.bytes_cached) {
-      io += b.io_s;
-      cached += double(b.bytes_cached);
+      disk_io += b.io_s;
+      disk_cached += double(b.bytes_cached);
       read += double(b.bytes_read);
       disk_reads += b.disk_reads;
     } else if (b.io_s > 0 && b.bytes_read == 0 && b.bytes_cached > 0) {
-      io += b.io_s;
+      cache_io += b.io_s;
       cached += double(b.bytes_cached);
     }
     if (b.upload_s > 0 && b.bytes_uploaded > 0) up += b.upload_s, up_bytes += double(b.bytes_uploaded);
@@ -419,14 +425,15 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
     if (std::isfinite(fit) && fit > 0.0) term = (1.0 - weight) * term + weight * fit;
   };
   // Frames with under 0.1 ms of a kind of work are too short to time it.
-  if (!any_disk && cached > 0.0 && io > 1e-4) blend(c.cache_byte_s, io / cached);
+  if (!any_disk && cached > 0.0 && cache_io > 1e-4) blend(c.cache_byte_s, cache_io / cached);
   // From disk, where the frame counted its reads: blocks of different reads
   // and bytes fit both terms (fitDiskTerms: what the disk does under this
   // pattern, not O_DIRECT's long reads); else the bandwidth stays what
   // O_DIRECT measured on the store's filesystem and what the frame took
   // beyond it is each read's latency. Reads not counted: all of it is the
   // disk's seconds per byte.
-  const double from_disk = read > 0.0 && io > 1e-4 ? std::max(0.0, io - cached * c.cache_byte_s) : 0.0;
+  const double from_disk =
+      read > 0.0 && disk_io > 1e-4 ? std::max(0.0, disk_io - disk_cached * c.cache_byte_s) : 0.0;
   double fit = 0.0;
   if (from_disk > 0.0 && disk_reads >= 1.0) {
     double per_read = 0.0;
