@@ -46,6 +46,25 @@ std::vector<int> castOrder(const BspTree& tree, const ResolvedCamera& cam, const
                      : tree.frontToBack((cam.eye - v.origin) / v.spacing);
 }
 
+namespace {
+
+/// The bytes of one residency slot for the tree's rendered leaves (each
+/// slot takes the largest shape), and how many of them are rendered.
+uint64_t treeSlotBytes(const BspTree& tree, const PartitionLimits& limits, uint64_t* blocks) {
+  Index3 dims{1, 1, 1};
+  uint64_t voxels = 1;
+  *blocks = 0;
+  for (const BspLeaf& l : tree.leaves) {
+    if (l.empty) continue;
+    ++*blocks;
+    for (int a = 0; a < 3; ++a) dims[a] = std::max(dims[a], l.data.extent(a));
+    voxels = std::max(voxels, uint64_t(l.data.count()));
+  }
+  return limits.slot_bytes(dims, voxels);
+}
+
+}  // namespace
+
 double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const PartitionLimits& limits) {
   if (!limits.view) {
     double sum = 0.0;
@@ -55,22 +74,20 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
   std::vector<BlockWork> works;
   for (const int i : castOrder(tree, limits.view->camera(), src.info()))
     if (!tree.leaves[size_t(i)].empty) works.push_back(tree.leaves[size_t(i)].work);
-  return pipelinedSeconds(limits.cost, works);
+  uint64_t blocks = 0;
+  const int buffers = limits.host_mem > 0 && limits.slot_bytes
+                          ? stagingBuffers(limits.host_mem, treeSlotBytes(tree, limits, &blocks))
+                          : 0;
+  return pipelinedSeconds(limits.cost, works, buffers);
 }
 
 double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits) {
   if (!limits.slot_bytes || limits.resident_budget == 0) return 0.0;
-  Index3 dims{1, 1, 1};
-  uint64_t voxels = 1, blocks = 0;
+  uint64_t blocks = 0;
+  const uint64_t slot = treeSlotBytes(tree, limits, &blocks);
   double again = 0.0;
-  for (const BspLeaf& l : tree.leaves) {
-    if (l.empty) continue;
-    ++blocks;
-    for (int a = 0; a < 3; ++a) dims[a] = std::max(dims[a], l.data.extent(a));
-    voxels = std::max(voxels, uint64_t(l.data.count()));
-    again += double(l.work.bytes_uploaded) * (limits.cost.cache_byte_s + limits.cost.upload_byte_s);
-  }
-  const uint64_t slot = limits.slot_bytes(dims, voxels);
+  for (const BspLeaf& l : tree.leaves)
+    if (!l.empty) again += double(l.work.bytes_uploaded) * (limits.cost.cache_byte_s + limits.cost.upload_byte_s);
   const uint64_t slots = slot > 0 ? limits.resident_budget / slot : blocks;
   return slots >= blocks ? 0.0 : again;
 }

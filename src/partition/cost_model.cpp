@@ -22,20 +22,28 @@ double castSeconds(const CostModel& c, const BlockWork& w) {
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
 
+int stagingBuffers(uint64_t host_mem, uint64_t each) {
+  return int(std::clamp<uint64_t>(host_mem / 2 / std::max<uint64_t>(each, 1), 1, kMaxStagingBuffers));
+}
+
 double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers,
-                   const std::vector<uint8_t>* gated) {
+                   const std::vector<uint8_t>* gated, int buffers) {
   std::vector<double> free(size_t(std::max(readers, 1)), 0.0);  // when each reader is next free
+  std::vector<double> cast_start(reads.size(), 0.0);
   double cast = 0.0;
   for (size_t i = 0; i < reads.size(); ++i) {
     double& reader = *std::min_element(free.begin(), free.end());
     if (gated && (*gated)[i]) reader = std::max(reader, cast);  // the test after the block in front
+    if (buffers > 0 && i >= size_t(buffers)) reader = std::max(reader, cast_start[i - size_t(buffers)]);
     reader += reads[i];
-    cast = std::max(cast, reader) + casts[i];
+    cast_start[i] = std::max(cast, reader);
+    cast = cast_start[i] + casts[i];
   }
   return cast;
 }
 
-void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal) {
+void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal,
+                 int buffers) {
   std::vector<double> reads, casts;
   std::vector<uint8_t> gated;
   double sum = 0.0;
@@ -46,12 +54,12 @@ void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order
     sum += reads.back() + casts.back();
   }
   *serial = sum;
-  *ideal = pipelineEnd(reads, casts, kReadAheadThreads, &gated);
+  *ideal = pipelineEnd(reads, casts, kReadAheadThreads, &gated, buffers);
 }
 
-double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order) {
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, int buffers) {
   double serial = 0.0, ideal = 0.0;
-  frameBounds(c, in_cast_order, &serial, &ideal);
+  frameBounds(c, in_cast_order, &serial, &ideal, buffers);
   return c.frame_s + serial - std::clamp(c.overlap, 0.0, 1.0) * (serial - ideal);
 }
 

@@ -179,6 +179,20 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   frameBounds(c, blocks, &serial, &ideal);
   EXPECT_NEAR(ideal, 12e-3, 1e-12);
   blocks[2].gated = false;
+  // One staging buffer: a block is read into the buffer the block in front
+  // returns as its cast starts. The second read starts at 1 ms (the first
+  // cast's start), ends at 5, cast to 7; the third starts at 5, ends at 6,
+  // cast to max(7, 6) + 5 = 12 ms. Two buffers: the third reads into the
+  // first block's buffer, free from 1 ms, as if unbounded (11 ms).
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, nullptr, 1), 12.0, 1e-12);
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, nullptr, 2), 11.0, 1e-12);
+  frameBounds(c, blocks, &serial, &ideal, 1);
+  EXPECT_NEAR(ideal, 12e-3, 1e-12);
+  // The renderer's count: half of --host-mem in buffers of a slot each, 1 to 8.
+  EXPECT_EQ(stagingBuffers(10000, 3000), 1);
+  EXPECT_EQ(stagingBuffers(10000, 2500), 2);
+  EXPECT_EQ(stagingBuffers(10000, 6000), 1);
+  EXPECT_EQ(stagingBuffers(1 << 30, 1000), kMaxStagingBuffers);
 
   // The same blocks measured so, as the frame terms' fit sees them: 16 ms
   // serially, 5 ms of it the ideal pipeline's overlap.
@@ -188,6 +202,7 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   EXPECT_NEAR(f.serial, 16e-3, 1e-12);
   EXPECT_NEAR(f.possible, 5e-3, 1e-12);
   EXPECT_EQ(f.seconds, 13e-3);
+  EXPECT_NEAR(frameSample(measured, 13e-3, 1.0, 1).possible, 4e-3, 1e-12);  // one buffer: ends at 12 ms
   CostModel with_fixed = c;
   with_fixed.frame_s = 1e-3;
   EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 1e-3 + 16e-3 - 0.25 * 5e-3, 1e-12);
@@ -475,6 +490,39 @@ TEST(CostModel, TheChoiceCountsALaterFramesUploadsForBlocksThatDoNotStayResident
   const BspTree t = buildBsp(src, lim, empty);
   EXPECT_EQ(blocks(t), std::make_pair(16, int64_t(1))) << "the grid of one brick per block";
   EXPECT_EQ(reuploadSeconds(t, lim), 0.0);
+}
+
+TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBuffers) {
+  // Two blocks of one brick each, cast along x: each reads r (its bytes at
+  // the page-cache term) and casts c = block_s < r. With two buffers the
+  // second block is read beside the first: r + 2c. With one (--host-mem of
+  // two slots: half of it holds the read-ahead) it is read once the first
+  // block's cast has started: max(r + c, 2r) + c = 2r + c.
+  VolumeInfo v;
+  v.dims = {64, 32, 32};
+  std::vector<std::byte> ramp(size_t(v.voxelCount()));
+  for (size_t i = 0; i < ramp.size(); ++i) ramp[i] = std::byte(i % 251);  // not constant: its bricks are read
+  const MemorySource src(std::move(ramp), v, 32, 2);
+  const std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
+  const std::vector<float> occupied(size_t(src.brickCount()), 1.0f), on_disk(size_t(src.brickCount()), 0.0f);
+  const ViewWork w(src, orthoView(v, {300, 0, 0}, {0, 0, 1}, 64), 0.5, occupied, on_disk);  // in the page cache
+  PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
+  lim.view = &w;
+  lim.cost = CostModel{1e-3, 0.0, 0.0, 0.0, 0.0, 1e-7, 0.0};
+  lim.cost.overlap = 1.0;
+  BspTree t = buildUniform(src, 32, empty);
+  predictLeaves(t, src, lim);
+  ASSERT_EQ(t.leaves.size(), 2u);
+  const double r = double(t.leaves[0].work.bytes_cached) * 1e-7, c = 1e-3;
+  ASSERT_EQ(t.leaves[1].work.bytes_cached, t.leaves[0].work.bytes_cached);
+  ASSERT_GT(r, c);
+  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), r + 2 * c, 1e-12) << "no --host-mem given: unbounded";
+  lim.slot_bytes = [](const Index3&, uint64_t voxels) { return voxels; };
+  const uint64_t slot = uint64_t(t.leaves[0].data.count());
+  lim.host_mem = 4 * slot;
+  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), r + 2 * c, 1e-12) << "two buffers";
+  lim.host_mem = 2 * slot;
+  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), 2 * r + c, 1e-12) << "one buffer";
 }
 
 TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {

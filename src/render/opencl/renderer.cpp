@@ -28,7 +28,6 @@ namespace clvr {
 namespace {
 
 constexpr int kCounters = kSampleCounters;
-constexpr size_t kMaxStaging = 8;  // read-ahead depth in blocks at most
 
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -195,7 +194,7 @@ void Renderer::Impl::openCaches() {
   // --host-mem holds the staging buffers (the read-ahead) and one brick
   // cache per pyramid level in use.
   const uint64_t each = std::max<uint64_t>(1, slotBytes(plan.storage, src.info().dtype, plan.slot));
-  const size_t count = size_t(std::clamp<uint64_t>(s.host_mem / 2 / each, 1, kMaxStaging));
+  const size_t count = size_t(stagingBuffers(s.host_mem, each));
   uint64_t largest = 0;
   for (int l = 0; l < nlevels; ++l)
     for (int64_t i = 0; i < levels[size_t(l)]->brickCount(); ++i)
@@ -601,7 +600,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   }
   std::vector<BlockWork> works;
   for (const auto& b : f.timed) works.push_back(b.work);
-  st.frame_predicted_s = pipelinedSeconds(plan.cost, works);
+  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, int(staging->count()));
   // A partition forced for comparison (--partition octree, uniform:E) adds
   // its blocks and its frame to the histories the cast and frame terms are
   // fitted to, but moves no byte term: those running means would tune the
@@ -611,7 +610,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   // whose view was not priced would feed the histories stale work.
   if (!s.cost && !(s.block_cost_s > 0.0) && f.priced)
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
-                          s.partition == "semi");
+                          s.partition == "semi", int(staging->count()));
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
