@@ -75,10 +75,9 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
   for (const int i : castOrder(tree, limits.view->camera(), src.info()))
     if (!tree.leaves[size_t(i)].empty) works.push_back(tree.leaves[size_t(i)].work);
   uint64_t blocks = 0;
-  const int buffers = limits.host_mem > 0 && limits.slot_bytes
-                          ? stagingBuffers(limits.host_mem, treeSlotBytes(tree, limits, &blocks))
-                          : 0;
-  return pipelinedSeconds(limits.cost, works, buffers);
+  const uint64_t staging =
+      limits.host_mem > 0 && limits.slot_bytes ? stagingBytes(limits.host_mem, treeSlotBytes(tree, limits, &blocks)) : 0;
+  return pipelinedSeconds(limits.cost, works, staging);
 }
 
 double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits) {

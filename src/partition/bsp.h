@@ -64,9 +64,9 @@ struct PartitionLimits {
   /// residency across frames is not priced (reuploadSeconds is 0).
   uint64_t resident_budget = 0;
   std::function<uint64_t(const Index3& dims, uint64_t voxels)> slot_bytes;
-  /// --host-mem, whose half holds the read-ahead's staging buffers of one
-  /// slot's bytes each (stagingBuffers): how far reads run ahead of the
-  /// casts. 0 (or no slot_bytes): unbounded.
+  /// --host-mem, whose half holds the read-ahead's arena, at least one
+  /// slot's bytes (stagingBytes): how far reads run ahead of the casts. 0
+  /// (or no slot_bytes): unbounded.
   uint64_t host_mem = 0;
 };
 
@@ -116,7 +116,7 @@ std::vector<int> castOrder(const BspTree& tree, const ResolvedCamera& cam, const
 
 /// The model's time for the frame the tree's rendered leaves make: with
 /// limits.view, pipelinedSeconds over them in the view's cast order, with
-/// the staging buffers its slots leave in limits.host_mem; without a view
+/// the read-ahead arena its slots leave in limits.host_mem; without a view
 /// (no order), the sum of their predictions. Leaves must be predicted.
 double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const PartitionLimits& limits);
 

@@ -22,19 +22,26 @@ double castSeconds(const CostModel& c, const BlockWork& w) {
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
 
-int stagingBuffers(uint64_t host_mem, uint64_t each) {
-  return int(std::clamp<uint64_t>(host_mem / 2 / std::max<uint64_t>(each, 1), 1, kMaxStagingBuffers));
+uint64_t stagingBytes(uint64_t host_mem, uint64_t largest) {
+  return std::max(std::min(host_mem / 2, kMaxStagedBlocks * largest), std::max<uint64_t>(largest, 1));
 }
 
 double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers,
-                   const std::vector<uint8_t>* gated, int buffers) {
+                   const std::vector<uint8_t>* gated, const std::vector<double>* staged, double capacity) {
   std::vector<double> free(size_t(std::max(readers, 1)), 0.0);  // when each reader is next free
   std::vector<double> cast_start(reads.size(), 0.0);
-  double cast = 0.0;
+  const bool bounded = staged && capacity > 0.0;
+  double cast = 0.0, held = 0.0;  // held: the bytes of blocks first..i-1
+  size_t first = 0;               // the oldest block whose bytes are held
   for (size_t i = 0; i < reads.size(); ++i) {
     double& reader = *std::min_element(free.begin(), free.end());
     if (gated && (*gated)[i]) reader = std::max(reader, cast);  // the test after the block in front
-    if (buffers > 0 && i >= size_t(buffers)) reader = std::max(reader, cast_start[i - size_t(buffers)]);
+    if (bounded) {
+      const double bytes = (*staged)[i];
+      while (first < i && held + bytes > capacity) held -= (*staged)[first++];
+      if (first > 0) reader = std::max(reader, cast_start[first - 1]);  // when block first - 1 gave its bytes back
+      held += bytes;
+    }
     reader += reads[i];
     cast_start[i] = std::max(cast, reader);
     cast = cast_start[i] + casts[i];
@@ -43,23 +50,24 @@ double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& 
 }
 
 void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal,
-                 int buffers) {
-  std::vector<double> reads, casts;
+                 uint64_t staging) {
+  std::vector<double> reads, casts, staged;
   std::vector<uint8_t> gated;
   double sum = 0.0;
   for (const BlockWork& w : in_cast_order) {
     reads.push_back(readSeconds(c, w));
     casts.push_back(castSeconds(c, w));
+    staged.push_back(double(w.bytes_uploaded));
     gated.push_back(w.gated ? 1 : 0);
     sum += reads.back() + casts.back();
   }
   *serial = sum;
-  *ideal = pipelineEnd(reads, casts, kReadAheadThreads, &gated, buffers);
+  *ideal = pipelineEnd(reads, casts, kReadAheadThreads, &gated, &staged, double(staging));
 }
 
-double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, int buffers) {
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, uint64_t staging) {
   double serial = 0.0, ideal = 0.0;
-  frameBounds(c, in_cast_order, &serial, &ideal, buffers);
+  frameBounds(c, in_cast_order, &serial, &ideal, staging);
   return c.frame_s + serial - std::clamp(c.overlap, 0.0, 1.0) * (serial - ideal);
 }
 

@@ -82,11 +82,12 @@ double castSeconds(const CostModel& c, const BlockWork& w);
 /// frame's pipeline below assumes.
 constexpr int kReadAheadThreads = 2;
 
-/// The most staging buffers the read-ahead holds (its depth in blocks).
-constexpr int kMaxStagingBuffers = 8;
-/// The renderer's staging buffers for blocks of `each` bytes within
-/// `host_mem` (Renderer: half of --host-mem, 1 to kMaxStagingBuffers).
-int stagingBuffers(uint64_t host_mem, uint64_t each);
+/// The read-ahead's depth at most, in blocks of the largest size.
+constexpr uint64_t kMaxStagedBlocks = 8;
+/// The bytes the renderer stages blocks in (its read-ahead arena) for
+/// blocks of at most `largest` bytes within `host_mem`: half of it, at most
+/// kMaxStagedBlocks largest blocks, and at least one.
+uint64_t stagingBytes(uint64_t host_mem, uint64_t largest);
 
 /// The end of a pipeline of blocks in cast order (read and cast seconds
 /// each): `readers` threads read blocks in order, each taking the next block
@@ -95,11 +96,15 @@ int stagingBuffers(uint64_t host_mem, uint64_t each);
 ///   R_i = (the earliest a reader is free) + read_i,   C_i = max(C_{i-1}, R_i) + cast_i.
 /// A gated block (`gated[i]`, when given) starts its read no earlier than
 /// C_{i-1}: it waits for the occlusion test after the block in front. With
-/// `buffers` staging buffers (0: unbounded) block i is read into the buffer
-/// block i - buffers held, which returns once that block's upload has run,
-/// as its cast starts: its read starts no earlier than max(C_{i-b-1}, R_{i-b}).
+/// `staged` (each block's bytes in the read-ahead's arena) and `capacity`
+/// (the arena's bytes; 0: unbounded), block i is read once it fits behind
+/// the blocks still held: the blocks before j give their bytes back as
+/// their casts start (their uploads have run), so with j the first block
+/// of j..i whose bytes fit, its read starts no earlier than
+/// S_{j-1} = max(C_{j-2}, R_{j-1}).
 double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& casts, int readers,
-                   const std::vector<uint8_t>* gated = nullptr, int buffers = 0);
+                   const std::vector<uint8_t>* gated = nullptr, const std::vector<double>* staged = nullptr,
+                   double capacity = 0.0);
 
 /// A frame's time for blocks in cast order, as the renderer runs them:
 /// ideal = pipelineEnd over the blocks' readSeconds and castSeconds with
@@ -109,11 +114,12 @@ double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& 
 ///   frame = frame_s + serial - overlap * (serial - ideal).
 /// A block's read hides behind the casts in front of it, so blocks of
 /// similar size overlap well and one large block after small ones does not.
-/// `buffers`: the read-ahead's staging buffers (pipelineEnd; 0: unbounded).
-double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, int buffers = 0);
+/// `staging`: the read-ahead arena's bytes (pipelineEnd, each block staging
+/// its bytes_uploaded; 0: unbounded).
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, uint64_t staging = 0);
 /// The serial and ideal (fully overlapped) frame of pipelinedSeconds.
 void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal,
-                 int buffers = 0);
+                 uint64_t staging = 0);
 
 /// What stops rays early, for the sample estimate: each brick's mean
 /// extinction (per world unit, by brick index: the transfer function's

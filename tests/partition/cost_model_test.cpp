@@ -179,20 +179,36 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   frameBounds(c, blocks, &serial, &ideal);
   EXPECT_NEAR(ideal, 12e-3, 1e-12);
   blocks[2].gated = false;
-  // One staging buffer: a block is read into the buffer the block in front
-  // returns as its cast starts. The second read starts at 1 ms (the first
-  // cast's start), ends at 5, cast to 7; the third starts at 5, ends at 6,
-  // cast to max(7, 6) + 5 = 12 ms. Two buffers: the third reads into the
-  // first block's buffer, free from 1 ms, as if unbounded (11 ms).
-  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, nullptr, 1), 12.0, 1e-12);
-  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, nullptr, 2), 11.0, 1e-12);
-  frameBounds(c, blocks, &serial, &ideal, 1);
+  // A read-ahead arena of one block's bytes: a block is read into the bytes
+  // the block in front gives back as its cast starts. The second read starts
+  // at 1 ms (the first cast's start), ends at 5, cast to 7; the third starts
+  // at 5, ends at 6, cast to max(7, 6) + 5 = 12 ms. Two blocks' bytes: the
+  // third takes the first block's, free from 1 ms, as if unbounded (11 ms).
+  const std::vector<double> equal{10, 10, 10};
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, nullptr, &equal, 10), 12.0, 1e-12);
+  EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, nullptr, &equal, 20), 11.0, 1e-12);
+  // By bytes, small blocks share it. Reads of 1, 4 and 4 ms, the second
+  // and third block a quarter of the first's bytes, an arena of the first
+  // block's: the second waits for the first cast's start (1 ms), ends at 5,
+  // cast to 7; the third fits beside it and is read from 1 ms by the other
+  // thread, ends at 5, cast to 7 + 5 = 12 ms. Had every block taken the
+  // largest one's bytes (one buffer), the third would wait for the
+  // second's cast at 5, end at 9, cast to 14. Unbounded: 11.
+  const std::vector<double> mixed{4, 1, 1}, largest{4, 4, 4};
+  EXPECT_NEAR(pipelineEnd({1, 4, 4}, {3, 2, 5}, 2, nullptr, &mixed, 4), 12.0, 1e-12);
+  EXPECT_NEAR(pipelineEnd({1, 4, 4}, {3, 2, 5}, 2, nullptr, &largest, 4), 14.0, 1e-12);
+  EXPECT_NEAR(pipelineEnd({1, 4, 4}, {3, 2, 5}, 2), 11.0, 1e-12);
+  for (int i = 0; i < 3; ++i) blocks[size_t(i)].bytes_uploaded = uint64_t(equal[size_t(i)]);
+  frameBounds(c, blocks, &serial, &ideal, 10);
   EXPECT_NEAR(ideal, 12e-3, 1e-12);
-  // The renderer's count: half of --host-mem in buffers of a slot each, 1 to 8.
-  EXPECT_EQ(stagingBuffers(10000, 3000), 1);
-  EXPECT_EQ(stagingBuffers(10000, 2500), 2);
-  EXPECT_EQ(stagingBuffers(10000, 6000), 1);
-  EXPECT_EQ(stagingBuffers(1 << 30, 1000), kMaxStagingBuffers);
+  frameBounds(c, blocks, &serial, &ideal, 20);
+  EXPECT_NEAR(ideal, 11e-3, 1e-12);
+  for (BlockWork& b : blocks) b.bytes_uploaded = 0;
+  // The renderer's arena: half of --host-mem, at most 8 of the largest
+  // block, at least one.
+  EXPECT_EQ(stagingBytes(10000, 3000), 5000u);
+  EXPECT_EQ(stagingBytes(10000, 6000), 6000u);
+  EXPECT_EQ(stagingBytes(uint64_t(1) << 30, 1000), kMaxStagedBlocks * 1000);
 
   // The same blocks measured so, as the frame terms' fit sees them: 16 ms
   // serially, 5 ms of it the ideal pipeline's overlap.
@@ -202,7 +218,8 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   EXPECT_NEAR(f.serial, 16e-3, 1e-12);
   EXPECT_NEAR(f.possible, 5e-3, 1e-12);
   EXPECT_EQ(f.seconds, 13e-3);
-  EXPECT_NEAR(frameSample(measured, 13e-3, 1.0, 1).possible, 4e-3, 1e-12);  // one buffer: ends at 12 ms
+  for (BlockTiming& b : measured) b.bytes_uploaded = 10;
+  EXPECT_NEAR(frameSample(measured, 13e-3, 1.0, 10).possible, 4e-3, 1e-12);  // one block's bytes: ends at 12 ms
   CostModel with_fixed = c;
   with_fixed.frame_s = 1e-3;
   EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 1e-3 + 16e-3 - 0.25 * 5e-3, 1e-12);
@@ -492,12 +509,12 @@ TEST(CostModel, TheChoiceCountsALaterFramesUploadsForBlocksThatDoNotStayResident
   EXPECT_EQ(reuploadSeconds(t, lim), 0.0);
 }
 
-TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBuffers) {
+TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBytes) {
   // Two blocks of one brick each, cast along x: each reads r (its bytes at
-  // the page-cache term) and casts c = block_s < r. With two buffers the
-  // second block is read beside the first: r + 2c. With one (--host-mem of
-  // two slots: half of it holds the read-ahead) it is read once the first
-  // block's cast has started: max(r + c, 2r) + c = 2r + c.
+  // the page-cache term) and casts c = block_s < r. With room for both the
+  // second block is read beside the first: r + 2c. With room for one
+  // (--host-mem of two slots: half of it holds the read-ahead) it is read
+  // once the first block's cast has started: max(r + c, 2r) + c = 2r + c.
   VolumeInfo v;
   v.dims = {64, 32, 32};
   std::vector<std::byte> ramp(size_t(v.voxelCount()));
@@ -519,10 +536,12 @@ TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBuffers) {
   EXPECT_NEAR(predictedFrameSeconds(t, src, lim), r + 2 * c, 1e-12) << "no --host-mem given: unbounded";
   lim.slot_bytes = [](const Index3&, uint64_t voxels) { return voxels; };
   const uint64_t slot = uint64_t(t.leaves[0].data.count());
+  ASSERT_EQ(uint64_t(t.leaves[1].data.count()), slot);
+  ASSERT_EQ(t.leaves[0].work.bytes_uploaded, slot) << "uint8: a voxel a byte";
   lim.host_mem = 4 * slot;
-  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), r + 2 * c, 1e-12) << "two buffers";
+  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), r + 2 * c, 1e-12) << "room for two";
   lim.host_mem = 2 * slot;
-  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), 2 * r + c, 1e-12) << "one buffer";
+  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), 2 * r + c, 1e-12) << "room for one";
 }
 
 TEST(CostModel, TheBspNeverCostsMoreThanOneBlockOrARegularGridByItsOwnModel) {

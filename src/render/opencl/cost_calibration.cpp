@@ -453,16 +453,17 @@ double refitWeight(int refits, const CostModel& used, const std::vector<BlockTim
   return schedule * frameWeight(variableSeconds(used, blocks));
 }
 
-FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight, int buffers) {
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight, uint64_t staging) {
   // The frame as pipelinedSeconds sees it, from what the blocks measured.
-  std::vector<double> reads, casts;
+  std::vector<double> reads, casts, staged;
   FrameSample f;
   for (const BlockTiming& b : blocks) {
+    staged.push_back(double(b.bytes_uploaded));
     reads.push_back(b.io_s);
     casts.push_back(b.kernel_s + b.composite_s + b.upload_s + b.host_s);
     f.serial += reads.back() + casts.back();
   }
-  f.possible = f.serial - pipelineEnd(reads, casts, kReadAheadThreads, nullptr, buffers);
+  f.possible = f.serial - pipelineEnd(reads, casts, kReadAheadThreads, nullptr, &staged, double(staging));
   f.seconds = frame_s;
   f.weight = weight;
   return f;
@@ -477,7 +478,7 @@ std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, doub
 
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src, double frame_s,
-                           bool chosen, int buffers) {
+                           bool chosen, uint64_t staging) {
   Models& m = models();
   const std::string key = modelKey(dev, s, src);
   std::lock_guard<std::mutex> lock(m.mutex);
@@ -510,7 +511,7 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   rows.insert(rows.end(), e.history.begin(), e.history.end());
   fitCastTerms(rows, e.model);
   if (frame_s > 0.0 && !blocks.empty()) {
-    appendFrameSample(e.frames, frameSample(blocks, frame_s, weight, buffers));
+    appendFrameSample(e.frames, frameSample(blocks, frame_s, weight, staging));
     fitFrameTerms(e.frames, e.model);
   }
   // Written at most once a second (and at exit): each write serialises the

@@ -36,10 +36,10 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 /// upload terms move too (refinedCostModel), the first frame replacing the
 /// probes' figures, later ones making a running mean (refitWeight). The
 /// disk cache is rewritten.
-/// `buffers`: the read-ahead's staging buffers in that frame (frameSample).
+/// `staging`: the read-ahead arena's bytes in that frame (frameSample).
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr,
-                           double frame_s = 0.0, bool chosen = true, int buffers = 0);
+                           double frame_s = 0.0, bool chosen = true, uint64_t staging = 0);
 
 /// The blocks' casts as the history keeps them: predicted rays, samples and
 /// skipped samples, and kernel + composite + host seconds, each of `weight`.
@@ -64,10 +64,11 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 
 /// A frame as the frame terms' fit sees it (cost_history.h): the blocks'
 /// measured reads (io_s) and casts (the rest) in cast order, serial and
-/// through the ideal pipeline of `buffers` staging buffers (pipelineEnd; 0:
-/// unbounded), and `frame_s`, the frame's wall time, of `weight`.
+/// through the ideal pipeline with a read-ahead arena of `staging` bytes
+/// (pipelineEnd, each block staging its bytes_uploaded; 0: unbounded), and
+/// `frame_s`, the frame's wall time, of `weight`.
 FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight = 1.0,
-                        int buffers = 0);
+                        uint64_t staging = 0);
 
 /// The disk's terms from one frame's blocks read mostly from disk (no fewer
 /// bytes from disk than from the page cache): each

@@ -25,41 +25,35 @@ SpareBuffers& spareBuffers() {
 StagingPool::~StagingPool() {
   SpareBuffers& s = spareBuffers();
   std::lock_guard<std::mutex> lock(s.mutex);
-  for (size_t i = 0; i < buffers_.size(); ++i)
-    if (buffers_[i] && s.bytes + sizes_[i] <= kSpareStagingBytes) {
-      s.bytes += sizes_[i];
-      s.list.emplace_back(sizes_[i], std::move(buffers_[i]));
-    }
+  if (arena_ && s.bytes + capacity_ <= kSpareStagingBytes) {
+    s.bytes += capacity_;
+    s.list.emplace_back(capacity_, std::move(arena_));
+  }
 }
 
 uint64_t StagingPool::allocatedBytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  uint64_t n = 0;
-  for (const size_t b : sizes_) n += b;
-  return n;
+  return arena_ ? capacity_ : 0;
 }
 
-std::byte* StagingPool::buffer(size_t i) {
+std::byte* StagingPool::data() {
   std::lock_guard<std::mutex> lock(mutex_);
-  CLVR_CHECK(i < buffers_.size());
-  if (buffers_[i]) return buffers_[i].get();
+  if (arena_) return arena_.get();
   {
     // A spare of exactly this size: a larger one would hold more than the
     // pool's share of --host-mem allows.
     SpareBuffers& s = spareBuffers();
     std::lock_guard<std::mutex> spare_lock(s.mutex);
     for (size_t k = 0; k < s.list.size(); ++k)
-      if (s.list[k].first == bytes_each_) {
-        buffers_[i] = std::move(s.list[k].second);
-        sizes_[i] = bytes_each_;
-        s.bytes -= bytes_each_;
+      if (s.list[k].first == capacity_) {
+        arena_ = std::move(s.list[k].second);
+        s.bytes -= capacity_;
         s.list.erase(s.list.begin() + long(k));
-        return buffers_[i].get();
+        return arena_.get();
       }
   }
-  buffers_[i].reset(new std::byte[bytes_each_]);  // default-initialised: not zeroed
-  sizes_[i] = bytes_each_;
-  return buffers_[i].get();
+  arena_.reset(new std::byte[capacity_]);  // default-initialised: not zeroed
+  return arena_.get();
 }
 
 struct Prefetcher::Slot {
@@ -68,13 +62,12 @@ struct Prefetcher::Slot {
   bool gate_open = false;
   cl::Event answer;
   const cl_uint* visible = nullptr;
-  size_t buffer = SIZE_MAX;
+  size_t offset = SIZE_MAX;  ///< its bytes in the arena (SIZE_MAX: none)
 };
 
 Prefetcher::Prefetcher(Plan plan, StagingPool& pool, int threads)
     : plan_(std::move(plan)), pool_(pool), slots_(plan_.count) {
-  CLVR_CHECK(pool.count() >= 1 && threads >= 1);
-  for (size_t b = 0; b < pool.count(); ++b) free_.push_back(b);
+  CLVR_CHECK(pool.capacity() >= 1 && threads >= 1);
   for (int t = 0; t < threads; ++t) threads_.emplace_back([this] { run(); });
 }
 
@@ -85,33 +78,44 @@ Prefetcher::~Prefetcher() {
   }
   changed_.notify_all();
   for (auto& t : threads_) t.join();
-  for (auto& [buffer, event] : busy_)
-    if (event()) event.wait();  // the device may still be reading the buffer
+  for (Taken& t : taken_)
+    if (t.upload()) t.upload.wait();  // the device may still be reading the arena
   for (Slot& s : slots_)
     if (s.gate_open) s.answer.wait();  // ... or writing an answer into the caller's frame
 }
 
-size_t Prefetcher::takeBuffer(std::unique_lock<std::mutex>& lock, size_t) {
+size_t Prefetcher::fitAt(size_t bytes) const {
+  // The held bytes run from the oldest block's offset to the end of the
+  // newest (wrapping past the arena's end when the newest starts before
+  // the oldest); new bytes go after the newest, or at the start.
+  const size_t capacity = pool_.capacity();
+  if (taken_.empty()) return bytes <= capacity ? 0 : SIZE_MAX;
+  const size_t tail = taken_.front().offset, head = taken_.back().offset + taken_.back().bytes;
+  if (head > tail) {  // held: [tail, head); free: after head, and before tail
+    if (capacity - head >= bytes) return head;
+    return tail >= bytes ? 0 : SIZE_MAX;
+  }
+  return tail - head >= bytes ? head : SIZE_MAX;  // held: [tail, end) and [0, head)
+}
+
+size_t Prefetcher::takeBytes(std::unique_lock<std::mutex>& lock, size_t i, size_t bytes) {
   for (;;) {
     if (cancel_) return SIZE_MAX;
-    for (size_t k = 0; k < busy_.size();) {
-      if (busy_[k].second.getInfo<CL_EVENT_COMMAND_EXECUTION_STATUS>() == CL_COMPLETE) {
-        free_.push_back(busy_[k].first);
-        busy_.erase(busy_.begin() + std::ptrdiff_t(k));
-      } else {
-        ++k;
-      }
+    // The oldest blocks the device has read give their bytes back.
+    while (!taken_.empty() && taken_.front().released &&
+           (!taken_.front().upload() ||
+            taken_.front().upload.getInfo<CL_EVENT_COMMAND_EXECUTION_STATUS>() == CL_COMPLETE))
+      taken_.pop_front();
+    const size_t at = fitAt(bytes);
+    if (at != SIZE_MAX) {
+      taken_.push_back({i, at, bytes, false, cl::Event()});
+      return at;
     }
-    if (!free_.empty()) {
-      const size_t b = free_.back();
-      free_.pop_back();
-      return b;
-    }
-    if (busy_.empty()) {  // every buffer holds a block the cast loop has not taken yet
+    if (!taken_.front().released) {  // the cast loop has not taken the oldest block yet
       changed_.wait(lock);
       continue;
     }
-    cl::Event oldest = busy_.front().second;
+    cl::Event oldest = taken_.front().upload;
     lock.unlock();
     oldest.wait();
     lock.lock();
@@ -142,20 +146,22 @@ void Prefetcher::run() {
     }
     std::byte* buffer = nullptr;
     {
-      // Buffers go to blocks in cast order, so the block the cast loop waits
+      // Bytes go to blocks in cast order, so the block the cast loop waits
       // for is never starved by one behind it.
       std::unique_lock<std::mutex> lock(mutex_);
       changed_.wait(lock, [&] { return cancel_ || next_buffer_ == i; });
       if (cancel_) return;
       if (need) {
-        s.buffer = takeBuffer(lock, i);
-        if (s.buffer == SIZE_MAX) return;
+        const uint64_t bytes = plan_.bytes(i);
+        CLVR_CHECK(bytes <= pool_.capacity(), bytes, pool_.capacity());
+        s.offset = takeBytes(lock, i, size_t(bytes));
+        if (s.offset == SIZE_MAX) return;
       }
       ++next_buffer_;
     }
     changed_.notify_all();
     if (need) {
-      buffer = pool_.buffer(s.buffer);
+      buffer = pool_.data() + s.offset;
       try {
         plan_.work(i, buffer, s.staged);
         s.staged.data = buffer;
@@ -191,12 +197,14 @@ void Prefetcher::release(size_t i, cl::Event upload) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Slot& s = slots_[i];
-    if (s.buffer == SIZE_MAX) return;
-    if (upload())
-      busy_.emplace_back(s.buffer, std::move(upload));
-    else
-      free_.push_back(s.buffer);
-    s.buffer = SIZE_MAX;
+    if (s.offset == SIZE_MAX) return;
+    for (Taken& t : taken_)
+      if (t.block == i) {
+        t.released = true;
+        t.upload = std::move(upload);
+        break;
+      }
+    s.offset = SIZE_MAX;
   }
   changed_.notify_all();
 }

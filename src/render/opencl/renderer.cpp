@@ -191,21 +191,21 @@ void Renderer::Impl::allocateDevice() {
 }
 
 void Renderer::Impl::openCaches() {
-  // --host-mem holds the staging buffers (the read-ahead) and one brick
+  // --host-mem holds the staging arena (the read-ahead) and one brick
   // cache per pyramid level in use.
   const uint64_t each = std::max<uint64_t>(1, slotBytes(plan.storage, src.info().dtype, plan.slot));
-  const size_t count = size_t(stagingBuffers(s.host_mem, each));
+  const uint64_t capacity = stagingBytes(s.host_mem, each);
   uint64_t largest = 0;
   for (int l = 0; l < nlevels; ++l)
     for (int64_t i = 0; i < levels[size_t(l)]->brickCount(); ++i)
       largest = std::max(largest, levels[size_t(l)]->brick(i).bytes);
-  const uint64_t need = each * count + largest * uint64_t(nlevels);
+  const uint64_t need = capacity + largest * uint64_t(nlevels);
   if (s.host_mem < need)
     throw BudgetError(fmt("--host-mem ", s.host_mem, " bytes is too small: a staging buffer for the largest block (",
                           each, " bytes) and the largest brick with ghosts (", largest, " bytes",
                           nlevels > 1 ? fmt(" in each of ", nlevels, " levels") : "", ") need ", need));
-  staging = std::make_unique<StagingPool>(count, size_t(each));
-  const uint64_t share = (s.host_mem - each * count) / uint64_t(nlevels);
+  staging = std::make_unique<StagingPool>(size_t(capacity));
+  const uint64_t share = (s.host_mem - capacity) / uint64_t(nlevels);
   for (int l = 0; l < nlevels; ++l) caches.push_back(std::make_unique<BrickCache>(*levels[size_t(l)], share));
 }
 
@@ -410,7 +410,7 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
 }
 
 void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
-  CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->bytesEach());
+  CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->capacity());
   const auto t0 = std::chrono::steady_clock::now();
   staged.bricks_filled +=
       t.level == 0 ? assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out)
@@ -430,7 +430,7 @@ cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b,
   if (cl::Memory* m = residency->find(t.key)) return *m;  // resident (a read ahead that was not needed)
   std::vector<std::byte> now;
   if (!b.data) {  // predicted resident but evicted after all: read it here
-    now.resize(staging->bytesEach());
+    now.resize(size_t(t.data.count()) * size_t(dtypeBytes(src.info().dtype)));
     hintBlock(t);
     fetchBlock(t, now.data(), b);
     b.data = now.data();
@@ -600,7 +600,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   }
   std::vector<BlockWork> works;
   for (const auto& b : f.timed) works.push_back(b.work);
-  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, int(staging->count()));
+  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, staging->capacity());
   // A partition forced for comparison (--partition octree, uniform:E) adds
   // its blocks and its frame to the histories the cast and frame terms are
   // fitted to, but moves no byte term: those running means would tune the
@@ -610,7 +610,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   // whose view was not priced would feed the histories stale work.
   if (!s.cost && !(s.block_cost_s > 0.0) && f.priced)
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
-                          s.partition == "semi", int(staging->count()));
+                          s.partition == "semi", staging->capacity());
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
@@ -661,6 +661,9 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   pp.count = f.tasks.size();
   pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
   pp.gated = [&f](size_t i) { return f.tasks[i].gate >= 0; };
+  pp.bytes = [&f, bytes = uint64_t(dtypeBytes(r.src.info().dtype))](size_t i) {
+    return uint64_t(f.tasks[i].data.count()) * bytes;
+  };
   // Each block's bricks are hinted to the source once, before its read; the
   // next block's too when it will surely be read (no occlusion test to wait
   // for), so they reach the page cache while this one is assembled.
