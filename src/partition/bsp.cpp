@@ -49,17 +49,17 @@ std::vector<int> castOrder(const BspTree& tree, const ResolvedCamera& cam, const
 namespace {
 
 /// The bytes of one residency slot for the tree's rendered leaves (each
-/// slot takes the largest shape), and how many of them are rendered.
-uint64_t treeSlotBytes(const BspTree& tree, const PartitionLimits& limits, uint64_t* blocks) {
+/// slot takes the largest shape), and (if asked) how many are rendered.
+uint64_t treeSlotBytes(const BspTree& tree, const PartitionLimits& limits, uint64_t* blocks = nullptr) {
   Index3 dims{1, 1, 1};
-  uint64_t voxels = 1;
-  *blocks = 0;
+  uint64_t voxels = 1, rendered = 0;
   for (const BspLeaf& l : tree.leaves) {
     if (l.empty) continue;
-    ++*blocks;
+    ++rendered;
     for (int a = 0; a < 3; ++a) dims[a] = std::max(dims[a], l.data.extent(a));
     voxels = std::max(voxels, uint64_t(l.data.count()));
   }
+  if (blocks) *blocks = rendered;
   return limits.slot_bytes(dims, voxels);
 }
 
@@ -74,9 +74,8 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
   std::vector<BlockWork> works;
   for (const int i : castOrder(tree, limits.view->camera(), src.info()))
     if (!tree.leaves[size_t(i)].empty) works.push_back(tree.leaves[size_t(i)].work);
-  uint64_t blocks = 0;
   const uint64_t staging =
-      limits.host_mem > 0 && limits.slot_bytes ? stagingBytes(limits.host_mem, treeSlotBytes(tree, limits, &blocks)) : 0;
+      limits.host_mem > 0 && limits.slot_bytes ? stagingBytes(limits.host_mem, treeSlotBytes(tree, limits)) : 0;
   return pipelinedSeconds(limits.cost, works, staging);
 }
 

@@ -1,6 +1,6 @@
 // Reading blocks ahead: I/O threads assemble a frame's blocks, in traversal
-// order, into pooled staging buffers while the device casts earlier ones.
-// The pool is the bound (its buffers count in --host-mem); a block whose
+// order, into a pooled staging arena while the device casts earlier ones.
+// The arena is the bound (it counts in --host-mem); a block whose
 // occlusion depends on blocks still in flight (and that the cost model does
 // not expect visible) waits for the device's answer before it is read, so
 // hidden blocks are not read ahead.
@@ -56,7 +56,7 @@ class StagingPool {
   mutable std::mutex mutex_;
 };
 
-/// Bytes of staging buffers kept as spares between pools.
+/// Bytes of staging arenas kept as spares between pools.
 constexpr size_t kSpareStagingBytes = size_t(64) << 20;
 
 /// One block's fetch as the cast loop receives it.

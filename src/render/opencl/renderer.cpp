@@ -130,6 +130,10 @@ struct Renderer::Impl {
   void cull(Frame& f);
   bool placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const;
   void gateOcclusion(Frame& f);
+  /// The bytes block t's data box takes when staged (in the read-ahead's arena).
+  uint64_t stagedBytes(const BlockTask& t) const {
+    return uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype));
+  }
   void fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const;
   /// Asks the source to start reading block t's bricks (BrickSource::willNeed).
   void hintBlock(const BlockTask& t) const;
@@ -201,7 +205,7 @@ void Renderer::Impl::openCaches() {
       largest = std::max(largest, levels[size_t(l)]->brick(i).bytes);
   const uint64_t need = capacity + largest * uint64_t(nlevels);
   if (s.host_mem < need)
-    throw BudgetError(fmt("--host-mem ", s.host_mem, " bytes is too small: a staging buffer for the largest block (",
+    throw BudgetError(fmt("--host-mem ", s.host_mem, " bytes is too small: staging room for the largest block (",
                           each, " bytes) and the largest brick with ghosts (", largest, " bytes",
                           nlevels > 1 ? fmt(" in each of ", nlevels, " levels") : "", ") need ", need));
   staging = std::make_unique<StagingPool>(size_t(capacity));
@@ -410,7 +414,7 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
 }
 
 void Renderer::Impl::fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const {
-  CLVR_CHECK(uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype)) <= staging->capacity());
+  CLVR_CHECK(stagedBytes(t) <= staging->capacity());
   const auto t0 = std::chrono::steady_clock::now();
   staged.bricks_filled +=
       t.level == 0 ? assembleBlockFromBricks(*caches[0], src, plan.tree.leaves[size_t(t.leaf)].bricks, t.data, out)
@@ -430,7 +434,7 @@ cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b,
   if (cl::Memory* m = residency->find(t.key)) return *m;  // resident (a read ahead that was not needed)
   std::vector<std::byte> now;
   if (!b.data) {  // predicted resident but evicted after all: read it here
-    now.resize(size_t(t.data.count()) * size_t(dtypeBytes(src.info().dtype)));
+    now.resize(size_t(stagedBytes(t)));
     hintBlock(t);
     fetchBlock(t, now.data(), b);
     b.data = now.data();
@@ -661,9 +665,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   pp.count = f.tasks.size();
   pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
   pp.gated = [&f](size_t i) { return f.tasks[i].gate >= 0; };
-  pp.bytes = [&f, bytes = uint64_t(dtypeBytes(r.src.info().dtype))](size_t i) {
-    return uint64_t(f.tasks[i].data.count()) * bytes;
-  };
+  pp.bytes = [&r, &f](size_t i) { return r.stagedBytes(f.tasks[i]); };
   // Each block's bricks are hinted to the source once, before its read; the
   // next block's too when it will surely be read (no occlusion test to wait
   // for), so they reach the page cache while this one is assembled.

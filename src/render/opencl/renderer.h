@@ -1,7 +1,7 @@
 // The OpenCL renderer across frames (OSPRay's model): made once for a volume,
 // a device and the settings, it keeps what frames share -- the partition,
 // the built kernels, the classification table on the device, the residency
-// pool, the host brick caches, the staging buffers -- and renders one frame
+// pool, the host brick caches, the staging arena -- and renders one frame
 // per call for any camera. A block resident from an earlier frame is neither
 // read nor uploaded again.
 #pragma once
