@@ -76,7 +76,7 @@ double predictedFrameSeconds(const BspTree& tree, const BrickSource& src, const 
     if (!tree.leaves[size_t(i)].empty) works.push_back(tree.leaves[size_t(i)].work);
   const uint64_t staging =
       limits.host_mem > 0 && limits.slot_bytes ? stagingBytes(limits.host_mem, treeSlotBytes(tree, limits)) : 0;
-  return pipelinedSeconds(limits.cost, works, staging);
+  return pipelinedSeconds(limits.cost, works, ReadAhead{limits.read_threads, staging});
 }
 
 double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits) {

@@ -68,6 +68,8 @@ struct PartitionLimits {
   /// slot's bytes (stagingBytes): how far reads run ahead of the casts. 0
   /// (or no slot_bytes): unbounded.
   uint64_t host_mem = 0;
+  /// The read-ahead's threads (readAheadThreads).
+  int read_threads = 1;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.

@@ -22,6 +22,8 @@ double castSeconds(const CostModel& c, const BlockWork& w) {
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
 
+int readAheadThreads(bool cpu_device) { return cpu_device ? 1 : 2; }
+
 uint64_t stagingBytes(uint64_t host_mem, uint64_t largest) {
   return std::max(std::min(host_mem / 2, kMaxStagedBlocks * largest), std::max<uint64_t>(largest, 1));
 }
@@ -49,8 +51,8 @@ double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& 
   return cast;
 }
 
-void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal,
-                 uint64_t staging) {
+void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, const ReadAhead& read_ahead,
+                 double* serial, double* ideal) {
   std::vector<double> reads, casts, staged;
   std::vector<uint8_t> gated;
   double sum = 0.0;
@@ -62,12 +64,12 @@ void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order
     sum += reads.back() + casts.back();
   }
   *serial = sum;
-  *ideal = pipelineEnd(reads, casts, kReadAheadThreads, &gated, &staged, double(staging));
+  *ideal = pipelineEnd(reads, casts, read_ahead.threads, &gated, &staged, double(read_ahead.staging));
 }
 
-double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, uint64_t staging) {
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, const ReadAhead& read_ahead) {
   double serial = 0.0, ideal = 0.0;
-  frameBounds(c, in_cast_order, &serial, &ideal, staging);
+  frameBounds(c, in_cast_order, read_ahead, &serial, &ideal);
   return c.frame_s + serial - std::clamp(c.overlap, 0.0, 1.0) * (serial - ideal);
 }
 

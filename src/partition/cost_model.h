@@ -78,9 +78,23 @@ double readSeconds(const CostModel& c, const BlockWork& w);
 /// samples, skips and the upload.
 double castSeconds(const CostModel& c, const BlockWork& w);
 
-/// The renderer's read-ahead threads (render/opencl/prefetcher.h), which the
-/// frame's pipeline below assumes.
-constexpr int kReadAheadThreads = 2;
+/// The renderer's read-ahead (render/opencl/prefetcher.h) as the frame's
+/// pipeline below prices it.
+struct ReadAhead {
+  int threads = 1;       ///< readAheadThreads
+  uint64_t staging = 0;  ///< the arena's bytes (stagingBytes; 0: unbounded)
+};
+
+/// The read-ahead threads beside a device: one beside a CPU device, whose
+/// casts take every core, two beside any other. On PoCL's CPU device (2
+/// cores, 2026-12-23) a second thread made in-core frames 13-18% slower
+/// (geometric mean over 18 partitions and scenes; 38% for 512 blocks of 32^3),
+/// and out of core no faster (cold first frames 2% slower, turntables 0.5%),
+/// where the disk is one queue that the hints keep busy; its reads queued
+/// behind each other's, so a block's measured read was mostly its wait
+/// (the semi-adaptive blocks' median error: 32/32/17/39% with two threads,
+/// 23/24/18/23% with one).
+int readAheadThreads(bool cpu_device);
 
 /// The read-ahead's depth at most, in blocks of the largest size.
 constexpr uint64_t kMaxStagedBlocks = 8;
@@ -108,18 +122,17 @@ double pipelineEnd(const std::vector<double>& reads, const std::vector<double>& 
 
 /// A frame's time for blocks in cast order, as the renderer runs them:
 /// ideal = pipelineEnd over the blocks' readSeconds and castSeconds with
-/// kReadAheadThreads readers,
+/// the read-ahead's threads as readers,
 /// and of the overlap (serial - ideal, serial = the sum of predictSeconds)
 /// the frame gets the share c.overlap:
 ///   frame = frame_s + serial - overlap * (serial - ideal).
 /// A block's read hides behind the casts in front of it, so blocks of
 /// similar size overlap well and one large block after small ones does not.
-/// `staging`: the read-ahead arena's bytes (pipelineEnd, each block staging
-/// its bytes_uploaded; 0: unbounded).
-double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, uint64_t staging = 0);
+/// Each block stages its bytes_uploaded in the read-ahead's arena (pipelineEnd).
+double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, const ReadAhead& read_ahead);
 /// The serial and ideal (fully overlapped) frame of pipelinedSeconds.
-void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, double* serial, double* ideal,
-                 uint64_t staging = 0);
+void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order, const ReadAhead& read_ahead,
+                 double* serial, double* ideal);
 
 /// What stops rays early, for the sample estimate: each brick's mean
 /// extinction (per world unit, by brick index: the transfer function's

@@ -143,11 +143,14 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
 
 TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   // Reads of 1, 4 and 1 ms (page-cache bytes at 1 ns), casts of 3, 2 and 5 ms
-  // (samples at 1 ns). One reader: reads end at 1, 5, 6 ms; casts at 4,
-  // max(4, 5) + 2 = 7 and max(7, 6) + 5 = 12 ms. Two readers (the renderer's):
-  // reads end at 1, 4 and 1 + 1 = 2 ms; casts at 4, max(4, 4) + 2 = 6 and
-  // max(6, 2) + 5 = 11 ms. Serially the frame takes 16 ms.
-  ASSERT_EQ(kReadAheadThreads, 2);
+  // (samples at 1 ns). One reader (the renderer's beside a CPU device):
+  // reads end at 1, 5, 6 ms; casts at 4, max(4, 5) + 2 = 7 and
+  // max(7, 6) + 5 = 12 ms. Two readers (beside a GPU): reads end at 1, 4 and
+  // 1 + 1 = 2 ms; casts at 4, max(4, 4) + 2 = 6 and max(6, 2) + 5 = 11 ms.
+  // Serially the frame takes 16 ms.
+  EXPECT_EQ(readAheadThreads(true), 1);
+  EXPECT_EQ(readAheadThreads(false), 2);
+  const ReadAhead one{1, 0}, two{2, 0};
   EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 1), 12.0, 1e-12);
   EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2), 11.0, 1e-12);
   CostModel c;
@@ -156,18 +159,21 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   const double reads[] = {1e6, 4e6, 1e6}, casts[] = {3e6, 2e6, 5e6};
   for (int i = 0; i < 3; ++i) blocks[size_t(i)].bytes_cached = uint64_t(reads[i]), blocks[size_t(i)].samples = casts[i];
   double serial = 0.0, ideal = 0.0;
-  frameBounds(c, blocks, &serial, &ideal);
+  frameBounds(c, blocks, two, &serial, &ideal);
   EXPECT_NEAR(serial, 16e-3, 1e-12);
   EXPECT_NEAR(ideal, 11e-3, 1e-12);
+  frameBounds(c, blocks, one, &serial, &ideal);
+  EXPECT_NEAR(ideal, 12e-3, 1e-12);
   c.overlap = 1.0;
-  EXPECT_NEAR(pipelinedSeconds(c, blocks), 11e-3, 1e-12);
+  EXPECT_NEAR(pipelinedSeconds(c, blocks, two), 11e-3, 1e-12);
   c.overlap = 0.25;
-  EXPECT_NEAR(pipelinedSeconds(c, blocks), 16e-3 - 0.25 * 5e-3, 1e-12);
+  EXPECT_NEAR(pipelinedSeconds(c, blocks, two), 16e-3 - 0.25 * 5e-3, 1e-12);
+  EXPECT_NEAR(pipelinedSeconds(c, blocks, one), 16e-3 - 0.25 * 4e-3, 1e-12);
   // One large read after small casts is not hidden: 10 ms of reads behind 1 ms of casts.
   std::vector<BlockWork> late(2);
   late[0].bytes_cached = 0, late[0].samples = 1e6;
   late[1].bytes_cached = 10000000, late[1].samples = 5e6;
-  frameBounds(c, late, &serial, &ideal);
+  frameBounds(c, late, two, &serial, &ideal);
   EXPECT_NEAR(ideal, 15e-3, 1e-12);  // max(1, 10) + 5
   EXPECT_NEAR(serial, 16e-3, 1e-12);
   // A gated block reads only once the block in front is cast (its occlusion
@@ -176,7 +182,7 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   const std::vector<uint8_t> third{0, 0, 1};
   EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2, &third), 12.0, 1e-12);
   blocks[2].gated = true;
-  frameBounds(c, blocks, &serial, &ideal);
+  frameBounds(c, blocks, two, &serial, &ideal);
   EXPECT_NEAR(ideal, 12e-3, 1e-12);
   blocks[2].gated = false;
   // A read-ahead arena of one block's bytes: a block is read into the bytes
@@ -199,9 +205,9 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   EXPECT_NEAR(pipelineEnd({1, 4, 4}, {3, 2, 5}, 2, nullptr, &largest, 4), 14.0, 1e-12);
   EXPECT_NEAR(pipelineEnd({1, 4, 4}, {3, 2, 5}, 2), 11.0, 1e-12);
   for (int i = 0; i < 3; ++i) blocks[size_t(i)].bytes_uploaded = uint64_t(equal[size_t(i)]);
-  frameBounds(c, blocks, &serial, &ideal, 10);
+  frameBounds(c, blocks, ReadAhead{2, 10}, &serial, &ideal);
   EXPECT_NEAR(ideal, 12e-3, 1e-12);
-  frameBounds(c, blocks, &serial, &ideal, 20);
+  frameBounds(c, blocks, ReadAhead{2, 20}, &serial, &ideal);
   EXPECT_NEAR(ideal, 11e-3, 1e-12);
   for (BlockWork& b : blocks) b.bytes_uploaded = 0;
   // The renderer's arena: half of --host-mem, at most 8 of the largest
@@ -214,15 +220,16 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   // serially, 5 ms of it the ideal pipeline's overlap.
   std::vector<BlockTiming> measured(3);
   for (int i = 0; i < 3; ++i) measured[size_t(i)].io_s = reads[i] * 1e-9, measured[size_t(i)].kernel_s = casts[i] * 1e-9;
-  const FrameSample f = frameSample(measured, 13e-3);
+  const FrameSample f = frameSample(measured, 13e-3, two);
   EXPECT_NEAR(f.serial, 16e-3, 1e-12);
   EXPECT_NEAR(f.possible, 5e-3, 1e-12);
   EXPECT_EQ(f.seconds, 13e-3);
   for (BlockTiming& b : measured) b.bytes_uploaded = 10;
-  EXPECT_NEAR(frameSample(measured, 13e-3, 1.0, 10).possible, 4e-3, 1e-12);  // one block's bytes: ends at 12 ms
+  EXPECT_NEAR(frameSample(measured, 13e-3, ReadAhead{2, 10}).possible, 4e-3, 1e-12);  // one block's bytes: ends at 12 ms
+  EXPECT_NEAR(frameSample(measured, 13e-3, one).possible, 4e-3, 1e-12);  // one reader: ends at 12 ms
   CostModel with_fixed = c;
   with_fixed.frame_s = 1e-3;
-  EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks), 1e-3 + 16e-3 - 0.25 * 5e-3, 1e-12);
+  EXPECT_NEAR(pipelinedSeconds(with_fixed, blocks, two), 1e-3 + 16e-3 - 0.25 * 5e-3, 1e-12);
 }
 
 TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {
@@ -510,11 +517,12 @@ TEST(CostModel, TheChoiceCountsALaterFramesUploadsForBlocksThatDoNotStayResident
 }
 
 TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBytes) {
-  // Two blocks of one brick each, cast along x: each reads r (its bytes at
-  // the page-cache term) and casts c = block_s < r. With room for both the
-  // second block is read beside the first: r + 2c. With room for one
-  // (--host-mem of two slots: half of it holds the read-ahead) it is read
-  // once the first block's cast has started: max(r + c, 2r) + c = 2r + c.
+  // Two blocks of one brick each, cast along x, two read-ahead threads:
+  // each reads r (its bytes at the page-cache term) and casts c = block_s < r.
+  // With room for both the second block is read beside the first: r + 2c.
+  // With room for one (--host-mem of two slots: half of it holds the
+  // read-ahead) it is read once the first block's cast has started:
+  // max(r + c, 2r) + c = 2r + c, as one thread reads them with any room.
   VolumeInfo v;
   v.dims = {64, 32, 32};
   std::vector<std::byte> ramp(size_t(v.voxelCount()));
@@ -527,6 +535,7 @@ TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBytes) {
   lim.view = &w;
   lim.cost = CostModel{1e-3, 0.0, 0.0, 0.0, 0.0, 1e-7, 0.0};
   lim.cost.overlap = 1.0;
+  lim.read_threads = 2;
   BspTree t = buildUniform(src, 32, empty);
   predictLeaves(t, src, lim);
   ASSERT_EQ(t.leaves.size(), 2u);
@@ -540,6 +549,9 @@ TEST(CostModel, AFramesReadsRunAheadOnlyAsFarAsItsStagingBytes) {
   ASSERT_EQ(t.leaves[0].work.bytes_uploaded, slot) << "uint8: a voxel a byte";
   lim.host_mem = 4 * slot;
   EXPECT_NEAR(predictedFrameSeconds(t, src, lim), r + 2 * c, 1e-12) << "room for two";
+  lim.read_threads = 1;
+  EXPECT_NEAR(predictedFrameSeconds(t, src, lim), 2 * r + c, 1e-12) << "room for two, one thread";
+  lim.read_threads = 2;
   lim.host_mem = 2 * slot;
   EXPECT_NEAR(predictedFrameSeconds(t, src, lim), 2 * r + c, 1e-12) << "room for one";
 }

@@ -134,6 +134,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   // largest block's shape within what the blocks may use (macro-cells aside).
   pl.resident_budget = block_budget;
   pl.host_mem = s.host_mem;
+  pl.read_threads = readAheadThreads(lim.is_cpu);
   pl.slot_bytes = [&plan, &v](const Index3& dims, uint64_t voxels) {
     SlotShape shape;
     shape.dims = dims;

@@ -453,7 +453,8 @@ double refitWeight(int refits, const CostModel& used, const std::vector<BlockTim
   return schedule * frameWeight(variableSeconds(used, blocks));
 }
 
-FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight, uint64_t staging) {
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, const ReadAhead& read_ahead,
+                        double weight) {
   // The frame as pipelinedSeconds sees it, from what the blocks measured.
   std::vector<double> reads, casts, staged;
   FrameSample f;
@@ -463,7 +464,7 @@ FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, 
     casts.push_back(b.kernel_s + b.composite_s + b.upload_s + b.host_s);
     f.serial += reads.back() + casts.back();
   }
-  f.possible = f.serial - pipelineEnd(reads, casts, kReadAheadThreads, nullptr, &staged, double(staging));
+  f.possible = f.serial - pipelineEnd(reads, casts, read_ahead.threads, nullptr, &staged, double(read_ahead.staging));
   f.seconds = frame_s;
   f.weight = weight;
   return f;
@@ -478,7 +479,7 @@ std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, doub
 
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src, double frame_s,
-                           bool chosen, uint64_t staging) {
+                           bool chosen, const ReadAhead& read_ahead) {
   Models& m = models();
   const std::string key = modelKey(dev, s, src);
   std::lock_guard<std::mutex> lock(m.mutex);
@@ -511,7 +512,7 @@ void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const Co
   rows.insert(rows.end(), e.history.begin(), e.history.end());
   fitCastTerms(rows, e.model);
   if (frame_s > 0.0 && !blocks.empty()) {
-    appendFrameSample(e.frames, frameSample(blocks, frame_s, weight, staging));
+    appendFrameSample(e.frames, frameSample(blocks, frame_s, read_ahead, weight));
     fitFrameTerms(e.frames, e.model);
   }
   // Written at most once a second (and at exit): each write serialises the

@@ -36,10 +36,10 @@ CostModel deviceCostModel(DeviceContext& dev, const RenderSettings& s, const Bri
 /// upload terms move too (refinedCostModel), the first frame replacing the
 /// probes' figures, later ones making a running mean (refitWeight). The
 /// disk cache is rewritten.
-/// `staging`: the read-ahead arena's bytes in that frame (frameSample).
+/// `read_ahead`: the frame's read-ahead (frameSample).
 void refineDeviceCostModel(DeviceContext& dev, const RenderSettings& s, const CostModel& used,
                            const std::vector<BlockTiming>& blocks, const BrickSource* src = nullptr,
-                           double frame_s = 0.0, bool chosen = true, uint64_t staging = 0);
+                           double frame_s = 0.0, bool chosen = true, const ReadAhead& read_ahead = {});
 
 /// The blocks' casts as the history keeps them: predicted rays, samples and
 /// skipped samples, and kernel + composite + host seconds, each of `weight`.
@@ -64,11 +64,11 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
 
 /// A frame as the frame terms' fit sees it (cost_history.h): the blocks'
 /// measured reads (io_s) and casts (the rest) in cast order, serial and
-/// through the ideal pipeline with a read-ahead arena of `staging` bytes
-/// (pipelineEnd, each block staging its bytes_uploaded; 0: unbounded), and
-/// `frame_s`, the frame's wall time, of `weight`.
-FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, double weight = 1.0,
-                        uint64_t staging = 0);
+/// through the ideal pipeline of `read_ahead` (pipelineEnd, each block
+/// staging its bytes_uploaded), and `frame_s`, the frame's wall time, of
+/// `weight`.
+FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, const ReadAhead& read_ahead,
+                        double weight = 1.0);
 
 /// The disk's terms from one frame's blocks read mostly from disk (no fewer
 /// bytes from disk than from the page cache): each

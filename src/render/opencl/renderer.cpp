@@ -134,6 +134,8 @@ struct Renderer::Impl {
   uint64_t stagedBytes(const BlockTask& t) const {
     return uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype));
   }
+  /// The read-ahead the frames run and the model prices (its threads beside this device, its arena).
+  ReadAhead readAhead() const { return {readAheadThreads(dev.limits().is_cpu), staging->capacity()}; }
   void fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const;
   /// Asks the source to start reading block t's bricks (BrickSource::willNeed).
   void hintBlock(const BlockTask& t) const;
@@ -604,7 +606,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   }
   std::vector<BlockWork> works;
   for (const auto& b : f.timed) works.push_back(b.work);
-  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, staging->capacity());
+  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, readAhead());
   // A partition forced for comparison (--partition octree, uniform:E) adds
   // its blocks and its frame to the histories the cast and frame terms are
   // fitted to, but moves no byte term: those running means would tune the
@@ -614,7 +616,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   // whose view was not priced would feed the histories stale work.
   if (!s.cost && !(s.block_cost_s > 0.0) && f.priced)
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
-                          s.partition == "semi", staging->capacity());
+                          s.partition == "semi", readAhead());
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
@@ -678,7 +680,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     if (i + 1 < f.tasks.size() && f.tasks[i + 1].fetch && f.tasks[i + 1].gate < 0) hintOnce(i + 1);
     r.fetchBlock(f.tasks[i], out, staged);
   };
-  Prefetcher pf(std::move(pp), *r.staging, kReadAheadThreads);
+  Prefetcher pf(std::move(pp), *r.staging, r.readAhead().threads);
   cl::CommandQueue& q = r.dev.queue();
   for (size_t i = 0; i < f.tasks.size(); ++i) {
     if (r.s.progress) r.s.progress(i, f.tasks.size());
