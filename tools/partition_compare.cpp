@@ -2,15 +2,17 @@
 // sizes and a fully adaptive octree-style subdivision, on the same data and
 // views. Prints, per scene and partition: blocks (rendered/total), bytes read,
 // ghost overhead (stored bytes of rendered blocks over their owned bytes),
-// samples, and the median render time of repeated runs, all measured side by
-// side in one run. Also prints bytes read by culling reason on a sparse and
+// samples, and the render time of repeated rounds, all measured side by side
+// in one run (each round every partition once, in a shuffled order; times
+// are paired medians, util/side_by_side.h: a round's slowdown cancels). Also prints bytes read by culling reason on a sparse and
 // an occluded scene, and the ratio of bytes read to contributing blocks.
 // With --ooc DIR it instead writes each scene (and --real FILE, a real volume
 // converted once) as a store under DIR and renders an 8-frame turntable per
 // partition from disk with a cold page cache (caches dropped before each
 // partition when /proc/sys/vm/drop_caches is writable), --host-mem a quarter
-// of the store: first-frame and turntable time (medians of --repeats rounds,
-// 1 unless given, each round every partition in turn), bytes read and uploaded.
+// of the store: first-frame and turntable time (paired medians of --repeats
+// rounds, 1 unless given, each round every partition in turn), bytes read and
+// uploaded.
 // With --blocks it also prints every rendered block's predicted and measured
 // terms for the semi-adaptive partition (where the model errs) and for every
 // partition of at most 16 blocks, and out of core every round of every
@@ -46,6 +48,7 @@
 #include "store/store_source.h"
 #include "store/store_writer.h"
 #include "util/error.h"
+#include "util/side_by_side.h"
 
 using namespace clvr;
 
@@ -138,11 +141,6 @@ void printBlocks(const RenderStats& st) {
                 (unsigned long long)b.bytes);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 /// How much the same block's measured time varies from round to round:
 /// the median over blocks and rounds of |measured - that block's median| /
 /// that median, over the blocks (by leaf) rendered in three or more rounds.
@@ -219,10 +217,10 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
   }
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err\n");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err,first_raw_s,turntable_raw_s\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
-              "quarter of the store, --device-mem half; medians of %d rounds\n\n",
+              "quarter of the store, --device-mem half; paired medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
   std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "first s",
               "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err", "frame err");
@@ -300,11 +298,24 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       "%llu B uploaded\n", round, partitions[k].c_str(), r.blocks, r.first, r.pred, r.all,
                       (unsigned long long)r.read, (unsigned long long)r.uploaded);
       }
+    // The times side by side (pairedMedians, as in core) over the partitions
+    // whose every round ran; the raw medians too, in the CSV.
+    std::vector<std::vector<double>> firsts, turntables;
+    std::vector<size_t> complete;
+    for (size_t k = 0; k < partitions.size(); ++k) {
+      if (!std::all_of(runs[k].begin(), runs[k].end(), [](const Run& r) { return r.ok; })) continue;
+      complete.push_back(k);
+      firsts.emplace_back(), turntables.emplace_back();
+      for (const Run& r : runs[k]) firsts.back().push_back(r.first), turntables.back().push_back(r.all);
+    }
+    const std::vector<double> paired_first = pairedMedians(firsts), paired_all = pairedMedians(turntables);
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const Run& last = runs[k].back();
-      if (!last.ok) {
-        std::printf("%-16s %-12s %s\n", sc.name.c_str(), p.c_str(), last.error.c_str());
+      const auto at = std::find(complete.begin(), complete.end(), k);
+      if (at == complete.end()) {
+        const auto failed = std::find_if(runs[k].begin(), runs[k].end(), [](const Run& r) { return !r.ok; });
+        std::printf("%-16s %-12s %s\n", sc.name.c_str(), p.c_str(), failed->error.c_str());
         continue;
       }
       // Medians over the rounds; pred, meas and block err are the first frame's.
@@ -312,14 +323,16 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
       for (const Run& r : runs[k])
         first.push_back(r.first), all.push_back(r.all), pred.push_back(r.pred), meas.push_back(r.meas),
             err.push_back(r.err), frame_err.push_back(r.frame_err);
+      const size_t j = size_t(at - complete.begin());
       std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%%\n", sc.name.c_str(),
-                  p.c_str(), last.blocks, median(first), median(all), (unsigned long long)last.read,
+                  p.c_str(), last.blocks, paired_first[j], paired_all[j], (unsigned long long)last.read,
                   (unsigned long long)last.uploaded, median(pred), median(meas), 100.0 * median(err),
                   100.0 * median(frame_err));
       if (csv)
-        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f\n", sc.name.c_str(), p.c_str(),
-                     last.blocks, median(first), median(all), (unsigned long long)last.read,
-                     (unsigned long long)last.uploaded, median(pred), median(meas), median(err), median(frame_err));
+        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f,%.6f,%.6f\n", sc.name.c_str(), p.c_str(),
+                     last.blocks, paired_first[j], paired_all[j], (unsigned long long)last.read,
+                     (unsigned long long)last.uploaded, median(pred), median(meas), median(err), median(frame_err),
+                     median(first), median(all));
       std::fflush(stdout);
     }
     std::printf("\n");
@@ -372,9 +385,9 @@ static int compareMain(int argc, char** argv) {
   }
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
-    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread\n");
+    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread,time_raw_s\n");
   DeviceContext dev;
-  std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; median of %d runs\n",
+  std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; paired medians of %d rounds\n",
               dev.limits().name.c_str(), (long long)n, repeats);
   std::printf("block overhead measured on the device: %.1f us\n\n", dev.blockOverheadSeconds() * 1e6);
 
@@ -438,13 +451,16 @@ static int compareMain(int argc, char** argv) {
           std::fprintf(stats_file, "%s\n", j.dump().c_str());
         }
       }
+    // The time side by side (pairedMedians: each round's times over that
+    // round's mean); the raw median too, in the CSV.
+    const std::vector<double> paired = pairedMedians(round_times);
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const RenderSettings s = settingsFor(p);
       const RenderStats& st = last[k];
-      // Medians over the rounds: the time, the blocks' median error and the
-      // frame prediction's error (one round's errors swing by 2x here).
-      const double time = median(round_times[k]), block_err = median(round_errors[k]),
+      // Medians over the rounds: the blocks' median error and the frame
+      // prediction's error (one round's errors swing by 2x here).
+      const double time = paired[k], block_err = median(round_errors[k]),
                    frame_err = median(round_frame_errors[k]), spread = blockSpread(rounds[k]);
       // Ghost overhead: stored bytes of the rendered blocks over their owned bytes.
       const RenderPlan plan = planRender(*sc.src, dev, s, buildTfTable(s.tf, s.stepFor(sc.src->info().spacing)));
@@ -460,9 +476,10 @@ static int compareMain(int argc, char** argv) {
                   time * 1e3, st.frame_predicted_s * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
                   100.0 * block_err, 100.0 * frame_err, 100.0 * spread);
       if (csv_file)
-        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f\n", sc.name.c_str(), p.c_str(),
+        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.6f\n", sc.name.c_str(), p.c_str(),
                      st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples, time,
-                     st.predicted_s, measuredBlocks(st), block_err, st.frame_predicted_s, frame_err, spread);
+                     st.predicted_s, measuredBlocks(st), block_err, st.frame_predicted_s, frame_err, spread,
+                     median(round_times[k]));
       if (print_blocks && (p == "semi" || st.blocks_rendered <= 16)) printBlocks(st);
     }
     std::printf("\n");
