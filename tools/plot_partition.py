@@ -22,7 +22,7 @@ def main(src, out):
     markers = {"semi": "*", "octree": "s"}
     ooc = "first_s" in rows[0]
     series = [("first_s", "tab:blue", "cold first frame"), ("turntable_s", "tab:orange", "whole turntable")] \
-        if ooc else [("time_s", "tab:green", "in-core frame (median)")]
+        if ooc else [("time_s", "tab:green", "in-core frame (paired median)")]
     for ax, scene in zip(axes[0], scenes):
         for r in (r for r in rows if r["scene"] == scene):
             mb = int(r["bytes_read"]) / 1e6

@@ -23,8 +23,9 @@ namespace clvr {
 /// eviction, until its last pointer is released; peakBytes() is liveBytes()'s
 /// high-water mark. get() is thread-safe, and reads of different bricks run
 /// at once (the lock is released while one reads; a second get() of a brick
-/// being read waits for that read), so two read-ahead threads keep two cold
-/// reads in flight where one had waited behind the other.
+/// being read waits for that read), so two read-ahead threads (beside a GPU,
+/// readAheadThreads) keep two cold reads in flight where one had waited
+/// behind the other.
 /// The buffer of the last evicted brick is kept (and counted, within the
 /// budget) for the next read, so reads do not first-touch fresh pages.
 class BrickCache {

@@ -87,13 +87,13 @@ struct ReadAhead {
 
 /// The read-ahead threads beside a device: one beside a CPU device, whose
 /// casts take every core, two beside any other. On PoCL's CPU device (2
-/// cores, 2026-12-23) a second thread made in-core frames 13-18% slower
-/// (geometric mean over 18 partitions and scenes; 38% for 512 blocks of 32^3),
-/// and out of core no faster (cold first frames 2% slower, turntables 0.5%),
-/// where the disk is one queue that the hints keep busy; its reads queued
-/// behind each other's, so a block's measured read was mostly its wait
-/// (the semi-adaptive blocks' median error: 32/32/17/39% with two threads,
-/// 23/24/18/23% with one).
+/// cores, 2026-12-23, side by side) in-core frames took 13-18% less time
+/// with one thread than with two (geometric means over 18 partitions and
+/// scenes; 40% less for 340 blocks of 32^3), and cold out-of-core frames 2%
+/// less (turntables 0.5%): the disk is one queue, which the hints keep busy.
+/// Two threads' reads queued behind each other's, so a block's measured read
+/// was mostly its wait (the semi-adaptive blocks' median error out of core:
+/// 32/32/17/39% with two threads, 23/24/18/23% with one).
 int readAheadThreads(bool cpu_device);
 
 /// The read-ahead's depth at most, in blocks of the largest size.
