@@ -55,7 +55,7 @@ set_tests_properties(ImageModule.OnlyTheModuleLinksOpenImageIO PROPERTIES LABELS
 # many minutes with the defaults.
 if(CLVR_BUILD_TOOLS)
   add_test(NAME Tools.BenchmarksRejectUnknownOptionsBeforeStarting
-    COMMAND sh -c "for t in $<TARGET_FILE:partition_compare> $<TARGET_FILE:lod_bench> $<TARGET_FILE:accuracy_sweep>; do $t --no-such-option 2>/dev/null; test $? -eq 2 || exit 1; $t --help | grep -q '^usage:' || exit 1; done; $<TARGET_FILE:partition_compare> --size 2>/dev/null; test $? -eq 2 && test ! -e --no-such-option && test ! -e --help"
+    COMMAND sh -c "for t in $<TARGET_FILE:partition_compare> $<TARGET_FILE:lod_bench> $<TARGET_FILE:accuracy_sweep>; do $t --no-such-option 2>/dev/null; test $? -eq 2 || exit 1; $t --help | grep -q '^Usage:' || exit 1; done; $<TARGET_FILE:partition_compare> --size 2>/dev/null; test $? -eq 2 && test ! -e --no-such-option && test ! -e --help"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(Tools.BenchmarksRejectUnknownOptionsBeforeStarting PROPERTIES LABELS unit)
 endif()

@@ -28,6 +28,7 @@
 #include "render/check/reference_renderer.h"
 #include "store/memory_source.h"
 #include "util/error.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -103,21 +104,17 @@ uint64_t deviceBudget(const char* budget, const BrickSource& src, const RenderSe
 
 int main(int argc, char** argv) {
   try {
-    const char* const usage = "usage: accuracy_sweep OUT.csv [--quick] [--repeats N] [--size N] [--device N]\n";
-    if (argc >= 2 && (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h"))) return std::fputs(usage, stdout), 0;
-    // The output first: an option in its place would name the CSV.
-    if (argc < 2 || argv[1][0] == '-') return std::fputs(usage, stderr), 2;
-    const std::string out_path = argv[1];
+    std::string out_path;
     bool quick = false;
     int repeats = 5, size = 128, device = -1;
-    for (int i = 2; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--quick") quick = true;
-      else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-      else if (a == "--size" && i + 1 < argc) size = std::atoi(argv[++i]);
-      else if (a == "--device" && i + 1 < argc) device = std::atoi(argv[++i]);
-      else throw InputError(fmt("unknown argument '", a, "'"));
-    }
+    CLI::App app("Speed against accuracy: each setting's frame time and its error against the converged reference.",
+                 "accuracy_sweep");
+    app.add_option("out", out_path, "the CSV to write")->required();
+    app.add_flag("--quick", quick, "CI's quick mode: one 32^3 scene, 32x32, one round");
+    app.add_option("--repeats", repeats, "rounds (default 5)")->check(CLI::PositiveNumber);
+    app.add_option("--size", size, "image edge in pixels (default 128)")->check(CLI::Range(8, 4096));
+    app.add_option("--device", device, "OpenCL device index (default: the first)")->check(CLI::NonNegativeNumber);
+    if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
     DeviceContext dev(device);
     std::vector<Scene> scenes = makeScenes(quick ? 32 : 64);
     if (quick) scenes.resize(1), size = 32, repeats = 1;

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "render/opencl/cl_renderer.h"
 #include "store/pyramid.h"
 #include "store/volume_divider.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -74,22 +74,17 @@ int main(int argc, char** argv) {
   bool keep = false;
   std::string csv;
   uint64_t device_mib = 128;
-  // A mistyped option must not start a run of many minutes.
-  const char* const usage =
-      "usage: lod_bench [--size N] [--image W] [--device-mem MiB] [--dir DIR] [--csv FILE] [--keep]\n";
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return std::fputs(usage, stdout), 0;
-    if (!std::strcmp(argv[i], "--size") && i + 1 < argc) n = std::atoll(argv[++i]);
-    else if (!std::strcmp(argv[i], "--image") && i + 1 < argc) image = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--dir") && i + 1 < argc) dir = argv[++i];
-    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
-    else if (!std::strcmp(argv[i], "--device-mem") && i + 1 < argc) device_mib = std::strtoull(argv[++i], nullptr, 10);
-    else if (!std::strcmp(argv[i], "--keep")) keep = true;
-    else {
-      std::fprintf(stderr, "lod_bench: unknown argument '%s' (or a missing value)\n", argv[i]);
-      return std::fputs(usage, stderr), 2;
-    }
-  }
+  // A mistyped option must not start a run of many minutes (parseToolArgs).
+  CLI::App app("Pyramid levels against level 0: a store of N^3 samples zoomed out, each level's time, bytes and "
+               "PSNR.",
+               "lod_bench");
+  app.add_option("--size", n, "volume edge in samples (default 1024)")->check(CLI::Range(int64_t(64), int64_t(65536)));
+  app.add_option("--image", image, "image edge in pixels (default 256)")->check(CLI::Range(8, 8192));
+  app.add_option("--device-mem", device_mib, "device budget in MiB (default 128)")->check(CLI::PositiveNumber);
+  app.add_option("--dir", dir, "where the store is written (kept with --keep; default /tmp/clvr-lod-bench)");
+  app.add_option("--csv", csv, "write the table as CSV");
+  app.add_flag("--keep", keep, "keep the store for the next run");
+  if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
   const std::string store = dir + "/volume.clvr";
   if (!std::filesystem::exists(store)) {
     std::filesystem::create_directories(dir);

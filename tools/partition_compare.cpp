@@ -26,7 +26,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -49,6 +48,7 @@
 #include "store/store_writer.h"
 #include "util/error.h"
 #include "util/side_by_side.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -345,41 +345,38 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
 
 static int compareMain(int argc, char** argv) {
   int64_t n = 256;
-  int repeats = 3, frames = 8, ooc_repeats = 0;
-  bool print_blocks = false;
+  int repeats = 3, frames = 8, ooc_repeats = 1;
+  bool print_blocks = false, quick = false;
   std::string ooc, real, csv, only, stats;
-  // A mistyped option must not start a run of many minutes.
-  const auto usage = [](std::FILE* to) {
-    std::fprintf(to,
-                 "usage: partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE] [--stats FILE]\n"
-                 "                         [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE] [--stats FILE]]\n");
-  };
-  for (int i = 1; i < argc; ++i) {
-    const bool has = i + 1 < argc;
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return usage(stdout), 0;
-    if (!std::strcmp(argv[i], "--quick")) n = 64, repeats = 1, frames = 2;
-    else if (!std::strcmp(argv[i], "--blocks")) print_blocks = true;
-    else if (has && !std::strcmp(argv[i], "--size")) n = std::atoll(argv[++i]);
-    else if (has && !std::strcmp(argv[i], "--repeats")) repeats = ooc_repeats = std::atoi(argv[++i]);
-    else if (has && !std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[++i]);
-    else if (has && !std::strcmp(argv[i], "--ooc")) ooc = argv[++i];
-    else if (has && !std::strcmp(argv[i], "--real")) real = argv[++i];
-    else if (has && !std::strcmp(argv[i], "--scene")) only = argv[++i];
-    else if (has && !std::strcmp(argv[i], "--csv")) csv = argv[++i];
-    else if (has && !std::strcmp(argv[i], "--stats")) stats = argv[++i];
-    else {
-      std::fprintf(stderr, "partition_compare: unknown argument '%s' (or a missing value)\n", argv[i]);
-      return usage(stderr), 2;
-    }
+  CLI::App app("The semi-adaptive partition against uniform blocks and an octree, side by side: in core, or with "
+               "--ooc from stores on disk with a cold page cache.",
+               "partition_compare");
+  app.add_flag("--quick", quick, "CI's quick mode: 64^3 scenes, 1 round, a 2-frame turntable (unless given)");
+  app.add_flag("--blocks", print_blocks, "print every rendered block's predicted and measured terms");
+  CLI::Option* size_given = app.add_option("--size", n, "scene edge in voxels (default 256)")->check(CLI::Range(int64_t(16), int64_t(4096)));
+  CLI::Option* repeats_given = app.add_option("--repeats", repeats, "rounds, each partition once in each (default 3; 1 with --ooc)")
+                            ->check(CLI::PositiveNumber);
+  CLI::Option* frames_given = app.add_option("--frames", frames, "frames of the out-of-core turntable (default 8)")
+                               ->check(CLI::PositiveNumber);
+  app.add_option("--ooc", ooc, "render from stores written under DIR (kept between runs)");
+  app.add_option("--real", real, "with --ooc: also a real volume, converted once");
+  app.add_option("--scene", only, "with --ooc: only the scenes whose name contains S");
+  app.add_option("--csv", csv, "write the table as CSV");
+  app.add_option("--stats", stats, "write every frame's --stats JSON, one line a frame");
+  if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
+  if (quick) {
+    if (!size_given->count()) n = 64;
+    if (!repeats_given->count()) repeats = 1;
+    if (!frames_given->count()) frames = 2;
   }
+  if (repeats_given->count()) ooc_repeats = repeats;
   // Before any store is written under DIR: a missing real volume stops the run at once.
   if (!real.empty() && !std::filesystem::is_regular_file(real))
     throw InputError(fmt("--real '", real, "': no such file"));
   std::FILE* stats_file = stats.empty() ? nullptr : std::fopen(stats.c_str(), "w");
   if (!stats.empty() && !stats_file) throw InputError(fmt("--stats '", stats, "': cannot write"));
   if (!ooc.empty()) {
-    const int rc = runOutOfCore(ooc, real, n, frames, ooc_repeats > 0 ? ooc_repeats : 1, csv, only, print_blocks,
-                                stats_file);
+    const int rc = runOutOfCore(ooc, real, n, frames, ooc_repeats, csv, only, print_blocks, stats_file);
     if (stats_file) std::fclose(stats_file);
     return rc;
   }
