@@ -111,9 +111,9 @@ int main(int argc, char** argv) {
                  "accuracy_sweep");
     app.add_option("out", out_path, "the CSV to write")->required();
     app.add_flag("--quick", quick, "CI's quick mode: one 32^3 scene, 32x32, one round");
-    app.add_option("--repeats", repeats, "rounds (default 5)")->check(CLI::PositiveNumber);
+    app.add_option("--repeats", repeats, "rounds (default 5)")->check(CLI::Range(1, 1000));
     app.add_option("--size", size, "image edge in pixels (default 128)")->check(CLI::Range(8, 4096));
-    app.add_option("--device", device, "OpenCL device index (default: the first)")->check(CLI::NonNegativeNumber);
+    app.add_option("--device", device, "OpenCL device index (default: the first)")->check(CLI::Range(0, 255));
     if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
     DeviceContext dev(device);
     std::vector<Scene> scenes = makeScenes(quick ? 32 : 64);

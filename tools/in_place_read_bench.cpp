@@ -21,6 +21,7 @@
 #include "store/input_source.h"
 #include "store/region_source.h"
 #include "util/error.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -57,15 +58,12 @@ std::vector<int64_t> blockOrder(const RegionSource& src) {
 
 int main(int argc, char** argv) {
   std::string dims = "512,512,384";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--quick") dims = "96,80,72";
-    else if (a == "--dims" && i + 1 < argc) dims = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: in_place_read_bench [--dims X,Y,Z] [--quick]\n");
-      return 2;
-    }
-  }
+  bool quick = false;
+  CLI::App app("In-place read speed from the page cache: a raw volume's bricks read brick by brick against tiles of brick rows.", "in_place_read_bench");
+  CLI::Option* dims_given = app.add_option("--dims", dims, "the raw volume's X,Y,Z (default 512,512,384)");
+  app.add_flag("--quick", quick, "CI's quick mode: 96,80,72 (unless --dims is given)");
+  if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
+  if (quick && !dims_given->count()) dims = "96,80,72";
   try {
     RawFlags flags;
     flags.dims = dims;

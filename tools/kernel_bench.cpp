@@ -30,6 +30,7 @@
 #include "render/scene/projection.h"
 #include "store/memory_source.h"
 #include "util/error.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -294,17 +295,6 @@ int profileVariant(DeviceContext& dev, KernelChoice k, int64_t n, int image, int
   return 0;
 }
 
-std::vector<int64_t> parseSizes(const std::string& text) {
-  std::vector<int64_t> out;
-  size_t at = 0;
-  while (at <= text.size()) {
-    const size_t comma = std::min(text.find(',', at), text.size());
-    out.push_back(std::stoll(text.substr(at, comma - at)));
-    at = comma + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -313,23 +303,17 @@ int main(int argc, char** argv) {
     int repeats = 3, image = 512, device = -1;
     std::vector<int64_t> sizes = {256, 512};
     std::string profile;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--quick")
-        quick = true;
-      else if (a == "--repeats" && i + 1 < argc)
-        repeats = std::atoi(argv[++i]);
-      else if (a == "--image" && i + 1 < argc)
-        image = std::atoi(argv[++i]);
-      else if (a == "--sizes" && i + 1 < argc)
-        sizes = parseSizes(argv[++i]);
-      else if (a == "--device" && i + 1 < argc)
-        device = std::atoi(argv[++i]);
-      else if (a == "--profile" && i + 1 < argc)
-        profile = argv[++i];
-      else
-        throw InputError(fmt("unknown argument '", a, "'"));
-    }
+    CLI::App app("The CPU and GPU ray casters side by side: rates, culling, and agreement with the reference.",
+                 "kernel_bench");
+    app.add_flag("--quick", quick, "CI's quick mode: a 64^3 volume, 64x64, one round");
+    app.add_option("--repeats", repeats, "rounds (default 3)")->check(CLI::Range(1, 1000));
+    app.add_option("--image", image, "image edge in pixels (default 512)")->check(CLI::Range(8, 8192));
+    app.add_option("--sizes", sizes, "volume edges, comma-separated (default 256,512)")
+        ->delimiter(',')
+        ->check(CLI::Range(int64_t(8), int64_t(4096)));
+    app.add_option("--device", device, "OpenCL device index (default: the first)")->check(CLI::Range(0, 255));
+    app.add_option("--profile", profile, "profile one variant (cpu or gpu) on the first size instead");
+    if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
     if (quick) sizes = {64}, image = 64, repeats = 1;
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines as they come, also into a file
     DeviceContext dev(device);

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
                "lod_bench");
   app.add_option("--size", n, "volume edge in samples (default 1024)")->check(CLI::Range(int64_t(64), int64_t(65536)));
   app.add_option("--image", image, "image edge in pixels (default 256)")->check(CLI::Range(8, 8192));
-  app.add_option("--device-mem", device_mib, "device budget in MiB (default 128)")->check(CLI::PositiveNumber);
+  app.add_option("--device-mem", device_mib, "device budget in MiB (default 128)")->check(CLI::Range(uint64_t(1), uint64_t(1) << 20));
   app.add_option("--dir", dir, "where the store is written (kept with --keep; default /tmp/clvr-lod-bench)");
   app.add_option("--csv", csv, "write the table as CSV");
   app.add_flag("--keep", keep, "keep the store for the next run");

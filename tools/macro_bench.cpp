@@ -26,6 +26,7 @@
 #include "render/scene/preintegration.h"
 #include "store/store_source.h"
 #include "store/volume_divider.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -52,16 +53,14 @@ struct Times {
 int main(int argc, char** argv) {
   int64_t n = 512;
   std::string dir = std::filesystem::temp_directory_path().string() + "/macro_bench";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--size" && i + 1 < argc) n = std::stoll(argv[++i]);
-    else if (a == "--dir" && i + 1 < argc) dir = argv[++i];
-    else if (a == "--quick") n = 64;
-    else {
-      std::fprintf(stderr, "usage: macro_bench [--size N] [--dir DIR] [--quick]\n");
-      return 2;
-    }
-  }
+  bool quick = false;
+  CLI::App app("The host work of empty-space skipping per block: cell ranges from the stored brick ranges against a scan of the samples.", "macro_bench");
+  CLI::Option* size_given =
+      app.add_option("--size", n, "volume edge in voxels (default 512)")->check(CLI::Range(int64_t(16), int64_t(4096)));
+  app.add_option("--dir", dir, "where the store is written");
+  app.add_flag("--quick", quick, "CI's quick mode: 64^3 (unless --size is given)");
+  if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
+  if (quick && !size_given->count()) n = 64;
   VolumeInfo v;
   v.dims = {n, n, n};
   v.dtype = DType::U16;

@@ -14,19 +14,21 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.h"
+
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: make_volume OUT.raw NX NY NZ\n");
-    return 2;
-  }
-  const int64_t nx = std::atoll(argv[2]), ny = std::atoll(argv[3]), nz = std::atoll(argv[4]);
-  if (nx <= 0 || ny <= 0 || nz <= 0) {
-    std::fprintf(stderr, "make_volume: dims must be positive\n");
-    return 2;
-  }
-  const int fd = ::open(argv[1], O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  std::string out;
+  int64_t nx = 0, ny = 0, nz = 0;
+  CLI::App app("Writes a procedural uint8 raw volume of NX x NY x NZ samples (for the big-volume benchmarks).",
+               "make_volume");
+  app.add_option("out", out, "the raw file to create (must not exist)")->required();
+  app.add_option("nx", nx, "samples along x")->required()->check(CLI::Range(int64_t(1), int64_t(1) << 24));
+  app.add_option("ny", ny, "samples along y")->required()->check(CLI::Range(int64_t(1), int64_t(1) << 24));
+  app.add_option("nz", nz, "samples along z")->required()->check(CLI::Range(int64_t(1), int64_t(1) << 24));
+  if (const auto stop = clvr::parseToolArgs(app, argc, argv)) return *stop;
+  const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
-    std::perror(argv[1]);
+    std::perror(out.c_str());
     return 1;
   }
   // Squared distances from the centre, scaled so the ball's surface is 2^20.
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double bytes = double(nx) * double(ny) * double(nz);
-  std::printf("make_volume: wrote %s: %lldx%lldx%lld uint8, %.0f bytes in %.1f s (%.0f MB/s)\n", argv[1],
+  std::printf("make_volume: wrote %s: %lldx%lldx%lld uint8, %.0f bytes in %.1f s (%.0f MB/s)\n", out.c_str(),
               (long long)nx, (long long)ny, (long long)nz, bytes, s, bytes / s / 1e6);
   return 0;
 }

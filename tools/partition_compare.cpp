@@ -355,9 +355,9 @@ static int compareMain(int argc, char** argv) {
   app.add_flag("--blocks", print_blocks, "print every rendered block's predicted and measured terms");
   CLI::Option* size_given = app.add_option("--size", n, "scene edge in voxels (default 256)")->check(CLI::Range(int64_t(16), int64_t(4096)));
   CLI::Option* repeats_given = app.add_option("--repeats", repeats, "rounds, each partition once in each (default 3; 1 with --ooc)")
-                            ->check(CLI::PositiveNumber);
+                            ->check(CLI::Range(1, 1000));
   CLI::Option* frames_given = app.add_option("--frames", frames, "frames of the out-of-core turntable (default 8)")
-                               ->check(CLI::PositiveNumber);
+                               ->check(CLI::Range(1, 1000));
   app.add_option("--ooc", ooc, "render from stores written under DIR (kept between runs)");
   app.add_option("--real", real, "with --ooc: also a real volume, converted once");
   app.add_option("--scene", only, "with --ooc: only the scenes whose name contains S");
