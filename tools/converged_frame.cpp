@@ -32,6 +32,7 @@
 #include "store/region_source.h"
 #include "store/store_source.h"
 #include "util/error.h"
+#include "tool_args.h"
 
 using namespace clvr;
 
@@ -89,33 +90,26 @@ int volume(const std::string& in, const std::string& out) {
   return 0;
 }
 
-int reference(const std::string& in, const std::string& out, const std::vector<std::string>& args) {
-  RenderSettings s;
-  std::string tf = "grey";
-  double tolerance = 1e-4;
+/// The reference subcommand's options, as the command line gave them.
+struct ReferenceArgs {
+  std::string size, orbit, tf = "grey";
+  double fov = 0.0, tolerance = 1e-4;
   int max_halvings = 8;
-  for (size_t i = 0; i + 1 < args.size(); i += 2) {
-    const std::string& k = args[i];
-    const std::string& val = args[i + 1];
-    if (k == "--size") {
-      if (std::sscanf(val.c_str(), "%dx%d", &s.width, &s.height) != 2 || s.width <= 0 || s.height <= 0)
-        throw InputError(clvr::fmt("--size '", val, "': expected WxH"));
-    } else if (k == "--orbit") {
-      const glm::dvec3 a = parseVec3(val, "--orbit");
-      s.camera.azimuth = a.x, s.camera.elevation = a.y, s.camera.distance = a.z;
-    } else if (k == "--fov") {
-      s.camera.fov = std::stod(val);
-    } else if (k == "--tf") {
-      tf = val;
-    } else if (k == "--tolerance") {
-      tolerance = std::stod(val);
-    } else if (k == "--max-halvings") {
-      max_halvings = std::stoi(val);
-    } else {
-      throw InputError(clvr::fmt("reference: unknown option '", k, "'"));
-    }
+};
+
+int reference(const std::string& in, const std::string& out, const ReferenceArgs& a) {
+  RenderSettings s;
+  if (!a.size.empty() &&
+      (std::sscanf(a.size.c_str(), "%dx%d", &s.width, &s.height) != 2 || s.width <= 0 || s.height <= 0))
+    throw InputError(clvr::fmt("--size '", a.size, "': expected WxH"));
+  if (!a.orbit.empty()) {
+    const glm::dvec3 o = parseVec3(a.orbit, "--orbit");
+    s.camera.azimuth = o.x, s.camera.elevation = o.y, s.camera.distance = o.z;
   }
-  if (args.size() % 2) throw InputError(clvr::fmt("reference: option '", args.back(), "' needs a value"));
+  if (a.fov > 0.0) s.camera.fov = a.fov;
+  const std::string& tf = a.tf;
+  const double tolerance = a.tolerance;
+  const int max_halvings = a.max_halvings;
   const auto src = openInput(in);
   s.tf = loadTransferFunction(tf, 0.0, 255.0);
   const auto t0 = std::chrono::steady_clock::now();
@@ -153,16 +147,37 @@ int image(const std::string& in, const std::string& out) {
 
 int main(int argc, char** argv) {
   try {
-    const std::vector<std::string> a(argv + 1, argv + argc);
-    if (a.size() == 4 && a[0] == "field") return field(a[1], std::stoll(a[2]), a[3]);
-    if (a.size() == 3 && a[0] == "volume") return volume(a[1], a[2]);
-    if (a.size() >= 3 && a[0] == "reference") return reference(a[1], a[2], {a.begin() + 3, a.end()});
-    if (a.size() == 3 && a[0] == "image") return image(a[1], a[2]);
-    std::fprintf(stderr,
-                 "usage: converged_frame field NAME N OUT.raw | volume INPUT OUT.raw | image IN OUT.raw |\n"
-                 "       reference INPUT OUT.raw --size WxH --orbit AZ,EL,DIST --fov DEG --tf FILE "
-                 "[--tolerance T] [--max-halvings N]\n");
-    return 2;
+    CLI::App app("The C++ side of the peer benchmark: clvr's converged reference of a frame, a volume's samples, a "
+                 "procedural field or an image's floats, as raw files.",
+                 "converged_frame");
+    app.require_subcommand(1);
+    std::string name, in, out;
+    int64_t n = 0;
+    ReferenceArgs ra;
+    CLI::App* f = app.add_subcommand("field", "N^3 uint8 samples of a procedural field");
+    f->add_option("name", name, "the field (io/procedural.h)")->required();
+    f->add_option("n", n, "samples per axis")->required()->check(CLI::Range(int64_t(2), int64_t(2048)));
+    f->add_option("out", out, "the raw file")->required();
+    CLI::App* v = app.add_subcommand("volume", "level-0 samples in the input's dtype");
+    v->add_option("input", in, "store or volume file")->required();
+    v->add_option("out", out, "the raw file")->required();
+    CLI::App* im = app.add_subcommand("image", "an image's RGB as float32");
+    im->add_option("input", in, "an .exr, .png or .tif image")->required();
+    im->add_option("out", out, "the raw file")->required();
+    CLI::App* r = app.add_subcommand("reference", "the converged reference, float32 RGB over black");
+    r->add_option("input", in, "store or volume file")->required();
+    r->add_option("out", out, "the raw file")->required();
+    r->add_option("--size", ra.size, "image size WxH");
+    r->add_option("--orbit", ra.orbit, "camera AZ,EL,DIST");
+    r->add_option("--fov", ra.fov, "vertical field of view in degrees")->check(CLI::Range(1.0, 179.0));
+    r->add_option("--tf", ra.tf, "transfer function: preset name or JSON file (default grey)");
+    r->add_option("--tolerance", ra.tolerance, "convergence tolerance (default 1e-4)")->check(CLI::Range(1e-9, 1.0));
+    r->add_option("--max-halvings", ra.max_halvings, "step halvings at most (default 8)")->check(CLI::Range(0, 16));
+    if (const auto stop = clvr::parseToolArgs(app, argc, argv)) return *stop;
+    if (f->parsed()) return field(name, n, out);
+    if (v->parsed()) return volume(in, out);
+    if (im->parsed()) return image(in, out);
+    return reference(in, out, ra);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "converged_frame: error: %s\n", e.what());
     return 1;

@@ -38,6 +38,7 @@
 #include "mpi/rank_partition.h"
 #include "mpi/tile_merge.h"
 #include "render/opencl/footprint.h"
+#include "tool_args.h"
 
 namespace {
 
@@ -246,29 +247,40 @@ int model(const Costs& c, int w, int h, const std::string& csv, bool quick) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> a(argv + 1, argv + argc);
-  const auto opt = [&](const std::string& name, const std::string& def) {
-    for (size_t i = 0; i + 1 < a.size(); ++i)
-      if (a[i] == name) return a[i + 1];
-    return def;
-  };
-  const bool quick = std::find(a.begin(), a.end(), "--quick") != a.end();
-  if (!a.empty() && a[0] == "model") {
-    Costs c{std::stod(opt("--alpha", "1e-6")), std::stod(opt("--beta", "1e-10")), std::stod(opt("--gamma", "2e-9"))};
-    const std::string size = opt("--size", quick ? "256x256" : "2048x2048");
-    const int w = std::stoi(size), h = std::stoi(size.substr(size.find('x') + 1));
-    return model(c, w, h, opt("--csv", "mpi_model.csv"), quick);
+  CLI::App app("MPI compositing: each scheme measured under mpirun, or the cost model's schedules for 64-4096 ranks.",
+               "mpi_bench");
+  app.require_subcommand(1);
+  bool quick = false;
+  std::string store, size, csv;
+  int frames = 0;
+  Costs c{1e-6, 1e-10, 2e-9};
+  CLI::App* measure_cmd = app.add_subcommand("measure", "under mpirun -n P: every scheme that runs on P ranks");
+  measure_cmd->add_option("store", store, "the store to render")->required();
+  measure_cmd->add_option("--frames", frames, "turntable frames (default 8; 2 with --quick)")->check(CLI::Range(1, 10000));
+  CLI::App* model_cmd = app.add_subcommand("model", "the cost model for P = 64 ... 4096 (no MPI needed)");
+  model_cmd->add_option("--alpha", c.alpha, "seconds per message (default 1e-6)")->check(CLI::Range(0.0, 1.0));
+  model_cmd->add_option("--beta", c.beta, "seconds per byte (default 1e-10)")->check(CLI::Range(0.0, 1.0));
+  model_cmd->add_option("--gamma", c.gamma, "seconds per merged pixel (default 2e-9)")->check(CLI::Range(0.0, 1.0));
+  for (CLI::App* cmd : {measure_cmd, model_cmd}) {
+    cmd->add_option("--size", size, "image WxH");
+    cmd->add_option("--csv", csv, "the CSV to append to");
+    cmd->add_flag("--quick", quick, "small sizes, for the ctest");
   }
-  if (a.size() >= 2 && a[0] == "measure") {
-    MpiSession session(&argc, &argv);
-    if (!mpiActive()) {
-      std::fprintf(stderr, "mpi_bench measure: run it under mpirun\n");
+  if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
+  if (model_cmd->parsed()) {
+    if (size.empty()) size = quick ? "256x256" : "2048x2048";
+    int w = 0, h = 0;
+    if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
+      std::fprintf(stderr, "mpi_bench: --size '%s': expected WxH\n", size.c_str());
       return 2;
     }
-    return measure(a[1], opt("--size", quick ? "64x64" : "512x512"), std::stoi(opt("--frames", quick ? "2" : "8")),
-                   opt("--csv", "mpi_bench.csv"), quick);
+    return model(c, w, h, csv.empty() ? "mpi_model.csv" : csv, quick);
   }
-  std::fprintf(stderr, "usage: mpirun -n P mpi_bench measure STORE [--size WxH] [--frames N] [--csv F] [--quick]\n"
-                       "       mpi_bench model --alpha A --beta B --gamma G [--size WxH] [--csv F] [--quick]\n");
-  return 2;
+  MpiSession session(&argc, &argv);
+  if (!mpiActive()) {
+    std::fprintf(stderr, "mpi_bench measure: run it under mpirun\n");
+    return 2;
+  }
+  return measure(store, size.empty() ? (quick ? "64x64" : "512x512") : size, frames > 0 ? frames : quick ? 2 : 8,
+                 csv.empty() ? "mpi_bench.csv" : csv, quick);
 }
