@@ -68,7 +68,8 @@ struct PartitionLimits {
   /// slot's bytes (stagingBytes): how far reads run ahead of the casts. 0
   /// (or no slot_bytes): unbounded.
   uint64_t host_mem = 0;
-  /// The read-ahead's threads (readAheadThreads).
+  /// The read-ahead's threads (readAheadThreads for the view's non-empty
+  /// bricks, as the renderer chooses them for a frame's blocks).
   int read_threads = 1;
 };
 

@@ -22,7 +22,15 @@ double castSeconds(const CostModel& c, const BlockWork& w) {
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
 
-int readAheadThreads(bool cpu_device) { return cpu_device ? 1 : 2; }
+int readAheadThreads(bool cpu_device, double reads_s, double casts_s) {
+  return !cpu_device || reads_s > casts_s ? 2 : 1;
+}
+
+int readAheadThreads(bool cpu_device, const CostModel& c, const std::vector<BlockWork>& works) {
+  double reads = 0.0, casts = 0.0;
+  for (const BlockWork& w : works) reads += readSeconds(c, w), casts += castSeconds(c, w);
+  return readAheadThreads(cpu_device, reads, casts);
+}
 
 uint64_t stagingBytes(uint64_t host_mem, uint64_t largest) {
   return std::max(std::min(host_mem / 2, kMaxStagedBlocks * largest), std::max<uint64_t>(largest, 1));

@@ -85,16 +85,24 @@ struct ReadAhead {
   uint64_t staging = 0;  ///< the arena's bytes (stagingBytes; 0: unbounded)
 };
 
-/// The read-ahead threads beside a device: one beside a CPU device, whose
-/// casts take every core, two beside any other. On PoCL's CPU device (2
-/// cores, 2026-12-23, side by side) in-core frames took 13-18% less time
-/// with one thread than with two (geometric means over 18 partitions and
-/// scenes; 40% less for 340 blocks of 32^3), and cold out-of-core frames 2%
-/// less (turntables 0.5%): the disk is one queue, which the hints keep busy.
-/// Two threads' reads queued behind each other's, so a block's measured read
-/// was mostly its wait (the semi-adaptive blocks' median error out of core:
-/// 32/32/17/39% with two threads, 23/24/18/23% with one).
-int readAheadThreads(bool cpu_device);
+/// The read-ahead threads for a frame whose blocks the model expects to
+/// take `reads_s` in all to read (readSeconds) and `casts_s` to cast
+/// (castSeconds): two beside a GPU; beside a CPU device, whose casts run on
+/// the same cores, one while the casts outweigh the reads and two where the
+/// reads do (the casts then leave cores idle, and a second thread copies
+/// beside the first). On PoCL's CPU device (2 cores, 2026-12-23, side by
+/// side), frames the casts bound took 13-18% less time in core with one
+/// thread than with two (geometric means over 18 partitions and scenes; 40%
+/// less for 340 blocks of 32^3) and 2% less cold out of core, where the disk
+/// is one queue that the hints keep busy and two threads' reads queued
+/// behind each other's, so that a block's measured read was mostly its
+/// wait (the semi-adaptive blocks' median error: 32/32/17/39% with two
+/// threads, 23/24/18/23% with one). A frame of 1024^3 in 8 blocks of 128 MB,
+/// its assembly 2-4 s against 1 s of kernels, took 3.3 s with two threads
+/// against 4.8 s with one (medians of six).
+int readAheadThreads(bool cpu_device, double reads_s, double casts_s);
+/// readAheadThreads for blocks of `works`, priced by `c`.
+int readAheadThreads(bool cpu_device, const CostModel& c, const std::vector<BlockWork>& works);
 
 /// The read-ahead's depth at most, in blocks of the largest size.
 constexpr uint64_t kMaxStagedBlocks = 8;

@@ -50,6 +50,7 @@ nlohmann::json RenderStats::toJson() const {
   j["cost"] = {{"model", cost_model},
                {"predicted_s", predicted_s},
                {"frame_predicted_s", frame_predicted_s},
+               {"read_ahead_threads", read_threads},
                {"measured_s", measured}};
   return j;
 }

@@ -143,13 +143,16 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
 
 TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   // Reads of 1, 4 and 1 ms (page-cache bytes at 1 ns), casts of 3, 2 and 5 ms
-  // (samples at 1 ns). One reader (the renderer's beside a CPU device):
-  // reads end at 1, 5, 6 ms; casts at 4, max(4, 5) + 2 = 7 and
-  // max(7, 6) + 5 = 12 ms. Two readers (beside a GPU): reads end at 1, 4 and
+  // (samples at 1 ns). One reader (the renderer's beside a CPU device when
+  // casts outweigh reads, as here: 10 ms against 6): reads end at 1, 5,
+  // 6 ms; casts at 4, max(4, 5) + 2 = 7 and max(7, 6) + 5 = 12 ms. Two
+  // readers (beside a GPU, or reads outweighing casts): reads end at 1, 4 and
   // 1 + 1 = 2 ms; casts at 4, max(4, 4) + 2 = 6 and max(6, 2) + 5 = 11 ms.
   // Serially the frame takes 16 ms.
-  EXPECT_EQ(readAheadThreads(true), 1);
-  EXPECT_EQ(readAheadThreads(false), 2);
+  EXPECT_EQ(readAheadThreads(true, 6e-3, 10e-3), 1);
+  EXPECT_EQ(readAheadThreads(true, 10e-3, 10e-3), 1) << "a tie keeps the casts' cores";
+  EXPECT_EQ(readAheadThreads(true, 11e-3, 10e-3), 2);
+  EXPECT_EQ(readAheadThreads(false, 6e-3, 10e-3), 2);
   const ReadAhead one{1, 0}, two{2, 0};
   EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 1), 12.0, 1e-12);
   EXPECT_NEAR(pipelineEnd({1, 4, 1}, {3, 2, 5}, 2), 11.0, 1e-12);
@@ -158,6 +161,8 @@ TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   std::vector<BlockWork> blocks(3);
   const double reads[] = {1e6, 4e6, 1e6}, casts[] = {3e6, 2e6, 5e6};
   for (int i = 0; i < 3; ++i) blocks[size_t(i)].bytes_cached = uint64_t(reads[i]), blocks[size_t(i)].samples = casts[i];
+  EXPECT_EQ(readAheadThreads(true, c, blocks), 1) << "reads 6 ms, casts 10 ms";
+  EXPECT_EQ(readAheadThreads(false, c, blocks), 2);
   double serial = 0.0, ideal = 0.0;
   frameBounds(c, blocks, two, &serial, &ideal);
   EXPECT_NEAR(serial, 16e-3, 1e-12);

@@ -97,35 +97,43 @@ TEST(Renderer, EachFramesBlocksArePredictedForItsOwnView) {
   EXPECT_GT(moved, 0) << "the views should differ in some block's rays";
 }
 
-TEST(Renderer, AFramesPredictionPricesTheReadAheadThreadsItRuns) {
-  // Reads far dearer than casts (page-cache bytes at 20 ns, a block term of
-  // 10 us), so the frame is the read-ahead's: one thread (beside a CPU
-  // device) reads the blocks one after another, two would read two at once.
-  // The frame's prediction must be pipelinedSeconds of its blocks' work with
-  // the thread count the renderer ran, not the other.
+TEST(Renderer, AFrameReadsWithTheThreadsItsWorkAsksForAndPricesThem) {
+  // The same blocks under two fixed models: reads far dearer than casts
+  // (page-cache bytes at 20 ns, a block term of 10 us), and casts far dearer
+  // than reads (a block term of 5 ms). Beside a CPU device the first frame
+  // reads with two threads and the second with one (readAheadThreads); beside
+  // a GPU both with two. Each frame's prediction must be pipelinedSeconds of
+  // its blocks' work with the threads it ran, not the other count.
   auto src = test::fieldVolume("smooth", 64, DType::U8, 16);
-  RenderSettings s = test::baseSettings(32, 32);
-  s.tf.unit_distance = 1e6;  // all but transparent: every block expected reached, none gated
-  s.block_cost_s = 0.0;
-  s.cost = CostModel{1e-5, 0.0, 0.0, 0.0, 1e-9, 2e-8, 0.0};
-  s.partition = "uniform:16";
-  RenderStats st;
-  renderOpenCL(*src, test::testDevice(), s, &st);
-  ASSERT_GT(st.block_times.size(), 8u);
-  std::vector<BlockWork> works;  // in cast order, as the stats list them
-  for (const BlockTiming& b : st.block_times) {
-    BlockWork w;
-    w.rays = b.rays, w.samples = b.samples, w.skipped = b.skipped;
-    w.bytes_read = b.bytes_read, w.bytes_cached = b.bytes_cached, w.bytes_uploaded = b.bytes_uploaded;
-    w.disk_reads = b.disk_reads;
-    ASSERT_GT(w.bytes_cached, 0u) << "in memory: every block read from the page cache's term";
-    works.push_back(w);
+  const bool cpu = test::testDevice().limits().is_cpu;
+  for (const bool read_bound : {true, false}) {
+    RenderSettings s = test::baseSettings(32, 32);
+    s.tf.unit_distance = 1e6;  // all but transparent: every block expected reached, none gated
+    s.block_cost_s = 0.0;
+    s.cost = read_bound ? CostModel{1e-5, 0.0, 0.0, 0.0, 1e-9, 2e-8, 0.0} : CostModel{5e-3, 0.0, 0.0, 0.0, 1e-9, 1e-10, 0.0};
+    s.partition = "uniform:16";
+    RenderStats st;
+    renderOpenCL(*src, test::testDevice(), s, &st);
+    ASSERT_GT(st.block_times.size(), 8u);
+    std::vector<BlockWork> works;  // in cast order, as the stats list them
+    for (const BlockTiming& b : st.block_times) {
+      BlockWork w;
+      w.rays = b.rays, w.samples = b.samples, w.skipped = b.skipped;
+      w.bytes_read = b.bytes_read, w.bytes_cached = b.bytes_cached, w.bytes_uploaded = b.bytes_uploaded;
+      w.disk_reads = b.disk_reads;
+      ASSERT_GT(w.bytes_cached, 0u) << "in memory: every block read at the page cache's term";
+      works.push_back(w);
+    }
+    const int expected = !cpu || read_bound ? 2 : 1;
+    EXPECT_EQ(st.read_threads, expected) << (read_bound ? "read-bound" : "cast-bound");
+    EXPECT_EQ(st.toJson()["cost"]["read_ahead_threads"], expected);
+    const double ran = pipelinedSeconds(*s.cost, works, ReadAhead{expected, 0});
+    EXPECT_NEAR(st.frame_predicted_s, ran, 1e-9 * ran);
+    if (read_bound) {
+      const double other = pipelinedSeconds(*s.cost, works, ReadAhead{1, 0});
+      EXPECT_GT(std::abs(other - ran), 0.1 * ran) << "the scene must tell the thread counts apart";
+    }
   }
-  const int threads = readAheadThreads(test::testDevice().limits().is_cpu);
-  const double ran = pipelinedSeconds(*s.cost, works, ReadAhead{threads, 0});
-  const double other = pipelinedSeconds(*s.cost, works, ReadAhead{3 - threads, 0});
-  EXPECT_NEAR(st.frame_predicted_s, ran, 1e-9 * ran);
-  EXPECT_GT(std::abs(other - ran), 0.1 * ran) << "the scene must tell the thread counts apart";
 }
 
 TEST(Renderer, ReadAheadStaysWithinHostMemoryAndMatchesTheReference) {

@@ -134,7 +134,25 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   // largest block's shape within what the blocks may use (macro-cells aside).
   pl.resident_budget = block_budget;
   pl.host_mem = s.host_mem;
-  pl.read_threads = readAheadThreads(lim.is_cpu);
+  // The threads the frames will read with: by the view's non-empty bricks'
+  // bytes and samples (what any partition of them reads and casts, without
+  // the block and ray terms, which depend on the partition).
+  BlockWork all;
+  if (view) {
+    const Index3 g = src.brickGrid();
+    for (int64_t z = 0; z < g[2]; ++z)
+      for (int64_t y = 0; y < g[1]; ++y)
+        for (int64_t x = 0; x < g[0]; ++x) {
+          if (empty[size_t(src.brickIndex({x, y, z}))]) continue;
+          const Box3 b{{x, y, z}, {x + 1, y + 1, z + 1}};
+          all.samples += view->samples(b), all.skipped += view->skipped(b), all.disk_reads += view->diskReads(b);
+          all.bytes_read += uint64_t(view->diskBytes(b)), all.bytes_cached += uint64_t(view->cachedBytes(b));
+        }
+    all.bytes_uploaded = all.bytes_read + all.bytes_cached;
+  }
+  CostModel variable = pl.cost;
+  variable.block_s = 0.0;
+  pl.read_threads = readAheadThreads(lim.is_cpu, readSeconds(variable, all), castSeconds(variable, all));
   pl.slot_bytes = [&plan, &v](const Index3& dims, uint64_t voxels) {
     SlotShape shape;
     shape.dims = dims;

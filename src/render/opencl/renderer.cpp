@@ -94,6 +94,7 @@ struct Renderer::Impl {
     std::vector<Timed> timed;
     std::vector<BlockWork> work;  ///< per leaf, the model's work for this frame's view (RenderPlan::leaf_work)
     bool priced = false;          ///< `work` is this frame's: its blocks may refine the model
+    int read_threads = 1;         ///< the read-ahead's threads (Impl::readThreads)
     RenderStats st;
     std::chrono::steady_clock::time_point start;
     uint64_t read0 = 0, uploaded0 = 0;
@@ -134,8 +135,10 @@ struct Renderer::Impl {
   uint64_t stagedBytes(const BlockTask& t) const {
     return uint64_t(t.data.count()) * uint64_t(dtypeBytes(src.info().dtype));
   }
-  /// The read-ahead the frames run and the model prices (its threads beside this device, its arena).
-  ReadAhead readAhead() const { return {readAheadThreads(dev.limits().is_cpu), staging->capacity()}; }
+  /// The read-ahead frame f runs and the model prices: its threads, its arena.
+  ReadAhead readAhead(const Frame& f) const { return {f.read_threads, staging->capacity()}; }
+  /// The threads for frame f's blocks (readAheadThreads of their work).
+  int readThreads(const Frame& f) const;
   void fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const;
   /// Asks the source to start reading block t's bricks (BrickSource::willNeed).
   void hintBlock(const BlockTask& t) const;
@@ -449,6 +452,18 @@ cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b,
   return m;
 }
 
+int Renderer::Impl::readThreads(const Frame& f) const {
+  // The blocks this frame casts, priced as timeBlock prices them: resident
+  // blocks read nothing.
+  std::vector<BlockWork> works;
+  for (const BlockTask& t : f.tasks) {
+    BlockWork w = f.work.empty() ? plan.tree.leaves[size_t(t.leaf)].work : f.work[size_t(t.leaf)];
+    if (!t.fetch) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0, w.disk_reads = 0.0;
+    works.push_back(w);
+  }
+  return readAheadThreads(dev.limits().is_cpu, plan.cost, works);
+}
+
 void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const {
   // The model's prediction for this frame: a block already resident reads
   // and uploads nothing.
@@ -606,7 +621,8 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   }
   std::vector<BlockWork> works;
   for (const auto& b : f.timed) works.push_back(b.work);
-  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, readAhead());
+  st.frame_predicted_s = pipelinedSeconds(plan.cost, works, readAhead(f));
+  st.read_threads = f.read_threads;
   // A partition forced for comparison (--partition octree, uniform:E) adds
   // its blocks and its frame to the histories the cast and frame terms are
   // fitted to, but moves no byte term: those running means would tune the
@@ -616,7 +632,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
   // whose view was not priced would feed the histories stale work.
   if (!s.cost && !(s.block_cost_s > 0.0) && f.priced)
     refineDeviceCostModel(dev, s, plan.cost, st.block_times, &src, seconds(f.start) - f.st.setup_s,
-                          s.partition == "semi", readAhead());
+                          s.partition == "semi", readAhead(f));
   if (stats) {
     for (const cl_uint c : counts) st.samples += c;
     st.cost_model = costModelJson(plan.cost);
@@ -663,6 +679,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
   Impl& r = *impl_;
   Impl::Frame f = r.beginFrame(camera, stats != nullptr);
   r.cull(f);
+  f.read_threads = r.readThreads(f);
   Prefetcher::Plan pp;
   pp.count = f.tasks.size();
   pp.fetch = [&f](size_t i) { return f.tasks[i].fetch; };
@@ -680,7 +697,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     if (i + 1 < f.tasks.size() && f.tasks[i + 1].fetch && f.tasks[i + 1].gate < 0) hintOnce(i + 1);
     r.fetchBlock(f.tasks[i], out, staged);
   };
-  Prefetcher pf(std::move(pp), *r.staging, r.readAhead().threads);
+  Prefetcher pf(std::move(pp), *r.staging, f.read_threads);
   cl::CommandQueue& q = r.dev.queue();
   for (size_t i = 0; i < f.tasks.size(); ++i) {
     if (r.s.progress) r.s.progress(i, f.tasks.size());
