@@ -322,6 +322,16 @@ TEST(CostModel, RefinementMovesTheByteTermsTowardsWhatBlocksMeasured) {
   EXPECT_EQ(disk, 0.0);
   EXPECT_NEAR(counted.read_op_s, 8e-5, 1e-15);
   EXPECT_EQ(counted.read_byte_s, used.read_byte_s);
+  // Large blocks of one shape, one read each, far slower than the bandwidth
+  // (128 MiB in 0.5 s against 0.134 s): latency takes kMaxReadLatencyS a
+  // read, the bandwidth the rest, 0.48 s for 128 MiB.
+  {
+    std::vector<BlockTiming> large(8);
+    for (BlockTiming& b : large) b.bytes_read = uint64_t(1) << 27, b.disk_reads = 1, b.io_s = 0.5;
+    const CostModel slow = refinedCostModel(used, used, large, 1.0, &disk);
+    EXPECT_NEAR(slow.read_op_s, kMaxReadLatencyS, 1e-15);
+    EXPECT_NEAR(disk, (0.5 - kMaxReadLatencyS) / double(uint64_t(1) << 27), 1e-18);
+  }
   // Blocks mostly in the page cache (one brick of 20 on disk, a twentieth of
   // a read each) do not time the disk: their copies' excess over the
   // page-cache term, 1e-4 s a block, had made 1e-3 s a read.

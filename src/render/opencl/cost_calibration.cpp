@@ -437,8 +437,17 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
   double fit = 0.0;
   if (from_disk > 0.0 && disk_reads >= 1.0) {
     double per_read = 0.0;
-    if (!fitDiskTerms(blocks, c.cache_byte_s, per_read, fit))
-      per_read = std::max(0.0, from_disk - read * used.read_byte_s) / disk_reads, fit = 0.0;
+    if (!fitDiskTerms(blocks, c.cache_byte_s, per_read, fit)) {
+      // Blocks of one shape cannot tell latency from bandwidth: what they
+      // took beyond the bandwidth is latency per read up to kMaxReadLatencyS,
+      // and the rest the bandwidth's. Eight cold blocks of 128 MB, one read
+      // each, had put 0.84 s on every read, and priced every smaller block's
+      // reads by it.
+      const double excess = std::max(0.0, from_disk - read * used.read_byte_s);
+      per_read = std::min(excess / disk_reads, kMaxReadLatencyS);
+      const double rest = excess - per_read * disk_reads;
+      fit = rest > 0.0 ? used.read_byte_s + rest / read : 0.0;
+    }
     c.read_op_s = (1.0 - weight) * c.read_op_s + weight * per_read;
   } else if (from_disk > 0.0 && disk_reads == 0.0) {
     fit = from_disk / read;

@@ -50,15 +50,20 @@ std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, doub
 /// frame's weight by its predicted work (frameWeight, cost_history.h).
 double refitWeight(int refits, const CostModel& used, const std::vector<BlockTiming>& blocks);
 
+/// The most a read from disk is taken to wait before its bytes (a spinning
+/// disk's seek and rotation): refinedCostModel gives the rest of a slow
+/// read to the bandwidth where its blocks cannot tell the two apart.
+constexpr double kMaxReadLatencyS = 0.02;
+
 /// The refinement's arithmetic for the page-cache, disk and upload terms:
 /// `current` moved by `weight` (0..1) towards what `blocks` measured against
 /// `used`'s predictions; `disk_fit` (if given) receives the disk's seconds
 /// per byte the frame measured, 0 when it read nothing from disk. The disk
 /// terms are timed by the blocks read mostly from disk. Where they counted
 /// their reads, fitDiskTerms gives that figure and read_op_s; where that fit
-/// fails, 0, and what the reads took over the disk's bandwidth,
-/// `used.read_byte_s`, refits read_op_s per read, if they add up to one
-/// whole read or more.
+/// fails, what the reads took over the disk's bandwidth, `used.read_byte_s`,
+/// refits read_op_s per read (at most kMaxReadLatencyS, the rest raising
+/// the bandwidth's figure), if they add up to one whole read or more.
 CostModel refinedCostModel(const CostModel& current, const CostModel& used, const std::vector<BlockTiming>& blocks,
                            double weight, double* disk_fit = nullptr);
 
