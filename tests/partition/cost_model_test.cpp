@@ -331,6 +331,9 @@ TEST(CostModel, RefinementMovesTheByteTermsTowardsWhatBlocksMeasured) {
     const CostModel slow = refinedCostModel(used, used, large, 1.0, &disk);
     EXPECT_NEAR(slow.read_op_s, kMaxReadLatencyS, 1e-15);
     EXPECT_NEAR(disk, (0.5 - kMaxReadLatencyS) / double(uint64_t(1) << 27), 1e-18);
+    CostModel stale = used;  // a model refitted before the bound
+    stale.read_op_s = 0.84;
+    EXPECT_EQ(refinedCostModel(stale, used, large, 0.1).read_op_s, kMaxReadLatencyS);
   }
   // Blocks mostly in the page cache (one brick of 20 on disk, a twentieth of
   // a read each) do not time the disk: their copies' excess over the

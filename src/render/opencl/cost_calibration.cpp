@@ -448,7 +448,8 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
       const double rest = excess - per_read * disk_reads;
       fit = rest > 0.0 ? used.read_byte_s + rest / read : 0.0;
     }
-    c.read_op_s = (1.0 - weight) * c.read_op_s + weight * per_read;
+    // Bounded also where it came from (a cache written before the bound).
+    c.read_op_s = std::min((1.0 - weight) * c.read_op_s + weight * per_read, kMaxReadLatencyS);
   } else if (from_disk > 0.0 && disk_reads == 0.0) {
     fit = from_disk / read;
   }
