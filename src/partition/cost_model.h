@@ -98,8 +98,8 @@ struct ReadAhead {
 /// behind each other's, so that a block's measured read was mostly its
 /// wait (the semi-adaptive blocks' median error: 32/32/17/39% with two
 /// threads, 23/24/18/23% with one). A frame of 1024^3 in 8 blocks of 128 MB,
-/// its assembly 2-4 s against 1 s of kernels, took 3.3 s with two threads
-/// against 4.8 s with one (medians of six).
+/// its assembly 2-4 s against 1 s of kernels, took 2.85 s with two threads
+/// against 3.09 s with one (warm page cache, medians of 5 alternating runs).
 int readAheadThreads(bool cpu_device, double reads_s, double casts_s);
 /// readAheadThreads for blocks of `works`, priced by `c`.
 int readAheadThreads(bool cpu_device, const CostModel& c, const std::vector<BlockWork>& works);
