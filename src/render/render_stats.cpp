@@ -75,6 +75,7 @@ nlohmann::json sequenceJson(const std::vector<RenderStats>& frames) {
     sum.host_mem_peak = std::max(sum.host_mem_peak, f.host_mem_peak);
     sum.device = f.device, sum.storage = f.storage, sum.slots = std::max(sum.slots, f.slots);
     sum.block_sizes = f.block_sizes;  // the partition's, the same every frame
+    sum.read_threads = std::max(sum.read_threads, f.read_threads);
   }
   nlohmann::json j = sum.toJson();
   j["frames"] = nlohmann::json::array();

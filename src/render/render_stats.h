@@ -57,7 +57,7 @@ struct RenderStats {
   nlohmann::json cost_model;                        ///< the terms the partition used
   double predicted_s = 0.0;                         ///< sum of the rendered blocks' predictions
   double frame_predicted_s = 0.0;  ///< pipelinedSeconds of the rendered blocks in cast order: the frame's prediction
-  int read_threads = 0;            ///< the read-ahead's threads in the frame (readAheadThreads)
+  int read_threads = 0;            ///< the read-ahead's threads in the frame (readAheadThreads; a sequence: the most)
 
   nlohmann::json toJson() const;
 };

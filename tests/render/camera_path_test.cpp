@@ -110,6 +110,7 @@ TEST(SequenceStats, TopLevelSumsTheFramesAndKeepsEach) {
   a.blocks_rendered = 3, b.blocks_rendered = 2;
   a.blocks_culled["occluded"] = 1, b.blocks_culled["occluded"] = 2;
   a.host_mem_peak = 10, b.host_mem_peak = 12;
+  a.read_threads = 2, b.read_threads = 1;
   const json j = sequenceJson({a, b});
   EXPECT_DOUBLE_EQ(j["time_s"]["total"].get<double>(), 2.0);
   EXPECT_EQ(j["bytes_read"].get<uint64_t>(), 100u);
@@ -117,6 +118,7 @@ TEST(SequenceStats, TopLevelSumsTheFramesAndKeepsEach) {
   EXPECT_EQ(j["blocks"]["rendered"].get<int>(), 5);
   EXPECT_EQ(j["blocks"]["culled"]["occluded"].get<int>(), 3);
   EXPECT_EQ(j["host_mem_peak"].get<uint64_t>(), 12u);
+  EXPECT_EQ(j["cost"]["read_ahead_threads"].get<int>(), 2) << "the most any frame read with";
   ASSERT_EQ(j["frames"].size(), 2u);
   EXPECT_EQ(j["frames"][1]["bytes_read"].get<uint64_t>(), 0u);
   EXPECT_DOUBLE_EQ(j["frames"][0]["time_s"]["total"].get<double>(), 1.5);
