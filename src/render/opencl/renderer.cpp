@@ -139,6 +139,13 @@ struct Renderer::Impl {
   ReadAhead readAhead(const Frame& f) const { return {f.read_threads, staging->capacity()}; }
   /// The threads for frame f's blocks (readAheadThreads of their work).
   int readThreads(const Frame& f) const;
+  /// The model's work for block t in frame f (its view's, else the plan's),
+  /// without bytes unless it is `read` (a resident block reads nothing).
+  BlockWork frameWork(const Frame& f, const BlockTask& t, bool read) const {
+    BlockWork w = f.work.empty() ? plan.tree.leaves[size_t(t.leaf)].work : f.work[size_t(t.leaf)];
+    if (!read) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0, w.disk_reads = 0.0;
+    return w;
+  }
   void fetchBlock(const BlockTask& t, std::byte* out, Staged& staged) const;
   /// Asks the source to start reading block t's bricks (BrickSource::willNeed).
   void hintBlock(const BlockTask& t) const;
@@ -453,14 +460,9 @@ cl::Memory& Renderer::Impl::uploadBlock(Frame& f, const BlockTask& t, Staged& b,
 }
 
 int Renderer::Impl::readThreads(const Frame& f) const {
-  // The blocks this frame casts, priced as timeBlock prices them: resident
-  // blocks read nothing.
+  // The blocks this frame casts, priced as timeBlock prices them.
   std::vector<BlockWork> works;
-  for (const BlockTask& t : f.tasks) {
-    BlockWork w = f.work.empty() ? plan.tree.leaves[size_t(t.leaf)].work : f.work[size_t(t.leaf)];
-    if (!t.fetch) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0, w.disk_reads = 0.0;
-    works.push_back(w);
-  }
+  for (const BlockTask& t : f.tasks) works.push_back(frameWork(f, t, t.fetch));
   return readAheadThreads(dev.limits().is_cpu, plan.cost, works);
 }
 
@@ -468,8 +470,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   // The model's prediction for this frame: a block already resident reads
   // and uploads nothing.
   const BspLeaf& leaf = plan.tree.leaves[size_t(t.leaf)];
-  BlockWork w = f.work.empty() ? leaf.work : f.work[size_t(t.leaf)];
-  if (!uploaded) w.bytes_read = w.bytes_cached = w.bytes_uploaded = 0, w.disk_reads = 0.0;
+  const BlockWork w = frameWork(f, t, uploaded);
   Frame::Timed timed;
   timed.t.leaf = t.leaf;
   timed.t.predicted_s = predictSeconds(plan.cost, w);
