@@ -30,6 +30,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/render_flags.h"
 #include "clvr/clvr.h"
 #include "mpi/composite_schedule.h"
 #include "mpi/mpi_exchange.h"
@@ -38,6 +39,7 @@
 #include "mpi/rank_partition.h"
 #include "mpi/tile_merge.h"
 #include "render/opencl/footprint.h"
+#include "util/error.h"
 #include "tool_args.h"
 
 namespace {
@@ -268,13 +270,14 @@ int main(int argc, char** argv) {
   }
   if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
   if (model_cmd->parsed()) {
-    if (size.empty()) size = quick ? "256x256" : "2048x2048";
-    int w = 0, h = 0;
-    if (std::sscanf(size.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0) {
-      std::fprintf(stderr, "mpi_bench: --size '%s': expected WxH\n", size.c_str());
+    RenderSettings image;
+    try {
+      parseSize(size.empty() ? (quick ? "256x256" : "2048x2048") : size, image);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "mpi_bench: %s\n", e.what());
       return 2;
     }
-    return model(c, w, h, csv.empty() ? "mpi_model.csv" : csv, quick);
+    return model(c, image.width, image.height, csv.empty() ? "mpi_model.csv" : csv, quick);
   }
   MpiSession session(&argc, &argv);
   if (!mpiActive()) {

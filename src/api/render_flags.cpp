@@ -21,23 +21,6 @@
 namespace clvr {
 namespace {
 
-/// Image size "WxH", each side 1..16384.
-void parseSize(const std::string& size, RenderSettings& s) {
-  const auto x = size.find('x');
-  size_t used = 0;
-  try {
-    if (x == std::string::npos) throw std::invalid_argument("");
-    s.width = std::stoi(size.substr(0, x), &used);
-    if (used != x) throw std::invalid_argument("");
-    s.height = std::stoi(size.substr(x + 1), &used);
-    if (used != size.size() - x - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw InputError(fmt("--size '", size, "': expected WIDTHxHEIGHT, e.g. 512x512"));
-  }
-  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
-    throw InputError(fmt("--size '", size, "': each side must be in 1..16384"));
-}
-
 /// The camera flags: a look-at camera (--eye, --center, --up) or an orbit.
 void parseCamera(const std::map<std::string, std::string>& f, RenderSettings& s) {
   const auto get = [&](const char* k) { const auto it = f.find(k); return it == f.end() ? std::string() : it->second; };
@@ -164,6 +147,22 @@ const std::vector<std::string>& renderFlagList() {
       "frames", "camera-path", "mode", "iso", "iso-color", "shading", "material", "tf-name", "window",
       "composite"};
   return names;
+}
+
+void parseSize(const std::string& size, RenderSettings& s) {
+  const auto x = size.find('x');
+  size_t used = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("");
+    s.width = std::stoi(size.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument("");
+    s.height = std::stoi(size.substr(x + 1), &used);
+    if (used != size.size() - x - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw InputError(fmt("--size '", size, "': expected WIDTHxHEIGHT, e.g. 512x512"));
+  }
+  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
+    throw InputError(fmt("--size '", size, "': each side must be in 1..16384"));
 }
 
 bool parseSwitch(const std::string& text, const std::string& flag) {
