@@ -12,7 +12,8 @@
 // partition when /proc/sys/vm/drop_caches is writable), --host-mem a quarter
 // of the store: first-frame and turntable time (paired medians of --repeats
 // rounds, 1 unless given, each round every partition in turn), bytes read and
-// uploaded.
+// uploaded, and the model's errors: per block (median over blocks) and per
+// frame, of the cold first frame and over all the turntable's frames.
 // With --blocks it also prints every rendered block's predicted and measured
 // terms for the semi-adaptive partition (where the model errs) and for every
 // partition of at most 16 blocks, and out of core every round of every
@@ -93,14 +94,17 @@ Scene makeScene(const std::string& name, int64_t n, double (*f)(double, double, 
 
 int culled(const RenderStats& st, const char* why) { return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0; }
 
+/// |predicted - measured| / measured of each rendered block, appended to `e`.
+void addBlockErrors(const RenderStats& st, std::vector<double>& e) {
+  for (const BlockTiming& b : st.block_times)
+    if (b.measured_s > 0) e.push_back(std::abs(b.predicted_s - b.measured_s) / b.measured_s);
+}
+
 /// Median over the rendered blocks of |predicted - measured| / measured.
 double medianBlockError(const RenderStats& st) {
   std::vector<double> e;
-  for (const BlockTiming& b : st.block_times)
-    if (b.measured_s > 0) e.push_back(std::abs(b.predicted_s - b.measured_s) / b.measured_s);
-  if (e.empty()) return 0.0;
-  std::sort(e.begin(), e.end());
-  return e[e.size() / 2];
+  addBlockErrors(st, e);
+  return median(e);
 }
 
 /// |frame prediction - frame| / frame, the frame as the model prices it:
@@ -217,13 +221,15 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
   }
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err,first_raw_s,turntable_raw_s\n");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err,first_raw_s,turntable_raw_s,turntable_block_err,turntable_frame_err\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
               "quarter of the store, --device-mem half; paired medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
-  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s\n", "scene", "partition", "blocks", "first s",
-              "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err", "frame err");
+  // block err, frame err: the cold first frame's; tt: over the turntable's frames.
+  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks",
+              "first s", "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err", "frame err",
+              "tt blk", "tt frame");
   std::vector<std::string> partitions{"semi", "octree"};
   for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
   {
@@ -241,6 +247,9 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     std::string error;
     int blocks = 0;
     double first = 0, all = 0, pred = 0, meas = 0, err = 0, frame_err = 0;
+    // Every frame's: the turntable's blocks and frames (resident blocks,
+    // page-cache reads), where the first frame is the cold one.
+    std::vector<double> turntable_block_errs, turntable_frame_errs;
     uint64_t read = 0, uploaded = 0;
   };
   const auto turntableRun = [&](const OocScene& sc, const std::string& p, int round) {
@@ -270,6 +279,8 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         }
         if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.frame_predicted_s,
                     run.meas = measuredBlocks(st), run.err = medianBlockError(st), run.frame_err = frameError(st);
+        addBlockErrors(st, run.turntable_block_errs);
+        run.turntable_frame_errs.push_back(frameError(st));
         run.all += st.total_s;
         run.read += st.bytes_read;
         run.uploaded += st.bytes_uploaded;
@@ -319,20 +330,24 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         continue;
       }
       // Medians over the rounds; pred, meas and block err are the first frame's.
-      std::vector<double> first, all, pred, meas, err, frame_err;
-      for (const Run& r : runs[k])
+      std::vector<double> first, all, pred, meas, err, frame_err, tt_block, tt_frame;
+      for (const Run& r : runs[k]) {
         first.push_back(r.first), all.push_back(r.all), pred.push_back(r.pred), meas.push_back(r.meas),
             err.push_back(r.err), frame_err.push_back(r.frame_err);
+        tt_block.insert(tt_block.end(), r.turntable_block_errs.begin(), r.turntable_block_errs.end());
+        tt_frame.insert(tt_frame.end(), r.turntable_frame_errs.begin(), r.turntable_frame_errs.end());
+      }
       const size_t j = size_t(at - complete.begin());
-      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%%\n", sc.name.c_str(),
-                  p.c_str(), last.blocks, paired_first[j], paired_all[j], (unsigned long long)last.read,
-                  (unsigned long long)last.uploaded, median(pred), median(meas), 100.0 * median(err),
-                  100.0 * median(frame_err));
+      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%% %8.1f%% %8.1f%%\n",
+                  sc.name.c_str(), p.c_str(), last.blocks, paired_first[j], paired_all[j],
+                  (unsigned long long)last.read, (unsigned long long)last.uploaded, median(pred), median(meas),
+                  100.0 * median(err), 100.0 * median(frame_err), 100.0 * median(tt_block),
+                  100.0 * median(tt_frame));
       if (csv)
-        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f,%.6f,%.6f\n", sc.name.c_str(), p.c_str(),
-                     last.blocks, paired_first[j], paired_all[j], (unsigned long long)last.read,
+        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f,%.6f,%.6f,%.4f,%.4f\n", sc.name.c_str(),
+                     p.c_str(), last.blocks, paired_first[j], paired_all[j], (unsigned long long)last.read,
                      (unsigned long long)last.uploaded, median(pred), median(meas), median(err), median(frame_err),
-                     median(first), median(all));
+                     median(first), median(all), median(tt_block), median(tt_frame));
       std::fflush(stdout);
     }
     std::printf("\n");
