@@ -13,7 +13,10 @@
 // of the store: first-frame and turntable time (paired medians of --repeats
 // rounds, 1 unless given, each round every partition in turn), bytes read and
 // uploaded, and the model's errors: per block (median over blocks) and per
-// frame, of the cold first frame and over all the turntable's frames.
+// frame, of the cold first frame and over all the turntable's frames; and
+// in how many rounds a partition rendered the same blocks as the
+// semi-adaptive one (which takes a regular grid where the model prices it
+// cheapest): those times differ by the machine's noise alone.
 // With --blocks it also prints every rendered block's predicted and measured
 // terms for the semi-adaptive partition (where the model errs) and for every
 // partition of at most 16 blocks, and out of core every round of every
@@ -221,15 +224,15 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
                       storeOf(fmt(dir, "/", std::filesystem::path(real).stem().stem().string(), ".clvr"), *reader), tf});
   }
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
-  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err,first_raw_s,turntable_raw_s,turntable_block_err,turntable_frame_err\n");
+  if (csv) std::fprintf(csv, "scene,partition,blocks,first_s,turntable_s,bytes_read,bytes_uploaded,frame_predicted_s,measured_s,block_err,frame_err,first_raw_s,turntable_raw_s,turntable_block_err,turntable_frame_err,rounds_same_as_semi\n");
   const bool cold = dropCaches();
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
               "quarter of the store, --device-mem half; paired medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
   // block err, frame err: the cold first frame's; tt: over the turntable's frames.
-  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks",
+  std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks",
               "first s", "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err", "frame err",
-              "tt blk", "tt frame");
+              "tt blk", "tt frame", "as semi");
   std::vector<std::string> partitions{"semi", "octree"};
   for (const int64_t e : {32, 64, 128}) partitions.push_back("uniform:" + std::to_string(e));
   {
@@ -251,6 +254,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // page-cache reads), where the first frame is the cold one.
     std::vector<double> turntable_block_errs, turntable_frame_errs;
     uint64_t read = 0, uploaded = 0;
+    std::string blocks_key;  ///< its blocks' sizes and the turntable's bytes: equal for the same blocks
   };
   const auto turntableRun = [&](const OocScene& sc, const std::string& p, int round) {
     const uint64_t bytes = sc.store->info().bytes();
@@ -266,11 +270,13 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     if (cold) dropCaches();
     StoreSource store(sc.store->path());  // a fresh source: no ranges kept from the last run
     Run run;
+    std::vector<std::array<int64_t, 3>> last_sizes;
     try {
       Renderer r({&store}, dev, s);
       for (size_t k = 0; k < cams.size(); ++k) {
         RenderStats st;
         r.render(cams[k], &st);
+        last_sizes = st.block_sizes;
         if (print_rounds && p == "semi" && k < 2) printBlocks(st);
         if (stats_file) {
           nlohmann::json j = st.toJson();
@@ -285,6 +291,10 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         run.read += st.bytes_read;
         run.uploaded += st.bytes_uploaded;
       }
+      run.blocks_key = fmt(run.read, "|", run.uploaded);
+      std::vector<std::array<int64_t, 3>> sizes = last_sizes;
+      std::sort(sizes.begin(), sizes.end());
+      for (const auto& d : sizes) run.blocks_key += fmt("|", d[0], "x", d[1], "x", d[2]);
       run.ok = true;
     } catch (const std::exception& e) {
       run.error = e.what();
@@ -320,6 +330,15 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
       for (const Run& r : runs[k]) firsts.back().push_back(r.first), turntables.back().push_back(r.all);
     }
     const std::vector<double> paired_first = pairedMedians(firsts), paired_all = pairedMedians(turntables);
+    // Rounds in which a partition rendered the semi-adaptive partition's
+    // blocks (it picks a grid where the model prices that cheapest): their
+    // times differ by the machine's noise alone, a tie.
+    const auto sameAsSemi = [&](size_t k) {
+      int same = 0;
+      for (size_t r = 0; r < runs[k].size() && r < runs[0].size(); ++r)
+        same += runs[k][r].ok && runs[0][r].ok && runs[k][r].blocks_key == runs[0][r].blocks_key;
+      return same;
+    };
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const Run& last = runs[k].back();
@@ -338,16 +357,17 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         tt_frame.insert(tt_frame.end(), r.turntable_frame_errs.begin(), r.turntable_frame_errs.end());
       }
       const size_t j = size_t(at - complete.begin());
-      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%% %8.1f%% %8.1f%%\n",
+      const int same = k == 0 ? 0 : sameAsSemi(k);
+      std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%% %8.1f%% %8.1f%% %9s\n",
                   sc.name.c_str(), p.c_str(), last.blocks, paired_first[j], paired_all[j],
                   (unsigned long long)last.read, (unsigned long long)last.uploaded, median(pred), median(meas),
-                  100.0 * median(err), 100.0 * median(frame_err), 100.0 * median(tt_block),
-                  100.0 * median(tt_frame));
+                  100.0 * median(err), 100.0 * median(frame_err), 100.0 * median(tt_block), 100.0 * median(tt_frame),
+                  same > 0 ? fmt(same, "/", runs[k].size()).c_str() : "");
       if (csv)
-        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f,%.6f,%.6f,%.4f,%.4f\n", sc.name.c_str(),
+        std::fprintf(csv, "%s,%s,%d,%.6f,%.6f,%llu,%llu,%.6f,%.6f,%.4f,%.4f,%.6f,%.6f,%.4f,%.4f,%d\n", sc.name.c_str(),
                      p.c_str(), last.blocks, paired_first[j], paired_all[j], (unsigned long long)last.read,
                      (unsigned long long)last.uploaded, median(pred), median(meas), median(err), median(frame_err),
-                     median(first), median(all), median(tt_block), median(tt_frame));
+                     median(first), median(all), median(tt_block), median(tt_frame), same);
       std::fflush(stdout);
     }
     std::printf("\n");
