@@ -32,6 +32,7 @@
 #include "store/region_source.h"
 #include "store/store_source.h"
 #include "util/error.h"
+#include "util/image_size.h"
 #include "tool_args.h"
 
 using namespace clvr;
@@ -99,9 +100,7 @@ struct ReferenceArgs {
 
 int reference(const std::string& in, const std::string& out, const ReferenceArgs& a) {
   RenderSettings s;
-  if (!a.size.empty() &&
-      (std::sscanf(a.size.c_str(), "%dx%d", &s.width, &s.height) != 2 || s.width <= 0 || s.height <= 0))
-    throw InputError(clvr::fmt("--size '", a.size, "': expected WxH"));
+  if (!a.size.empty()) parseImageSize(a.size, "--size", s.width, s.height);
   if (!a.orbit.empty()) {
     const glm::dvec3 o = parseVec3(a.orbit, "--orbit");
     s.camera.azimuth = o.x, s.camera.elevation = o.y, s.camera.distance = o.z;

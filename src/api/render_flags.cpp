@@ -13,6 +13,7 @@
 #include "render/opencl/kernel_variant.h"
 #include "render/scene/shading.h"
 #include "util/byte_size.h"
+#include "util/image_size.h"
 #include "io/header_text.h"
 #include "store/store_source.h"
 #include "store/value_histogram.h"
@@ -149,21 +150,7 @@ const std::vector<std::string>& renderFlagList() {
   return names;
 }
 
-void parseSize(const std::string& size, RenderSettings& s) {
-  const auto x = size.find('x');
-  size_t used = 0;
-  try {
-    if (x == std::string::npos) throw std::invalid_argument("");
-    s.width = std::stoi(size.substr(0, x), &used);
-    if (used != x) throw std::invalid_argument("");
-    s.height = std::stoi(size.substr(x + 1), &used);
-    if (used != size.size() - x - 1) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw InputError(fmt("--size '", size, "': expected WIDTHxHEIGHT, e.g. 512x512"));
-  }
-  if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
-    throw InputError(fmt("--size '", size, "': each side must be in 1..16384"));
-}
+void parseSize(const std::string& size, RenderSettings& s) { parseImageSize(size, "--size", s.width, s.height); }
 
 bool parseSwitch(const std::string& text, const std::string& flag) {
   if (text.empty() || text == "true" || text == "1" || text == "on" || text == "yes") return true;
