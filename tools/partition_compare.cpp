@@ -4,8 +4,11 @@
 // ghost overhead (stored bytes of rendered blocks over their owned bytes),
 // samples, and the render time of repeated rounds, all measured side by side
 // in one run (each round every partition once, in a shuffled order; times
-// are paired medians, util/side_by_side.h: a round's slowdown cancels). Also prints bytes read by culling reason on a sparse and
-// an occluded scene, and the ratio of bytes read to contributing blocks.
+// are paired medians, util/side_by_side.h: a round's slowdown cancels), and
+// in how many rounds each partition rendered the semi-adaptive partition's
+// own blocks (blocksKey: a tie). Also prints bytes read by culling reason
+// on a sparse and an occluded scene, and the ratio of bytes read to
+// contributing blocks.
 // With --ooc DIR it instead writes each scene (and --real FILE, a real volume
 // converted once) as a store under DIR and renders an 8-frame turntable per
 // partition from disk with a cold page cache (caches dropped before each
@@ -134,6 +137,26 @@ double predictedSamples(const RenderStats& st) {
   return n;
 }
 
+/// What tells one frame's blocks from another's: their sizes (sorted) and
+/// the bytes they read and uploaded. Two partitions with equal keys
+/// rendered the same blocks, so their times differ by the machine alone.
+std::string blocksKey(const RenderStats& st) {
+  std::vector<std::array<int64_t, 3>> sizes = st.block_sizes;
+  std::sort(sizes.begin(), sizes.end());
+  std::string key = fmt(st.bytes_read, "|", st.bytes_uploaded);
+  for (const auto& d : sizes) key += fmt("|", d[0], "x", d[1], "x", d[2]);
+  return key;
+}
+
+/// In how many rounds partition k's key equals partition 0's (the
+/// semi-adaptive one's); keys[k][r] empty where round r failed.
+int roundsSameAsSemi(const std::vector<std::vector<std::string>>& keys, size_t k) {
+  int same = 0;
+  for (size_t r = 0; r < keys[k].size() && r < keys[0].size(); ++r)
+    same += !keys[k][r].empty() && keys[k][r] == keys[0][r];
+  return same;
+}
+
 /// Each rendered block's prediction against its measured parts.
 void printBlocks(const RenderStats& st) {
   std::printf("    frame %.1f ms: partition %.1f, blocks measured %.1f (kernel %.1f, composite %.1f, upload %.1f), "
@@ -254,7 +277,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // page-cache reads), where the first frame is the cold one.
     std::vector<double> turntable_block_errs, turntable_frame_errs;
     uint64_t read = 0, uploaded = 0;
-    std::string blocks_key;  ///< its blocks' sizes and the turntable's bytes: equal for the same blocks
+    std::string blocks_key;  ///< blocksKey of its first frame
   };
   const auto turntableRun = [&](const OocScene& sc, const std::string& p, int round) {
     const uint64_t bytes = sc.store->info().bytes();
@@ -270,13 +293,11 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     if (cold) dropCaches();
     StoreSource store(sc.store->path());  // a fresh source: no ranges kept from the last run
     Run run;
-    std::vector<std::array<int64_t, 3>> last_sizes;
     try {
       Renderer r({&store}, dev, s);
       for (size_t k = 0; k < cams.size(); ++k) {
         RenderStats st;
         r.render(cams[k], &st);
-        last_sizes = st.block_sizes;
         if (print_rounds && p == "semi" && k < 2) printBlocks(st);
         if (stats_file) {
           nlohmann::json j = st.toJson();
@@ -284,17 +305,14 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
           std::fprintf(stats_file, "%s\n", j.dump().c_str());
         }
         if (k == 0) run.first = st.total_s, run.blocks = st.blocks_rendered, run.pred = st.frame_predicted_s,
-                    run.meas = measuredBlocks(st), run.err = medianBlockError(st), run.frame_err = frameError(st);
+                    run.meas = measuredBlocks(st), run.err = medianBlockError(st), run.frame_err = frameError(st),
+                    run.blocks_key = blocksKey(st);
         addBlockErrors(st, run.turntable_block_errs);
         run.turntable_frame_errs.push_back(frameError(st));
         run.all += st.total_s;
         run.read += st.bytes_read;
         run.uploaded += st.bytes_uploaded;
       }
-      run.blocks_key = fmt(run.read, "|", run.uploaded);
-      std::vector<std::array<int64_t, 3>> sizes = last_sizes;
-      std::sort(sizes.begin(), sizes.end());
-      for (const auto& d : sizes) run.blocks_key += fmt("|", d[0], "x", d[1], "x", d[2]);
       run.ok = true;
     } catch (const std::exception& e) {
       run.error = e.what();
@@ -333,12 +351,9 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     // Rounds in which a partition rendered the semi-adaptive partition's
     // blocks (it picks a grid where the model prices that cheapest): their
     // times differ by the machine's noise alone, a tie.
-    const auto sameAsSemi = [&](size_t k) {
-      int same = 0;
-      for (size_t r = 0; r < runs[k].size() && r < runs[0].size(); ++r)
-        same += runs[k][r].ok && runs[0][r].ok && runs[k][r].blocks_key == runs[0][r].blocks_key;
-      return same;
-    };
+    std::vector<std::vector<std::string>> keys(partitions.size());
+    for (size_t k = 0; k < partitions.size(); ++k)
+      for (const Run& r : runs[k]) keys[k].push_back(r.ok ? r.blocks_key : std::string());
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const Run& last = runs[k].back();
@@ -357,7 +372,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
         tt_frame.insert(tt_frame.end(), r.turntable_frame_errs.begin(), r.turntable_frame_errs.end());
       }
       const size_t j = size_t(at - complete.begin());
-      const int same = k == 0 ? 0 : sameAsSemi(k);
+      const int same = k == 0 ? 0 : roundsSameAsSemi(keys, k);
       std::printf("%-16s %-12s %7d %9.3f %12.3f %13llu %13llu %9.3f %9.3f %8.1f%% %8.1f%% %8.1f%% %8.1f%% %9s\n",
                   sc.name.c_str(), p.c_str(), last.blocks, paired_first[j], paired_all[j],
                   (unsigned long long)last.read, (unsigned long long)last.uploaded, median(pred), median(meas),
@@ -417,7 +432,7 @@ static int compareMain(int argc, char** argv) {
   }
   std::FILE* csv_file = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
   if (csv_file)
-    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread,time_raw_s\n");
+    std::fprintf(csv_file, "scene,partition,blocks,bytes_read,samples,time_s,predicted_s,measured_s,block_err,frame_predicted_s,frame_err,block_spread,time_raw_s,rounds_same_as_semi\n");
   DeviceContext dev;
   std::printf("device: %s; volume %lld^3 uint8, bricks 32^3 + 2 ghosts; image 256x256; paired medians of %d rounds\n",
               dev.limits().name.c_str(), (long long)n, repeats);
@@ -434,10 +449,11 @@ static int compareMain(int argc, char** argv) {
   // blocks pred / meas: sums over the blocks (the last round's); block err:
   // median over blocks; frame err: |frame pred - time| / time (both medians
   // over the rounds); spread: the same block's measured time from round to
-  // round (blockSpread), what any model's block error is measured against.
-  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks",
-              "of", "bytes read", "ghost", "samples", "pred samples", "time ms", "frame pred", "blk pred", "blk meas",
-              "block err", "frame err", "spread");
+  // round (blockSpread), what any model's block error is measured against;
+  // as semi: the rounds in which it rendered the semi-adaptive blocks (a tie).
+  std::printf("%-15s %-12s %8s %8s %12s %8s %12s %12s %9s %9s %9s %9s %9s %9s %9s %9s\n", "scene", "partition",
+              "blocks", "of", "bytes read", "ghost", "samples", "pred samples", "time ms", "frame pred", "blk pred",
+              "blk meas", "block err", "frame err", "spread", "as semi");
   for (const Scene& sc : scenes) {
     {
       // One untimed render first: the scene's first render computes and keeps
@@ -486,6 +502,9 @@ static int compareMain(int argc, char** argv) {
     // The time side by side (pairedMedians: each round's times over that
     // round's mean); the raw median too, in the CSV.
     const std::vector<double> paired = pairedMedians(round_times);
+    std::vector<std::vector<std::string>> keys(partitions.size());
+    for (size_t k = 0; k < partitions.size(); ++k)
+      for (const RenderStats& st : rounds[k]) keys[k].push_back(blocksKey(st));
     for (size_t k = 0; k < partitions.size(); ++k) {
       const std::string& p = partitions[k];
       const RenderSettings s = settingsFor(p);
@@ -502,16 +521,18 @@ static int compareMain(int argc, char** argv) {
           stored += double(l.bytes);
           owned += double(l.core.count());
         }
-      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %9.1f %8.1f%% %8.1f%% %8.1f%%\n",
+      const int same = k == 0 ? 0 : roundsSameAsSemi(keys, k);
+      std::printf("%-15s %-12s %8d %8d %12llu %7.1f%% %12llu %12.0f %9.1f %9.1f %9.1f %9.1f %8.1f%% %8.1f%% %8.1f%% %9s\n",
                   sc.name.c_str(), p.c_str(), st.blocks_rendered, st.blocks_total, (unsigned long long)st.bytes_read,
                   owned > 0 ? 100.0 * (stored / owned - 1.0) : 0.0, (unsigned long long)st.samples, predictedSamples(st),
                   time * 1e3, st.frame_predicted_s * 1e3, st.predicted_s * 1e3, measuredBlocks(st) * 1e3,
-                  100.0 * block_err, 100.0 * frame_err, 100.0 * spread);
+                  100.0 * block_err, 100.0 * frame_err, 100.0 * spread,
+                  same > 0 ? fmt(same, "/", rounds[k].size()).c_str() : "");
       if (csv_file)
-        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.6f\n", sc.name.c_str(), p.c_str(),
-                     st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples, time,
-                     st.predicted_s, measuredBlocks(st), block_err, st.frame_predicted_s, frame_err, spread,
-                     median(round_times[k]));
+        std::fprintf(csv_file, "%s,%s,%d,%llu,%llu,%.6f,%.6f,%.6f,%.4f,%.6f,%.4f,%.4f,%.6f,%d\n", sc.name.c_str(),
+                     p.c_str(), st.blocks_rendered, (unsigned long long)st.bytes_read, (unsigned long long)st.samples,
+                     time, st.predicted_s, measuredBlocks(st), block_err, st.frame_predicted_s, frame_err, spread,
+                     median(round_times[k]), same);
       if (print_blocks && (p == "semi" || st.blocks_rendered <= 16)) printBlocks(st);
     }
     std::printf("\n");
