@@ -126,9 +126,11 @@ if(CLVR_BUILD_TOOLS)
   # The partition benchmark's quick modes: in core, and out of core from
   # stores with a 2-frame turntable (caches not dropped); every partition
   # must render every scene, and --stats keeps one line per in-core frame
-  # (3 scenes x 4 partitions x 1 round), each with its blocks' predictions.
+  # (3 scenes x 4 partitions x 1 round), each with its blocks' predictions;
+  # out of core every CSV row has its 16 fields, and a partition counted as
+  # rendering the semi-adaptive blocks has as many blocks as it.
   add_test(NAME PartitionCompare.QuickRunsInCoreAndOutOfCore
-    COMMAND sh -c "$<TARGET_FILE:partition_compare> --quick --stats pc.jsonl > pc.txt && test $(grep -c '\"frame_predicted_s\"' pc.jsonl) -eq 12 && test $(wc -l < pc.jsonl) -eq 12 && $<TARGET_FILE:partition_compare> --quick --ooc pc-ooc --csv pc-ooc.csv > pc-ooc.txt && cat pc.txt pc-ooc.txt && test $(grep -c ',' pc-ooc.csv) -eq 16 && ! grep -q 'too small' pc-ooc.txt"
+    COMMAND sh -c "$<TARGET_FILE:partition_compare> --quick --stats pc.jsonl > pc.txt && test $(grep -c '\"frame_predicted_s\"' pc.jsonl) -eq 12 && test $(wc -l < pc.jsonl) -eq 12 && $<TARGET_FILE:partition_compare> --quick --ooc pc-ooc --csv pc-ooc.csv > pc-ooc.txt && cat pc.txt pc-ooc.txt && test $(grep -c ',' pc-ooc.csv) -eq 16 && ! grep -q 'too small' pc-ooc.txt && awk -F, 'NR == 1 { next } NF != 16 { exit 1 } $2 == \"semi\" { s[$1] = $3; next } $16 > 0 && s[$1] != $3 { exit 1 }' pc-ooc.csv"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(PartitionCompare.QuickRunsInCoreAndOutOfCore PROPERTIES LABELS opencl)
 endif()
