@@ -30,7 +30,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/render_flags.h"
 #include "clvr/clvr.h"
 #include "mpi/composite_schedule.h"
 #include "mpi/mpi_exchange.h"
@@ -40,6 +39,7 @@
 #include "mpi/tile_merge.h"
 #include "render/opencl/footprint.h"
 #include "util/error.h"
+#include "util/image_size.h"
 #include "tool_args.h"
 
 namespace {
@@ -270,14 +270,14 @@ int main(int argc, char** argv) {
   }
   if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
   if (model_cmd->parsed()) {
-    RenderSettings image;
+    int w = 0, h = 0;
     try {
-      parseSize(size.empty() ? (quick ? "256x256" : "2048x2048") : size, image);
+      parseImageSize(size.empty() ? (quick ? "256x256" : "2048x2048") : size, "--size", w, h);
     } catch (const InputError& e) {
       std::fprintf(stderr, "mpi_bench: %s\n", e.what());
       return 2;
     }
-    return model(c, image.width, image.height, csv.empty() ? "mpi_model.csv" : csv, quick);
+    return model(c, w, h, csv.empty() ? "mpi_model.csv" : csv, quick);
   }
   MpiSession session(&argc, &argv);
   if (!mpiActive()) {

@@ -150,8 +150,6 @@ const std::vector<std::string>& renderFlagList() {
   return names;
 }
 
-void parseSize(const std::string& size, RenderSettings& s) { parseImageSize(size, "--size", s.width, s.height); }
-
 bool parseSwitch(const std::string& text, const std::string& flag) {
   if (text.empty() || text == "true" || text == "1" || text == "on" || text == "yes") return true;
   if (text == "false" || text == "0" || text == "off" || text == "no") return false;
@@ -196,7 +194,7 @@ RenderRequest parseRenderFlags(const FlagList& flags) {
   RenderSettings& s = r.settings;
   for (const auto& [name, v] : f) {
     const std::string flag = "--" + name;
-    if (name == "size") parseSize(v, s);
+    if (name == "size") parseImageSize(v, flag, s.width, s.height);
     else if (name == "fov") s.camera.fov = parseNumber(v, flag);
     else if (name == "ortho") s.camera.ortho_half_height = parseNumber(v, flag);
     else if (name == "tf") r.tf = v;

@@ -57,9 +57,6 @@ RenderRequest parseRenderFlags(const FlagList& flags);
 /// volume, else "grey").
 void resolveForVolume(RenderRequest& request, const BrickSource& level0, bool demo);
 
-/// Parses an image size "WxH" (each side 1..16384) into s.width and
-/// s.height; throws InputError naming --size.
-void parseSize(const std::string& size, RenderSettings& s);
 /// Parses a switch's text: "", "true", "1", "on", "yes" or "false", "0", "off", "no".
 bool parseSwitch(const std::string& text, const std::string& flag);
 /// Parses a finite number; throws InputError "`flag` 'text': expected a number".
