@@ -5,9 +5,13 @@
  * variables (shared/packet16.h), each ray's exact owned interval found once,
  * and the next sample's corners fetched before this one is taken. A lane the
  * frame has settled against `bound` takes no sample (clvr_project_settled),
- * and a lane stops once its own extreme reaches the bound, as in project.cl.
+ * a lane stops once its own extreme reaches the bound, and (unless
+ * blk.macro_full) a lane in a macro-cell it has settled with the frame
+ * (clvr_project_cell_settled) takes nothing and jumps to the cell's end, by
+ * raycast_cpu.cl's jump, as in project.cl.
  * Build options: -DPROJECT_MODE=1|2|3 (mip, minip, average),
- * -DVOXEL_T=uchar|ushort|short|float, -DVOXEL_IS_FLOAT. Buffers only. */
+ * -DVOXEL_T=uchar|ushort|short|float, -DVOXEL_IS_FLOAT, -DMACRO_SHIFT=log2
+ * of the macro-cell edge. Buffers only. */
 #pragma OPENCL FP_CONTRACT OFF
 #include "shared/types.h"
 #include "shared/sampling.h"
@@ -21,6 +25,15 @@ INL int16 settled16(float16 v, float16 n, float bound) {
   return (int16)0;
 }
 
+/* clvr_project_cell_settled for 16 lanes (-1: the lane may skip the cell
+ * of bound cb), the ray's (v, n) against the frame's (fv, fn). */
+INL int16 cell_settled16(float16 v, float16 n, float16 fv, float16 fn, float16 cb) {
+  const int16 have = (n > 0.0f) | (fn > 0.0f);
+  if (PROJECT_MODE == CLVR_PROJECT_MIP) return isnan(cb) | (have & (fmax(v, fv) >= cb));
+  if (PROJECT_MODE == CLVR_PROJECT_MINIP) return isnan(cb) | (have & (fmin(v, fv) <= cb));
+  return (int16)0;
+}
+
 /* clvr_project_add of `value` for the lanes in `take` (NaN values are empty). */
 INL void add16(float16* v, float16* n, float16 value, int16 take) {
   take &= value == value;
@@ -31,8 +44,8 @@ INL void add16(float16* v, float16* n, float16 value, int16 take) {
 }
 
 __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global const VOXEL_T* vol,
-                            const float bound, __global const float4* frame, __global float4* block_image,
-                            __global uint* counters, __global uint* contributed) {
+                            const float bound, __global const float4* frame, __global const VOXEL_T* cells,
+                            __global float4* block_image, __global uint* counters, __global uint* contributed) {
   const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
   const int16 inside = (gx < blk.footprint.z) & (gy < blk.footprint.w);
@@ -52,14 +65,23 @@ __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   vec3x16 x = position(&o, &d, n, blk.step);
   float16 value = sample16(vol, &blk, &x, active, 1);
   while (any16(active)) {
-    const int16 next = n + 1;
+    int16 take = active;
+    int16 next = n + 1;
+    if (!blk.macro_full) {
+      int16 cx, cy, cz;
+      const float16 cb = GATHER16(VOXEL_T, cells, macro_cell16(&blk, &x, active, &cx, &cy, &cz));
+      take &= ~cell_settled16(v, count, before_v, before_n, cb);
+      const int16 skip = active & ~take;
+      if (any16(skip)) next = skip_cell16(&o, &d, &blk, n, last, next, skip, cx, cy, cz);
+    }
     const int16 ahead = active & (next <= last);
     const vec3x16 xn = position(&o, &d, next, blk.step);
     const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
-    add16(&v, &count, value, active);
-    taken -= active;
+    add16(&v, &count, value, take);
+    taken -= take;
     active = ahead & ~settled16(v, count, bound); /* project.cl's stop at the bound */
     n = next;
+    x = xn;
     value = vn;
   }
 #define STORE(k) \

@@ -11,7 +11,8 @@
  * block's macro-cell occupancy (src/render/macro_cells.h): with
  * post-classification, runs of samples in empty cells are skipped, which is
  * exact because each would have added zero. (A pre-integrated segment spans
- * two samples whose cells may differ, so it skips nothing.)
+ * two samples whose cells may differ, so it skips nothing.) In iso mode a
+ * cell is empty when its range excludes the iso value (iso_ray).
  * Output: premultiplied RGBA for each footprint pixel in block_image (row
  * pitch cam.width), the samples taken added to counters, and
  * contributed[blk.leaf] set when any pixel got opacity.
@@ -57,8 +58,9 @@ CLVR_INLINE void gradient_at(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade
  * but a segment reading them cannot have its hit in the region.
  * Writes the shaded opaque colour to rgba and returns 1 on a hit; *taken
  * counts the samples looked at. */
-CLVR_INLINE int iso_ray(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh, const float* o, const float* d,
-                        const float* lo, const float* hi, const int* closed, float* rgba, uint* taken) {
+CLVR_INLINE int iso_ray(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh, __global const uchar* macro,
+                        const float* o, const float* d, const float* lo, const float* hi, const int* closed,
+                        float* rgba, uint* taken) {
   const float box_lo[3] = {0.0f, 0.0f, 0.0f};
   const float box_hi[3] = {sh->box_hi.x, sh->box_hi.y, sh->box_hi.z};
   const int box_closed[3] = {1, 1, 1};
@@ -102,6 +104,16 @@ CLVR_INLINE int iso_ray(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh,
     }
     prev = n;
     fprev = f;
+    /* An owned sample in a cell whose range excludes the iso value: no
+     * segment between it and the cell's last sample can bracket the value,
+     * so the ray goes on from that last sample (taken, so that the segment
+     * out of the cell is tested). Samples outside the owned region have
+     * their base voxels outside the block's cells. */
+    int c[3];
+    if (!blk->macro_full && clvr_owns(x, lo, hi, closed) && !macro[macro_cell(blk, x, c)]) {
+      const float to = fmin(cell_last_sample(blk, o, d, c), (float)n1);
+      if (to > (float)(n + 1)) n = (int)to - 1;
+    }
   }
   return 0;
 }
@@ -121,7 +133,6 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
   const float lo[3] = {blk.own_lo.x, blk.own_lo.y, blk.own_lo.z};
   const float hi[3] = {blk.own_hi.x, blk.own_hi.y, blk.own_hi.z};
   const int closed[3] = {blk.own_closed.x, blk.own_closed.y, blk.own_closed.z};
-  const int4 lo_i = convert_int4(blk.own_lo);
 
   /* Early ray termination across blocks: the frame already holds the blocks
    * in front of this one (composited on the same in-order queue). */
@@ -130,7 +141,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
   uint taken = 0;
   int n0, n1;
 #if defined(CLVR_MODE_ISO)
-  if (front < blk.ert) iso_ray(vol, &blk, &sh, o, d, lo, hi, closed, acc, &taken);
+  if (front < blk.ert) iso_ray(vol, &blk, &sh, macro, o, d, lo, hi, closed, acc, &taken);
 #else
   if (front < blk.ert && clvr_sample_range(o, d, lo, hi, blk.step, 0x7fffff00, &n0, &n1)) {
 #if defined(CLASSIFY_PREINTEGRATED)
@@ -142,22 +153,10 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
       clvr_sample_position(o, d, n, blk.step, x);
       if (!clvr_owns(x, lo, hi, closed)) continue;
 #if !defined(CLASSIFY_PREINTEGRATED)
-      // The macro-cell of the sample's trilinear base voxel (cells are
-      // 1 << MACRO_SHIFT voxels; base - lo >= 0 for an owned sample).
-      const int cx = ((int)floor(x[0]) - lo_i.x) >> MACRO_SHIFT;
-      const int cy = ((int)floor(x[1]) - lo_i.y) >> MACRO_SHIFT;
-      const int cz = ((int)floor(x[2]) - lo_i.z) >> MACRO_SHIFT;
-      if (!macro[(cz * blk.macro_dims.y + cy) * blk.macro_dims.x + cx]) {
-        // Jump to the last sample before the ray leaves the cell; every
-        // sample skipped lies inside it (one step of margin for rounding).
-        const float m = (float)(1 << MACRO_SHIFT);
-        const float cell_lo[3] = {lo[0] + (float)cx * m, lo[1] + (float)cy * m, lo[2] + (float)cz * m};
-        float t_exit = 3.0e38f;
-        for (int a = 0; a < 3; ++a) {
-          if (d[a] > 0.0f) t_exit = fmin(t_exit, (cell_lo[a] + m - o[a]) / d[a]);
-          else if (d[a] < 0.0f) t_exit = fmin(t_exit, (cell_lo[a] - o[a]) / d[a]);
-        }
-        const float last = floor(t_exit / blk.step) - 1.0f;
+      int c[3];
+      if (!macro[macro_cell(&blk, x, c)]) {
+        // Jump to the last sample before the ray leaves the empty cell.
+        const float last = cell_last_sample(&blk, o, d, c);
         if (last > (float)n) n = (int)fmin(last, (float)n1);
         continue;
       }

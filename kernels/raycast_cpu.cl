@@ -14,7 +14,9 @@
  * - Empty macro-cells: a lane whose sample lies in one adds nothing (masked,
  *   not counted, exactly as raycast.cl skips it) and jumps to the last sample
  *   before its ray leaves the cell, by raycast.cl's formula. A block whose
- *   cells are all occupied (blk.macro_full) skips the lookup.
+ *   cells are all occupied (blk.macro_full) skips the lookup. In iso mode a
+ *   cell is empty when its range excludes the iso value (iso16).
+ *   (The jump and a sample's cell: shared/packet16.h.)
  * - Everything is inlined: PoCL does not inline plain functions by itself.
  * - Shading (-DCLVR_SHADING) and iso mode (-DCLVR_MODE_ISO) are
  *   shared/shading.h lane by lane; iso mode scans as raycast.cl's iso_ray.
@@ -96,19 +98,7 @@ INL void composite16(rgba16* acc, int16* taken, int16* active, rgba16 c, int16 t
 /* Occupancy of the macro-cells of 16 owned positions (-1: occupied). */
 INL int16 occupied16(__global const uchar* macro, const ClvrBlock* b, const vec3x16* x, int16 live, int16* cx,
                      int16* cy, int16* cz) {
-  *cx = select((int16)0, (convert_int16(floor(x->x)) - (int)b->own_lo.x) >> MACRO_SHIFT, live);
-  *cy = select((int16)0, (convert_int16(floor(x->y)) - (int)b->own_lo.y) >> MACRO_SHIFT, live);
-  *cz = select((int16)0, (convert_int16(floor(x->z)) - (int)b->own_lo.z) >> MACRO_SHIFT, live);
-  const int16 cell = (*cz * b->macro_dims.y + *cy) * b->macro_dims.x + *cx;
-  return GATHER16(uchar, macro, cell) != 0.0f;
-}
-
-/* raycast.cl's jump out of an empty cell on one axis: the ray's exit distance. */
-INL float16 cell_exit(float16 t_exit, float16 o, float16 d, float lo, int16 c) {
-  const float m = (float)(1 << MACRO_SHIFT);
-  const float16 cell_lo = lo + convert_float16(c) * m;
-  t_exit = select(t_exit, fmin(t_exit, (cell_lo + m - o) / d), d > 0.0f);
-  return select(t_exit, fmin(t_exit, (cell_lo - o) / d), d < 0.0f);
+  return GATHER16(uchar, macro, macro_cell16(b, x, live, cx, cy, cz)) != 0.0f;
 }
 
 #if defined(CLVR_SHADING) || defined(CLVR_MODE_ISO)
@@ -275,9 +265,9 @@ INL void shade16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
 /* raycast.cl's iso_ray for 16 rays: the segments are owned by their hit, so
  * each ray scans the samples within one voxel of the owned region (in the
  * volume's box) and stops at the first bracketing segment whose bisected hit
- * the block owns. */
-INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, const vec3x16* o,
-                 const vec3x16* d, int16 live, int16* taken) {
+ * the block owns, jumping over the cells that exclude the iso value. */
+INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShade* sh, __global const uchar* macro,
+                 const vec3x16* o, const vec3x16* d, int16 live, int16* taken) {
   float16 tmin = 0.0f, tmax = 3.0e38f;
   int16 hit = live;
   slab(o->x, d->x, fmax(b->own_lo.x - 1.0f, 0.0f), fmin(b->own_hi.x + 1.0f, sh->box_hi.x), &tmin, &tmax, &hit);
@@ -344,7 +334,21 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
     }
     prev_in = in;
     fprev = f;
-    n += 1;
+    /* iso_ray's jump from an owned sample in a cell that excludes the iso
+     * value to the cell's last sample, with no segment tested between. */
+    int16 next = n + 1;
+    if (!b->macro_full) {
+      int16 cx, cy, cz;
+      const int16 owned = active & in & owns(&x, b);
+      const int16 empty = owned & (GATHER16(uchar, macro, macro_cell16(b, &x, owned, &cx, &cy, &cz)) == 0.0f);
+      if (any16(empty)) {
+        const float16 to = fmin(cell_last16(o, d, b, cx, cy, cz), convert_float16(last));
+        const int16 jump = empty & (to > convert_float16(n + 1));
+        next = select(next, convert_int16(to), jump);
+        prev_in &= ~jump;
+      }
+    }
+    n = next;
     active &= n <= last;
   }
   return acc;
@@ -370,7 +374,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   const float16 front = GATHERF16(frame_f, pixel * 4 + 3);
   int16 taken = 0;
 #if defined(CLVR_MODE_ISO)
-  const rgba16 acc = iso16(vol, &blk, &sh, &o, &d, inside & (front < blk.ert), &taken);
+  const rgba16 acc = iso16(vol, &blk, &sh, macro, &o, &d, inside & (front < blk.ert), &taken);
 #else
   int16 n, last;
   owned_interval(&o, &d, &blk, inside & (front < blk.ert), &n, &last);
@@ -419,15 +423,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
       int16 cx, cy, cz;
       take &= occupied16(macro, &blk, &x, active, &cx, &cy, &cz);
       const int16 skip = active & ~take;
-      if (any16(skip)) {
-        float16 t_exit = 3.0e38f;
-        t_exit = cell_exit(t_exit, o.x, d.x, blk.own_lo.x, cx);
-        t_exit = cell_exit(t_exit, o.y, d.y, blk.own_lo.y, cy);
-        t_exit = cell_exit(t_exit, o.z, d.z, blk.own_lo.z, cz);
-        const float16 jump = floor(t_exit / blk.step) - 1.0f;
-        const int16 to = convert_int16(fmin(jump, convert_float16(last))) + 1;
-        next = select(next, to, skip & (jump > convert_float16(n)));
-      }
+      if (any16(skip)) next = skip_cell16(&o, &d, &blk, n, last, next, skip, cx, cy, cz);
     }
     /* The next sample's corners are fetched before this one is classified:
      * its gathers do not wait for the table lookups. */

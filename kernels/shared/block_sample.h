@@ -2,7 +2,9 @@
  * them: the VOLUME_PARAM kernel argument (a 3D image or a buffer, chosen by
  * STORAGE_IMAGE / STORAGE_BUFFER, voxels of VOXEL_T), a clamped voxel fetch
  * and the trilinear value at a position (the image sampler's filter with
- * FILTER_LINEAR, else clvr_trilinear of 8 fetches). OpenCL only. */
+ * FILTER_LINEAR, else clvr_trilinear of 8 fetches), and the macro-cell
+ * an owned sample lies in and the last sample before its ray leaves it
+ * (with -DMACRO_SHIFT). OpenCL only. */
 #ifndef CLVR_SHARED_BLOCK_SAMPLE_H
 #define CLVR_SHARED_BLOCK_SAMPLE_H
 
@@ -32,6 +34,24 @@ CLVR_INLINE float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z)
 #endif
 }
 
+/* A bound on the values fetch returns for voxels of value at most (`upper`)
+ * or at least (!upper) c: c itself from a buffer. From an image of a
+ * normalised format the sampler converts c (c / max, or c * (1 / max); the
+ * specification allows either, and PoCL's is the second) and fetch scales
+ * it back by value_scale, which need not give c: the larger of the two
+ * conversions (the smaller for !upper), so that a bound compares equal with
+ * the samples of the voxel it came from on either, and never passes them. */
+CLVR_INLINE float fetched_bound(const ClvrBlock* blk, float c, int upper) {
+#if defined(STORAGE_IMAGE)
+  const float s = blk->value_scale;
+  if (s != 1.0f && c == c) {
+    const float a = fmax(c / s, -1.0f) * s, b = fmax(c * (1.0f / s), -1.0f) * s;
+    return upper ? fmax(a, b) : fmin(a, b);
+  }
+#endif
+  return c;
+}
+
 /* The data value at voxel position x (global voxel coordinates). */
 CLVR_INLINE float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* x) {
 #if defined(STORAGE_IMAGE) && defined(FILTER_LINEAR)
@@ -59,5 +79,32 @@ CLVR_INLINE float sample_value(VOLUME_PARAM, const ClvrBlock* blk, const float* 
   return clvr_trilinear(c, f);
 #endif
 }
+
+#if defined(MACRO_SHIFT)
+/* The index in the block's cell grid of the macro-cell of owned position
+ * x's trilinear base voxel (cells are 1 << MACRO_SHIFT voxels from own_lo;
+ * base - own_lo >= 0 for an owned sample), and its cell per axis in c. */
+CLVR_INLINE int macro_cell(const ClvrBlock* blk, const float* x, int* c) {
+  c[0] = ((int)floor(x[0]) - (int)blk->own_lo.x) >> MACRO_SHIFT;
+  c[1] = ((int)floor(x[1]) - (int)blk->own_lo.y) >> MACRO_SHIFT;
+  c[2] = ((int)floor(x[2]) - (int)blk->own_lo.z) >> MACRO_SHIFT;
+  return (c[2] * blk->macro_dims.y + c[1]) * blk->macro_dims.x + c[0];
+}
+
+/* The last sample index (a float, maybe below the current one) before the
+ * ray o + t d leaves cell c: every sample from the current one up to it
+ * lies inside the cell (one step of margin for rounding). */
+CLVR_INLINE float cell_last_sample(const ClvrBlock* blk, const float* o, const float* d, const int* c) {
+  const float m = (float)(1 << MACRO_SHIFT);
+  const float cell_lo[3] = {blk->own_lo.x + (float)c[0] * m, blk->own_lo.y + (float)c[1] * m,
+                            blk->own_lo.z + (float)c[2] * m};
+  float t_exit = 3.0e38f;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] > 0.0f) t_exit = fmin(t_exit, (cell_lo[a] + m - o[a]) / d[a]);
+    else if (d[a] < 0.0f) t_exit = fmin(t_exit, (cell_lo[a] - o[a]) / d[a]);
+  }
+  return floor(t_exit / blk->step) - 1.0f;
+}
+#endif
 
 #endif

@@ -10,6 +10,9 @@
  * - sample16: trilinear values of a buffer block of VOXEL_T (VOXEL_IS_FLOAT
  *   for float data) at 16 positions; inside the owned interval the base voxel
  *   floor(x) lies in the block's data, so only its +1 neighbour is clamped.
+ * - macro_cell16, skip_cell16 (with -DMACRO_SHIFT): the macro-cell of 16
+ *   owned positions, and where a lane goes on after the cell it skips
+ *   (block_sample.h's macro_cell and cell_last_sample, lane by lane).
  * Everything is inlined: PoCL does not inline plain functions by itself.
  * OpenCL only. */
 #ifndef CLVR_SHARED_PACKET16_H
@@ -236,5 +239,44 @@ INL float16 sample16(__global const VOXEL_T* vol, const ClvrBlock* b, const vec3
 #endif
   return r;
 }
+
+#if defined(MACRO_SHIFT)
+/* The index in the block's cell grid of the macro-cells of 16 owned
+ * positions' trilinear base voxels, and their cells per axis (0 for lanes
+ * not `live`). */
+INL int16 macro_cell16(const ClvrBlock* b, const vec3x16* x, int16 live, int16* cx, int16* cy, int16* cz) {
+  *cx = select((int16)0, (convert_int16(floor(x->x)) - (int)b->own_lo.x) >> MACRO_SHIFT, live);
+  *cy = select((int16)0, (convert_int16(floor(x->y)) - (int)b->own_lo.y) >> MACRO_SHIFT, live);
+  *cz = select((int16)0, (convert_int16(floor(x->z)) - (int)b->own_lo.z) >> MACRO_SHIFT, live);
+  return (*cz * b->macro_dims.y + *cy) * b->macro_dims.x + *cx;
+}
+
+/* The ray's exit distance from cell c on one axis (cell_last_sample's). */
+INL float16 cell_exit16(float16 t_exit, float16 o, float16 d, float lo, int16 c) {
+  const float m = (float)(1 << MACRO_SHIFT);
+  const float16 cell_lo = lo + convert_float16(c) * m;
+  t_exit = select(t_exit, fmin(t_exit, (cell_lo + m - o) / d), d > 0.0f);
+  return select(t_exit, fmin(t_exit, (cell_lo - o) / d), d < 0.0f);
+}
+
+/* block_sample.h's cell_last_sample for 16 rays in cells (cx, cy, cz). */
+INL float16 cell_last16(const vec3x16* o, const vec3x16* d, const ClvrBlock* b, int16 cx, int16 cy, int16 cz) {
+  float16 t_exit = 3.0e38f;
+  t_exit = cell_exit16(t_exit, o->x, d->x, b->own_lo.x, cx);
+  t_exit = cell_exit16(t_exit, o->y, d->y, b->own_lo.y, cy);
+  t_exit = cell_exit16(t_exit, o->z, d->z, b->own_lo.z, cz);
+  return floor(t_exit / b->step) - 1.0f;
+}
+
+/* The sample the lanes in `skip` go on from after their cell (cx, cy, cz):
+ * the one after the last sample before the ray leaves the cell, at most
+ * last + 1, where that is past sample n; `next` for the other lanes. */
+INL int16 skip_cell16(const vec3x16* o, const vec3x16* d, const ClvrBlock* b, int16 n, int16 last, int16 next,
+                      int16 skip, int16 cx, int16 cy, int16 cz) {
+  const float16 jump = cell_last16(o, d, b, cx, cy, cz);
+  const int16 to = convert_int16(fmin(jump, convert_float16(last))) + 1;
+  return select(next, to, skip & (jump > convert_float16(n)));
+}
+#endif
 
 #endif

@@ -54,6 +54,22 @@ CLVR_INLINE int clvr_project_settled(int mode, float v, float n, float bound) {
   return 0;
 }
 
+/* Whether a ray may skip a macro-cell whose every value is at most (mip)
+ * or at least (minip) `cell_bound`: no sample of it can change the ray's
+ * accumulator (v, n) merged with the frame's (fv, fn) in front. The
+ * per-sample form of clvr_project_settled, against the extreme of the two
+ * (both only grow towards it), and always for a cell of no value (NaN
+ * bound: every sample has a NaN corner). Never for average. Lossless, so
+ * the pixel stays the reference's; only the count n of a mip or minip ray
+ * (which no pixel shows beyond n > 0) comes out lower. */
+CLVR_INLINE int clvr_project_cell_settled(int mode, float v, float n, float fv, float fn, float cell_bound) {
+  if (mode == CLVR_PROJECT_AVERAGE) return 0;
+  if (cell_bound != cell_bound) return 1;
+  const int have = n > 0.0f || fn > 0.0f;
+  if (mode == CLVR_PROJECT_MIP) return have && (v > fv ? v : fv) >= cell_bound;
+  return have && (v < fv ? v : fv) <= cell_bound;
+}
+
 /* Whether merging (bv, bn) changes the pixel (v, n)'s colour (for the stats'
  * contributing blocks): a first sample, a new extreme, or any sample of a mean. */
 CLVR_INLINE int clvr_project_changes(int mode, float v, float n, float bv, float bn) {

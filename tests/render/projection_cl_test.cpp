@@ -363,6 +363,75 @@ TEST(ProjectionCullingNaN, BlocksOfOnlyNaNAreNotRead) {
   }
 }
 
+struct CellCase {
+  RenderMode mode;
+  KernelChoice kernel;
+  StorageChoice storage;
+};
+
+class ProjectionCellSkipping : public testing::TestWithParam<CellCase> {};
+
+TEST_P(ProjectionCellSkipping, OneBlockSkipsTheCellsItsRaysHaveSettled) {
+  // One block: a shell two voxels thick round an interior of 0-99, at 200
+  // (mip) on the three faces the camera sees and 150 on the others, and one
+  // voxel of 255 in the far corner, so the block's bound is 255 and only the
+  // rays through that voxel stop at it. Every other ray holds 200 once
+  // through the front shell, which no cell behind it can pass (interior
+  // cells reach 99, the back shell's 150): it skips them all. Minip mirrors
+  // it (shells 55 and 105, interior 156-255, one voxel of 0).
+  const bool mip = GetParam().mode == RenderMode::Mip;
+  const auto src = test::indexVolume({64, 64, 64}, DType::U8, 32, [mip](int64_t i, int64_t j, int64_t k) {
+    const bool front = i < 2 || j < 2 || k > 61, back = i > 61 || j > 61 || k < 2;
+    const double v = i == 62 && j == 62 && k == 1 ? 255.0
+                     : front                      ? 200.0
+                     : back                       ? 150.0
+                                                  : double((i * 7 + j * 13 + k * 29) % 100);
+    return mip ? v : 255.0 - v;
+  });
+  RenderSettings s = test::baseSettings(48, 48);
+  s.mode = GetParam().mode;
+  s.kernel = GetParam().kernel;
+  s.storage = GetParam().storage;
+  s.filter = Filter::Manual;
+  s.tf.points = {{0, 0.1, 0.2, 0.8, 0.3}, {128, 1, 0.6, 0.1, 0.7}, {255, 1, 1, 1, 1}};
+  s.camera.azimuth = 200, s.camera.elevation = 35;
+  s.block_cost_s = 1e-4;  // blocks alone: the whole volume is one block
+  RenderSettings off = s;
+  off.cull = false;
+  RenderStats on_st, off_st;
+  const ImageRGBA on_img = renderOpenCL(*src, test::testDevice(), s, &on_st);
+  const ImageRGBA off_img = renderOpenCL(*src, test::testDevice(), off, &off_st);
+  const ImageRGBA ref = renderReference(*src, s);
+  std::printf("  %s %s: %d block(s); samples %llu against %llu with --no-cull (%.1fx fewer); max |diff| to --no-cull "
+              "%.3g, to the reference %.3g\n",
+              projectionName(s.mode), on_st.kernel.c_str(), on_st.blocks_rendered,
+              (unsigned long long)on_st.samples, (unsigned long long)off_st.samples,
+              double(off_st.samples) / double(std::max<uint64_t>(on_st.samples, 1)), maxAbsDifference(on_img, off_img),
+              maxAbsDifference(on_img, ref));
+  ASSERT_EQ(on_st.blocks_rendered, 1) << "one block, or block culling could explain the samples saved";
+  // Only the front shell's cells are sampled: a ray crosses 8 cells of the
+  // 64^3 interior, and takes samples in at most the one or two it enters by.
+  EXPECT_LT(on_st.samples * 3, off_st.samples);
+  EXPECT_EQ(maxAbsDifference(on_img, off_img), 0.0f);
+  EXPECT_LE(maxAbsDifference(on_img, ref), 1e-5f);
+  EXPECT_GT(test::meanAlpha(ref), 0.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, ProjectionCellSkipping,
+                         testing::Values(CellCase{RenderMode::Mip, KernelChoice::Cpu, StorageChoice::Buffer},
+                                         CellCase{RenderMode::Minip, KernelChoice::Cpu, StorageChoice::Buffer},
+                                         CellCase{RenderMode::Mip, KernelChoice::Gpu, StorageChoice::Buffer},
+                                         CellCase{RenderMode::Minip, KernelChoice::Gpu, StorageChoice::Buffer},
+                                         // PoCL converts a CL_UNORM_INT8 texel as c * (1 / 255), which
+                                         // fetched_bound takes for mip's bound: the shells' ties skip.
+                                         CellCase{RenderMode::Mip, KernelChoice::Gpu, StorageChoice::Image}),
+                         [](const testing::TestParamInfo<CellCase>& p) {
+                           return std::string(projectionName(p.param.mode)) +
+                                  (p.param.kernel == KernelChoice::Cpu           ? "_cpu"
+                                   : p.param.storage == StorageChoice::Image ? "_gpu_image"
+                                                                             : "_gpu_buffer");
+                         });
+
 TEST(ProjectionFrames, EachFrameOfATurntableEqualsAFreshRender) {
   // A Renderer keeps its slots, caches and frame buffers across frames: each
   // frame must start from the empty accumulator, and blocks resident from

@@ -1,8 +1,9 @@
 // Shading and iso mode against closed forms, out of core over many blocks:
 // a linear ramp's constant gradient gives every shaded sample the same
 // Blinn-Phong factor; a sphere's distance field puts the isosurface hit at the
-// root of the trilinear interpolant along the ray with a radial normal; and
-// iso culling reads fewer bytes for the same image.
+// root of the trilinear interpolant along the ray with a radial normal; iso
+// culling reads fewer bytes for the same image; and iso rays jump over the
+// macro-cells that exclude the value, for the same image.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -193,6 +194,47 @@ TEST(ShadingOpenCL, IsoCullingReadsFewerBytesForTheSameImage) {
     EXPECT_GT(by_iso, 0);
     EXPECT_EQ(culled.blocks_culled.count("empty"), 0u) << "the transfer function culls nothing in iso mode";
     EXPECT_LT(double(culled.bytes_read), 0.25 * double(full.bytes_read));
+  }
+}
+
+TEST(ShadingOpenCL, IsoRaysJumpOverTheCellsThatExcludeTheValue) {
+  // One block of 64^3 (a single brick, so no brick is culled and nothing
+  // but the rays' own jumps saves samples): a ball of radius 18 whose
+  // values fall 6 per voxel from 255 at the centre, and a noisy 0-40
+  // around it. Only the cells round its surface hold 128: a ray crosses the
+  // others in a sample or two each, through the margin to the ball or past
+  // it, and its hit is the same, found in the same segment. (It still takes
+  // every sample of the cells it meets the surface in, up to 8 voxels deep.)
+  const glm::dvec3 c(33.2, 30.7, 31.9);
+  auto src = test::indexVolume({64, 64, 64}, DType::U8, 64, [&](int64_t i, int64_t j, int64_t k) {
+    const double r = glm::length(glm::dvec3(double(i), double(j), double(k)) - c);
+    const double noise = double((i * 7 + j * 13 + k * 29) % 41);
+    return std::clamp(128.0 + 6.0 * (18.0 - r), noise, 255.0);
+  });
+  RenderSettings s = test::baseSettings(48, 48);
+  s.tf.points = {{0, 1, 0.5, 0.2, 0}, {255, 1, 0.5, 0.2, 0}};
+  s.mode = RenderMode::Iso;
+  s.iso = 128.0;
+  s.camera.distance = 2.0;
+  s.block_cost_s = 1e-4;
+  const ImageRGBA ref = renderReference(*src, s);
+  for (const KernelChoice kernel : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+    s.kernel = kernel;
+    RenderSettings all = s;
+    all.cull = false;
+    RenderStats culled, full;
+    const ImageRGBA a = renderOpenCL(*src, test::testDevice(), s, &culled);
+    const ImageRGBA b = renderOpenCL(*src, test::testDevice(), all, &full);
+    std::printf("  %s: %d block(s), %llu samples, %llu with --no-cull (%.1fx fewer); max difference to --no-cull %g, "
+                "to the reference %g\n",
+                culled.kernel.c_str(), culled.blocks_rendered, (unsigned long long)culled.samples,
+                (unsigned long long)full.samples, double(full.samples) / double(std::max<uint64_t>(culled.samples, 1)),
+                double(maxAbsDifference(a, b)), double(maxAbsDifference(a, ref)));
+    ASSERT_EQ(culled.blocks_rendered, 1);
+    EXPECT_EQ(maxAbsDifference(a, b), 0.0f);
+    EXPECT_LE(maxAbsDifference(a, ref), 1e-5f);
+    EXPECT_GT(test::meanAlpha(a), 0.1);
+    EXPECT_LT(culled.samples * 2, full.samples);
   }
 }
 

@@ -40,7 +40,8 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
   uint64_t largest = 0;
   for (int64_t i = 0; i < src.brickCount(); ++i) {
     const BrickInfo& b = src.brick(i);
-    largest = std::max(largest, b.bytes + kBufferSlotPadding + macroCellCount(b.core));
+    largest = std::max(largest, b.bytes + kBufferSlotPadding +
+                                     macroCellCount(b.core) * uint64_t(macroCellBytes(s.mode, src.info().dtype)));
   }
   return fixedDeviceBytes(src, s) + largest;
 }
@@ -179,23 +180,23 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       predictLeaves(plan.tree, src, pl);
     }
     SlotShape shape;
-    uint64_t cells = 1;
+    uint64_t cell_bytes = 1;
     for (const BspLeaf& leaf : plan.tree.leaves) {
       if (leaf.empty) continue;
       for (int a = 0; a < 3; ++a) shape.dims[a] = std::max(shape.dims[a], leaf.data.extent(a));
       shape.voxels = std::max(shape.voxels, uint64_t(leaf.data.count()));
-      cells = std::max(cells, macroCellCount(leaf.core));
+      cell_bytes = std::max(cell_bytes, macroCellCount(leaf.core) * uint64_t(macroCellBytes(s.mode, v.dtype)));
     }
     for (int a = 0; a < 3; ++a) shape.dims[a] = std::max<int64_t>(shape.dims[a], 1);
     shape.voxels = std::max<uint64_t>(shape.voxels, 1);
     const uint64_t bytes = slotBytes(plan.storage, v.dtype, shape);
-    if (bytes + cells <= block_budget && bytes <= lim.max_alloc) {
+    if (bytes + cell_bytes <= block_budget && bytes <= lim.max_alloc) {
       plan.slot = shape;
-      plan.macro_bytes = cells;
+      plan.macro_bytes = cell_bytes;
       int rendered = 0;
       for (const BspLeaf& leaf : plan.tree.leaves) rendered += leaf.empty ? 0 : 1;
       plan.slots = int(std::max<uint64_t>(
-          1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), (block_budget - cells) / bytes)));
+          1, std::min<uint64_t>(uint64_t(std::max(rendered, 1)), (block_budget - cell_bytes) / bytes)));
       if (view) {
         std::vector<Box3> boxes;
         for (const BspLeaf& leaf : plan.tree.leaves) boxes.push_back(leaf.empty ? Box3{} : leaf.bricks);

@@ -30,7 +30,7 @@ struct RenderPlan {
   SlotShape slot;
   int slots = 1;
   uint64_t fixed_bytes = 0;   ///< frame, block image, table, counters, flags
-  uint64_t macro_bytes = 0;   ///< the macro-cell occupancy buffer (largest block's cells)
+  uint64_t macro_bytes = 0;   ///< the macro-cell buffer (largest block's cells, macroCellBytes each)
   uint64_t device_mem = 0;    ///< the limit all device memory stays under
   CostModel cost;             ///< the terms the partition was chosen by
   /// The model's work of every leaf of `tree` (by index; none for empty

@@ -2,7 +2,11 @@
 #include "render/opencl/macro_cells.h"
 
 #include <algorithm>
+#include <cstring>
+#include <limits>
 #include <map>
+
+#include "render/scene/shading.h"
 
 namespace clvr {
 namespace {
@@ -86,6 +90,35 @@ std::vector<uint8_t> macroOccupancy(const MacroRanges& r, const TfTable& table) 
   for (size_t i = 0; i < occ.size(); ++i)
     occ[i] = r.lo[i] <= r.hi[i] && !table.transparentOver(r.lo[i], r.hi[i]);
   return occ;
+}
+
+std::vector<uint8_t> isoOccupancy(const MacroRanges& r, double iso) {
+  std::vector<uint8_t> occ(r.lo.size());
+  for (size_t i = 0; i < occ.size(); ++i) occ[i] = !rangeExcludesIso(r.lo[i], r.hi[i], iso);
+  return occ;
+}
+
+std::vector<std::byte> projectionCellBounds(const MacroRanges& r, RenderMode mode, DType t) {
+  if (mode != RenderMode::Mip && mode != RenderMode::Minip) return {};
+  const size_t cells = r.lo.size(), size = size_t(dtypeBytes(t));
+  std::vector<std::byte> out(cells * size);
+  for (size_t i = 0; i < cells; ++i) {
+    const float v = r.lo[i] > r.hi[i] ? std::numeric_limits<float>::quiet_NaN()
+                                      : mode == RenderMode::Mip ? r.hi[i] : r.lo[i];
+    std::byte* at = out.data() + i * size;
+    const auto put = [at](auto sample) { std::memcpy(at, &sample, sizeof sample); };
+    switch (t) {
+      case DType::U8: put(uint8_t(v)); break;
+      case DType::U16: put(uint16_t(v)); break;
+      case DType::I16: put(int16_t(v)); break;
+      case DType::F32: put(v); break;
+    }
+  }
+  return out;
+}
+
+int macroCellBytes(RenderMode mode, DType t) {
+  return mode == RenderMode::Mip || mode == RenderMode::Minip ? dtypeBytes(t) : 1;
 }
 
 }  // namespace clvr

@@ -24,16 +24,17 @@ void ProjectionPass::clear(cl::Buffer& frame, uint64_t pixels) {
 }
 
 void ProjectionPass::cast(const ClvrCamera& cam, const ClvrBlock& blk, cl::Memory& voxels, float bound,
-                          cl::Buffer& frame, cl::Buffer& block_image, cl::Buffer& counters, cl::Buffer& contributed,
-                          cl::Event* done) {
+                          cl::Buffer& frame, cl::Buffer& cells, cl::Buffer& block_image, cl::Buffer& counters,
+                          cl::Buffer& contributed, cl::Event* done) {
   project_.setArg(0, cam);
   project_.setArg(1, blk);
   project_.setArg(2, voxels);
   project_.setArg(3, cl_float(bound));
   project_.setArg(4, frame);
-  project_.setArg(5, block_image);
-  project_.setArg(6, counters);
-  project_.setArg(7, contributed);
+  project_.setArg(5, cells);
+  project_.setArg(6, block_image);
+  project_.setArg(7, counters);
+  project_.setArg(8, contributed);
   const KernelLaunch launch = kernelLaunch(variant_, blk.footprint.z, blk.footprint.w, local_);
   dev_.queue().enqueueNDRangeKernel(project_, cl::NullRange, launch.global, launch.local, nullptr, done);
 }

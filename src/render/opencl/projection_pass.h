@@ -34,9 +34,11 @@ class ProjectionPass {
   /// Enqueues filling `frame` with the empty accumulator.
   void clear(cl::Buffer& frame, uint64_t pixels);
   /// Enqueues the projection of a block over blk.footprint into block_image
-  /// (launch shape of `variant`); `bound` as projectionBound.
+  /// (launch shape of `variant`); `bound` as projectionBound, `cells` the
+  /// block's projectionCellBounds (read unless blk.macro_full).
   void cast(const ClvrCamera& cam, const ClvrBlock& blk, cl::Memory& voxels, float bound, cl::Buffer& frame,
-            cl::Buffer& block_image, cl::Buffer& counters, cl::Buffer& contributed, cl::Event* done);
+            cl::Buffer& cells, cl::Buffer& block_image, cl::Buffer& counters, cl::Buffer& contributed,
+            cl::Event* done);
   /// Enqueues merging block_image into frame over `fp`.
   void merge(const Footprint& fp, int width, cl::Buffer& block_image, cl::Buffer& frame, cl::Event* done);
   /// Enqueues the cull test of a block (owned box [lo, hi] in cam's voxel

@@ -66,10 +66,13 @@ struct BlockTask {
   int gate = -1;       ///< the task after which its occlusion test runs (-1: none)
 };
 
-/// A block's macro-cells: ranges from its data, occupancy under the table.
+/// A block's macro-cells: ranges from its data, occupancy under the table,
+/// and in mip and minip the bounds rays skip cells by (projectionCellBounds;
+/// empty: no cell is skipped).
 struct BlockCells {
   MacroRanges ranges;
   std::vector<uint8_t> occupancy;
+  std::vector<std::byte> bounds;
 };
 
 }  // namespace
@@ -200,7 +203,7 @@ void Renderer::Impl::allocateDevice() {
   // one per brick; fixedDeviceBytes counts both).
   contributed = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, uint64_t(src.brickCount()) * 4, "the contribution flags");
   visible = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, uint64_t(src.brickCount()) * 4, "the occlusion answers");
-  macro = LedgerBuffer(dev, ledger, CL_MEM_READ_ONLY, plan.macro_bytes, "the macro-cell occupancy");
+  macro = LedgerBuffer(dev, ledger, CL_MEM_READ_ONLY, plan.macro_bytes, "the macro-cells");
   // The table stays on the device for every frame (the settings hold).
   dev.queue().enqueueWriteBuffer(tf.get(), CL_TRUE, 0, table.entries.size() * 16, table.entries.data());
   residency = std::make_unique<ResidencyManager>(dev, ledger, plan.storage, src.info().dtype, plan.slot, plan.slots);
@@ -360,7 +363,7 @@ bool Renderer::Impl::placeBlock(const Frame& f, const BspLeaf& leaf, int id, Blo
                     ? t.data.extent(0) <= plan.slot.dims[0] && t.data.extent(1) <= plan.slot.dims[1] &&
                           t.data.extent(2) <= plan.slot.dims[2]
                     : uint64_t(t.data.count()) <= plan.slot.voxels;
-    fits = fits && macroCellCount(t.bases) <= plan.macro_bytes;
+    fits = fits && macroCellCount(t.bases) * uint64_t(macroCellBytes(s.mode, v.dtype)) <= plan.macro_bytes;
     if (level == 0) t.data = leaf.data, t.bases = leaf.core, fits = true;
     if (fits) break;
   }
@@ -418,10 +421,10 @@ std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* da
   // occupancy under the table (which holds for the renderer's life).
   auto bc = std::make_shared<BlockCells>();
   bc->ranges = blockMacroRanges(*levels[size_t(t.level)], data, t.data, t.bases);
-  // Iso mode skips no macro-cells: a segment owned by its hit reads samples
-  // up to a voxel outside the cell that holds the hit.
-  bc->occupancy = s.cull && s.mode != RenderMode::Iso ? macroOccupancy(bc->ranges, table)
-                                                      : std::vector<uint8_t>(bc->ranges.lo.size(), 1);
+  bc->occupancy = !s.cull                   ? std::vector<uint8_t>(bc->ranges.lo.size(), 1)
+                  : s.mode == RenderMode::Iso ? isoOccupancy(bc->ranges, s.iso)
+                                              : macroOccupancy(bc->ranges, table);
+  if (projection && s.cull) bc->bounds = projectionCellBounds(bc->ranges, s.mode, src.info().dtype);
   return bc;
 }
 
@@ -504,6 +507,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   const VolumeInfo& v = src.info();
   cl::CommandQueue& q = dev.queue();
   if (!projection) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
+  else if (!bc.bounds.empty()) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.bounds.size(), bc.bounds.data());
   ClvrBlock blk{};
   blk.own_lo = {t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f};
   blk.own_hi = {t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f};
@@ -521,12 +525,13 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.counter_mask = kCounters - 1;
   blk.ert = s.terminationOpacity();
   blk.leaf = t.leaf;
-  blk.macro_full = std::all_of(bc.occupancy.begin(), bc.occupancy.end(), [](uint8_t c) { return c != 0; });
+  blk.macro_full = projection ? bc.bounds.empty()
+                              : std::all_of(bc.occupancy.begin(), bc.occupancy.end(), [](uint8_t c) { return c != 0; });
   const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
   if (projection) {
     f.kernels.emplace_back();
-    projection->cast(block_cam, blk, mem, t.bound, frame.get(), block_image.get(), counters.get(), contributed.get(),
-                     &f.kernels.back());
+    projection->cast(block_cam, blk, mem, t.bound, frame.get(), macro.get(), block_image.get(), counters.get(),
+                     contributed.get(), &f.kernels.back());
     return;
   }
   raycast.setArg(0, block_cam);

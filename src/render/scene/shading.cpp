@@ -44,12 +44,15 @@ void checkGhostsForGradient(const RenderSettings& s, const std::vector<const Bri
                            " per face; the gradient's stencil needs 2 (convert it again with --ghost 2)"));
 }
 
-bool brickExcludesIso(const BrickInfo& b, double iso) {
+bool brickExcludesIso(const BrickInfo& b, double iso) { return b.has_range && rangeExcludesIso(b.vmin, b.vmax, iso); }
+
+bool rangeExcludesIso(float lo, float hi, double iso) {
+  if (lo > hi) return true;
   // The kernels compare float(iso). Float rounding may carry an interpolant
   // of huge float corners a few ulps past them, hence the margin.
   const double v = double(float(iso));
-  const double margin = (std::fabs(double(b.vmin)) + std::fabs(double(b.vmax))) * 1e-6;
-  return b.has_range && (v < double(b.vmin) - margin || v > double(b.vmax) + margin);
+  const double margin = (std::fabs(double(lo)) + std::fabs(double(hi))) * 1e-6;
+  return v < double(lo) - margin || v > double(hi) + margin;
 }
 
 double maxIsoStep(const glm::dvec3& spacing) { return 0.99 * std::min({spacing.x, spacing.y, spacing.z}); }

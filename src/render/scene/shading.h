@@ -36,6 +36,9 @@ void checkGhostsForGradient(const RenderSettings& s, const std::vector<const Bri
 /// 2 above), and the interpolant never leaves the range of its corners, so a
 /// brick whose recorded range (ghosts included) excludes `iso` has none.
 bool brickExcludesIso(const BrickInfo& b, double iso);
+/// The same test for a value range [lo, hi] (a macro-cell's; lo > hi: no
+/// value at all, which excludes every iso value).
+bool rangeExcludesIso(float lo, float hi, double iso);
 
 /// The largest step iso mode allows for `spacing`: 0.99 * min(spacing), so a
 /// segment never leaves its owner's ghost voxels.
