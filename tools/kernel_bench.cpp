@@ -3,9 +3,13 @@
 // cores, measured side by side in one run (rounds interleave the three; the
 // best round counts), then the rate with culling on for the demo volume and a
 // partly empty scene (macro-cell skipping in both variants); each
-// projection mode's dense rate per variant (--mode mip|minip|average); and the
-// dense rates of each variant shaded (--shading: every sample has opacity, so
-// every sample is shaded, the worst case) and in iso mode beside unshaded.
+// projection mode's dense rate per variant (--mode mip|minip|average), and
+// MIP and MinIP with culling off and on (blocks culled by value, cells
+// skipped by the rays' extremes) on a sparse, a dense and the demo field;
+// iso mode with culling off and on (bricks and cells that exclude the
+// value); and the dense rates of each variant shaded (--shading: every
+// sample has opacity, so every sample is shaded, the worst case) and in iso
+// mode beside unshaded.
 //
 //   kernel_bench [--quick] [--repeats N] [--image N] [--sizes 256,512] [--device N] [--profile cpu|gpu]
 //
@@ -249,36 +253,100 @@ bool projectionRates(DeviceContext& dev, int64_t n, int image, int repeats) {
   return ok;
 }
 
-/// MIP and MinIP value culling on the sparse scene (MinIP on its negative):
-/// samples, bytes read and kernel seconds with culling off and on.
+/// MIP and MinIP culling, off and on, per variant: on the sparse scene (its
+/// blocks of about 1/32 of the volume value-culled whole), and on the dense
+/// field and the demo volume (one block of 256^3 or so: what saves samples
+/// there is the rays' macro-cell skipping inside the block). MinIP on each
+/// field's negative. Samples, bytes read, value-culled blocks and kernel
+/// seconds (best of `repeats`); the images culled and not must be equal.
 bool projectionCulling(DeviceContext& dev, int64_t n, int image, int repeats) {
-  std::printf("projection culling, sparse %lld^3 uint8 into %dx%d, blocks of about 1/32 of the volume (best of %d)\n",
-              (long long)n, image, image, repeats);
+  std::printf("projection culling, %lld^3 uint8 into %dx%d, culling off and on (best of %d)\n", (long long)n, image,
+              image, repeats);
+  struct Scene {
+    const char* name;
+    std::function<double(double, double, double)> f;
+    int blocks;  ///< about how many blocks the device memory holds the volume in
+  };
+  const Scene scenes[] = {{"sparse", sparseField, 32}, {"dense", denseField, 1}, {"demo", demoField, 1}};
   bool ok = true;
-  for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip}) {
-    const auto src = volume(n, [m](double x, double y, double z) {
-      const double f = sparseField(x, y, z);
-      return m == RenderMode::Minip ? 1.0 - f : f;
-    });
-    ImageRGBA images[2];
+  for (const Scene& sc : scenes)
+    for (const RenderMode m : {RenderMode::Mip, RenderMode::Minip}) {
+      const auto src = volume(n, [&sc, m](double x, double y, double z) {
+        const double f = std::clamp(sc.f(x, y, z), 0.0, 1.0);
+        return m == RenderMode::Minip ? 1.0 - f : f;
+      });
+      Run runs[2][2];  // [cull][variant: cpu, gpu]
+      RenderStats st[2];
+      for (const bool cull : {false, true}) {
+        RenderSettings s = settingsFor(image, loadTransferFunction("fire", 0, 255), cull);
+        s.mode = m;
+        s.device_mem = std::max(minimumDeviceMemory(*src, s),
+                                fixedDeviceBytes(*src, s) + uint64_t(n * n * n) / uint64_t(sc.blocks) * 2);
+        renderOpenCL(*src, dev, s, &st[cull]);
+        for (int r = 0; r < repeats; ++r)
+          for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+            Run& run = runs[cull][k == KernelChoice::Gpu];
+            run = renderVariant(*src, dev, s, k, std::move(run));
+          }
+        int culled = 0;
+        for (const auto& [why, k] : st[cull].blocks_culled) culled += why == "frustum" ? 0 : k;
+        const Run& cpu = runs[cull][0];
+        const Run& gpu = runs[cull][1];
+        std::printf("  %-6s %-6s cull %-3s %11llu samples, cpu %8.4f s, gpu %8.4f s, %3d of %3d blocks value-culled, "
+                    "%10llu bytes read\n",
+                    sc.name, projectionName(m), cull ? "on" : "off", (unsigned long long)cpu.samples, cpu.kernel_s,
+                    gpu.kernel_s, culled, st[cull].blocks_total, (unsigned long long)st[cull].bytes_read);
+        ok = agree(cull ? "culled" : "not culled", cpu, gpu) && ok;
+      }
+      const float diff = maxAbsDifference(runs[0][0].image, runs[1][0].image);
+      std::printf("  %s %s: %.1fx fewer samples, cpu %.2fx, gpu %.2fx faster; max |image diff| culled vs not %.3g\n",
+                  sc.name, projectionName(m), double(runs[0][0].samples) / double(std::max<uint64_t>(runs[1][0].samples, 1)),
+                  runs[0][0].kernel_s / runs[1][0].kernel_s, runs[0][1].kernel_s / runs[1][1].kernel_s, diff);
+      ok = diff == 0.0f && ok;
+    }
+  return ok;
+}
+
+/// Iso mode with culling off and on, per variant: bricks whose range
+/// excludes the value are not read, and inside a block the rays jump over
+/// the macro-cells that exclude it. The demo volume at 150 (its gallery
+/// surface) and the dense field at 128; the images must be equal.
+bool isoCulling(DeviceContext& dev, int64_t n, int image, int repeats) {
+  std::printf("iso culling, %lld^3 uint8 into %dx%d, culling off and on (best of %d)\n", (long long)n, image, image,
+              repeats);
+  struct Scene {
+    const char* name;
+    std::function<double(double, double, double)> f;
+    double iso;
+  };
+  const Scene scenes[] = {{"demo", demoField, 150.0}, {"dense", denseField, 128.0}};
+  bool ok = true;
+  for (const Scene& sc : scenes) {
+    const auto src = volume(n, [&sc](double x, double y, double z) { return std::clamp(sc.f(x, y, z), 0.0, 1.0); });
+    Run runs[2][2];  // [cull][variant: cpu, gpu]
     for (const bool cull : {false, true}) {
-      RenderSettings s = settingsFor(image, loadTransferFunction("fire", 0, 255), cull);
-      s.mode = m;
-      s.device_mem = std::max(minimumDeviceMemory(*src, s), fixedDeviceBytes(*src, s) + uint64_t(n * n * n) / 16);
-      Run cpu;
+      RenderSettings s = settingsFor(image, loadTransferFunction("demo", 0, 255), cull);
+      s.mode = RenderMode::Iso;
+      s.iso = sc.iso;
       RenderStats st;
       renderOpenCL(*src, dev, s, &st);
-      for (int r = 0; r < repeats; ++r) cpu = renderVariant(*src, dev, s, KernelChoice::Cpu, std::move(cpu));
-      ImageRGBA img = renderOpenCL(*src, dev, s, &st);
-      int culled = 0;
-      for (const auto& [why, k] : st.blocks_culled) culled += why == "frustum" ? 0 : k;
-      std::printf("  %-6s cull %-3s cpu %10llu samples %8.4f s, %3d of %3d blocks value-culled, %10llu bytes read\n",
-                  projectionName(m), cull ? "on" : "off", (unsigned long long)cpu.samples, cpu.kernel_s, culled,
-                  st.blocks_total, (unsigned long long)st.bytes_read);
-      images[cull ? 1 : 0] = std::move(img);
+      for (int r = 0; r < repeats; ++r)
+        for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+          Run& run = runs[cull][k == KernelChoice::Gpu];
+          run = renderVariant(*src, dev, s, k, std::move(run));
+        }
+      const int by_range = st.blocks_culled.count("iso_range") ? st.blocks_culled.at("iso_range") : 0;
+      std::printf("  %-6s iso %5.1f cull %-3s %11llu samples, cpu %8.4f s, gpu %8.4f s, %3d of %3d blocks culled "
+                  "iso_range, %10llu bytes read\n",
+                  sc.name, sc.iso, cull ? "on" : "off", (unsigned long long)runs[cull][0].samples,
+                  runs[cull][0].kernel_s, runs[cull][1].kernel_s, by_range, st.blocks_total,
+                  (unsigned long long)st.bytes_read);
+      ok = agree(cull ? "culled" : "not culled", runs[cull][0], runs[cull][1]) && ok;
     }
-    const float diff = maxAbsDifference(images[0], images[1]);
-    std::printf("  %s: max |image diff| culled vs not %.3g\n", projectionName(m), diff);
+    const float diff = maxAbsDifference(runs[0][0].image, runs[1][0].image);
+    std::printf("  %s iso: %.1fx fewer samples, cpu %.2fx, gpu %.2fx faster; max |image diff| culled vs not %.3g\n",
+                sc.name, double(runs[0][0].samples) / double(std::max<uint64_t>(runs[1][0].samples, 1)),
+                runs[0][0].kernel_s / runs[1][0].kernel_s, runs[0][1].kernel_s / runs[1][1].kernel_s, diff);
     ok = diff == 0.0f && ok;
   }
   return ok;
@@ -323,6 +391,7 @@ int main(int argc, char** argv) {
     for (const int64_t n : sizes) ok = dense(dev, n, image, repeats) && ok;
     ok = projectionRates(dev, sizes.front(), image, repeats) && ok;
     ok = projectionCulling(dev, sizes.front(), image, repeats) && ok;
+    ok = isoCulling(dev, sizes.front(), image, repeats) && ok;
     TransferFunction demo_tf = loadTransferFunction("demo", 0, 255);
     ok = culled(dev, "demo", sizes.front(), image, repeats, demoField, demo_tf) && ok;
     ok = culled(dev, "sparse", sizes.front(), image, repeats, sparseField, loadTransferFunction("fire", 0, 255)) && ok;
