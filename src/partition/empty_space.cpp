@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/scene/shading.h"
 #include "store/cell_ranges.h"
 #include "store/memory_source.h"
 
@@ -19,7 +20,12 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
   return out;
 }
 
-std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table) {
+namespace {
+
+/// The fraction of each brick's macro-cells whose range (lo, hi) `keep`
+/// keeps: 0 for `empty` bricks, 1 where the ranges are not at hand.
+template <typename Keep>
+std::vector<float> keptCellFraction(const BrickSource& src, const std::vector<uint8_t>& empty, const Keep& keep) {
   std::vector<float> f(size_t(src.brickCount()), 1.0f);
   const bool in_memory = dynamic_cast<const MemorySource*>(&src) != nullptr;
   for (int64_t i = 0; i < src.brickCount(); ++i) {
@@ -32,10 +38,21 @@ std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint
     if (!src.cellRangesReady(i) && !in_memory) continue;
     const MacroRanges r = src.cellRanges(i);
     size_t kept = 0;
-    for (size_t c = 0; c < r.lo.size(); ++c) kept += r.lo[c] <= r.hi[c] && !table.transparentOver(r.lo[c], r.hi[c]);
+    for (size_t c = 0; c < r.lo.size(); ++c) kept += keep(r.lo[c], r.hi[c]);
     if (!r.lo.empty()) f[size_t(i)] = float(double(kept) / double(r.lo.size()));
   }
   return f;
+}
+
+}  // namespace
+
+std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table) {
+  return keptCellFraction(src, empty,
+                          [&table](float lo, float hi) { return lo <= hi && !table.transparentOver(lo, hi); });
+}
+
+std::vector<float> brickIsoOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, double iso) {
+  return keptCellFraction(src, empty, [iso](float lo, float hi) { return !rangeExcludesIso(lo, hi, iso); });
 }
 
 namespace {

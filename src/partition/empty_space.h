@@ -27,6 +27,10 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
 /// ranges without reading a brick (a store of format 2, ranges already kept,
 /// or data in memory), else 1.
 std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table);
+/// The same for iso mode: the fraction of each brick's macro-cells whose
+/// range may hold `iso` (rangeExcludesIso), which its rays sample; they
+/// jump over the others (0 for `empty` bricks, 1 without the ranges).
+std::vector<float> brickIsoOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, double iso);
 
 /// For the cost model's early-termination estimate (Attenuation in
 /// cost_model.h): each brick's mean extinction per world unit,

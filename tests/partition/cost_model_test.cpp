@@ -141,6 +141,24 @@ TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {
   EXPECT_NEAR(r[0], exact, 1e-4);
 }
 
+TEST(CostModel, IsoRaysSampleTheCellsWhoseRangeMayHoldTheValue) {
+  // One brick of 16^3 in 8 macro-cells: 50 where x < 8, 200 beyond. A cell
+  // of x < 8 reads its +1 neighbours at x = 8 (the interpolant's corners),
+  // so its range is [50, 200]; the others' is [200, 200].
+  VolumeInfo v;
+  v.dims = {16, 16, 16};
+  v.dtype = DType::U8;
+  std::vector<std::byte> data(16 * 16 * 16);
+  for (size_t i = 0; i < data.size(); ++i) data[i] = std::byte(i % 16 < 8 ? 50 : 200);
+  const MemorySource src(std::move(data), v, 16, 2);
+  const std::vector<uint8_t> none{0};
+  EXPECT_FLOAT_EQ(brickIsoOccupancy(src, none, 100.0)[0], 0.5f) << "4 of 8 cells hold 100";
+  EXPECT_FLOAT_EQ(brickIsoOccupancy(src, none, 50.0)[0], 0.5f);
+  EXPECT_FLOAT_EQ(brickIsoOccupancy(src, none, 200.0)[0], 1.0f);
+  EXPECT_FLOAT_EQ(brickIsoOccupancy(src, none, 20.0)[0], 0.0f);
+  EXPECT_FLOAT_EQ(brickIsoOccupancy(src, {1}, 100.0)[0], 0.0f) << "a brick culled by range takes nothing";
+}
+
 TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   // Reads of 1, 4 and 1 ms (page-cache bytes at 1 ns), casts of 3, 2 and 5 ms
   // (samples at 1 ns). One reader (the renderer's beside a CPU device when

@@ -116,12 +116,16 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     // The disk is timed only when some brick must come from it.
     if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
+    // Projections may take any sample (which cells a ray skips depends on
+    // the extremes it meets); iso rays take the cells that may hold the
+    // value; without culling every sample is taken.
+    occupied = isProjection(s.mode) || !s.cull ? std::vector<float>(size_t(src.brickCount()), 1.0f)
+               : s.mode == RenderMode::Iso ? brickIsoOccupancy(src, empty, s.iso)
+                                           : brickOccupancy(src, empty, table);
     // Opacity stops rays in composite mode only (projections take every
     // sample; an isosurface stops at its hit, which no transfer function says).
     att.extinction = brickExtinction(src, empty, s.tf);
     att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
-    occupied = isProjection(s.mode) ? std::vector<float>(size_t(src.brickCount()), 1.0f)
-                                    : brickOccupancy(src, empty, table);
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
                                       occupied, on_disk, attenuated ? &att : nullptr);
     pl.view = view.get();
