@@ -29,13 +29,9 @@
 __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PARAM, const float bound,
                             __global const float4* frame, __global const VOXEL_T* cells,
                             __global float4* block_image, __global uint* counters, __global uint* contributed) {
-  const int gx = get_global_id(0), gy = get_global_id(1);
-  if (gx >= blk.footprint.z || gy >= blk.footprint.w) return;
-  const int px = blk.footprint.x + gx, py = blk.footprint.y + gy;
-  const size_t pixel = (size_t)py * (size_t)cam.width + (size_t)px;
-
+  size_t pixel;
   float o[3], d[3];
-  clvr_pixel_ray(&cam, px, py, o, d);
+  if (!footprint_ray(&cam, &blk, &pixel, o, d)) return;
   const float lo[3] = {blk.own_lo.x, blk.own_lo.y, blk.own_lo.z};
   const float hi[3] = {blk.own_hi.x, blk.own_hi.y, blk.own_hi.z};
   const int closed[3] = {blk.own_closed.x, blk.own_closed.y, blk.own_closed.z};
@@ -68,6 +64,5 @@ __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
   }
   block_image[pixel] = (float4)(v, count, 0.0f, 0.0f);
   if (clvr_project_changes(PROJECT_MODE, before.x, before.y, v, count)) contributed[blk.leaf] = 1u; /* benign race */
-  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
-  atomic_add(&counters[group & blk.counter_mask], taken);
+  count_taken(counters, &blk, taken);
 }

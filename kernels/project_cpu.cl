@@ -46,15 +46,9 @@ INL void add16(float16* v, float16* n, float16 value, int16 take) {
 __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global const VOXEL_T* vol,
                             const float bound, __global const float4* frame, __global const VOXEL_T* cells,
                             __global float4* block_image, __global uint* counters, __global uint* contributed) {
-  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
-  const int16 inside = (gx < blk.footprint.z) & (gy < blk.footprint.w);
-  if (!any16(inside)) return;
-  const int16 px = blk.footprint.x + gx, py = blk.footprint.y + gy;
-  const int16 pixel = select((int16)0, py * cam.width + px, inside);
-
+  int16 inside, pixel;
   vec3x16 o, d;
-  pixel_rays(&cam, px, py, &o, &d);
+  if (!packet_rays(&cam, &blk, &inside, &pixel, &o, &d)) return;
   __global const float* frame_f = (__global const float*)frame;
   const float16 before_v = GATHERF16(frame_f, pixel * 4), before_n = GATHERF16(frame_f, pixel * 4 + 1);
   int16 n, last;
@@ -96,9 +90,5 @@ __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   CHANGED(8) CHANGED(9) CHANGED(a) CHANGED(b) CHANGED(c) CHANGED(d) CHANGED(e) CHANGED(f)
 #undef CHANGED
   if (changed) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
-  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
-  atomic_add(&counters[group & blk.counter_mask], (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 +
-                                                         taken.s5 + taken.s6 + taken.s7 + taken.s8 + taken.s9 +
-                                                         taken.sa + taken.sb + taken.sc + taken.sd + taken.se +
-                                                         taken.sf));
+  count_taken16(counters, &blk, taken);
 }

@@ -360,15 +360,9 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
                             __global const uchar* macro, __global float4* block_image,
                             __global uint* counters, __global uint* contributed, const ClvrShade sh) {
   __global const float* tf = (__global const float*)tf4;
-  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
-  const int16 inside = (gx < blk.footprint.z) & (gy < blk.footprint.w);
-  if (!any16(inside)) return;
-  const int16 px = blk.footprint.x + gx, py = blk.footprint.y + gy;
-  const int16 pixel = select((int16)0, py * cam.width + px, inside);
-
+  int16 inside, pixel;
   vec3x16 o, d;
-  pixel_rays(&cam, px, py, &o, &d);
+  if (!packet_rays(&cam, &blk, &inside, &pixel, &o, &d)) return;
   /* Early ray termination across blocks, as in raycast.cl. */
   __global const float* frame_f = (__global const float*)frame;
   const float16 front = GATHERF16(frame_f, pixel * 4 + 3);
@@ -453,9 +447,5 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   STORE(8) STORE(9) STORE(a) STORE(b) STORE(c) STORE(d) STORE(e) STORE(f)
 #undef STORE
   if (any16(inside & (acc.a > 0.0f))) contributed[blk.leaf] = 1u; /* a benign race: every writer writes 1 */
-  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
-  atomic_add(&counters[group & blk.counter_mask], (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 +
-                                                         taken.s5 + taken.s6 + taken.s7 + taken.s8 + taken.s9 +
-                                                         taken.sa + taken.sb + taken.sc + taken.sd + taken.se +
-                                                         taken.sf));
+  count_taken16(counters, &blk, taken);
 }

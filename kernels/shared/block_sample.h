@@ -2,7 +2,8 @@
  * them: the VOLUME_PARAM kernel argument (a 3D image or a buffer, chosen by
  * STORAGE_IMAGE / STORAGE_BUFFER, voxels of VOXEL_T), a clamped voxel fetch
  * and the trilinear value at a position (the image sampler's filter with
- * FILTER_LINEAR, else clvr_trilinear of 8 fetches), and the macro-cell
+ * FILTER_LINEAR, else clvr_trilinear of 8 fetches), a work-item's pixel
+ * and ray and its samples' count, and the macro-cell
  * an owned sample lies in and the last sample before its ray leaves it
  * (with -DMACRO_SHIFT). OpenCL only. */
 #ifndef CLVR_SHARED_BLOCK_SAMPLE_H
@@ -32,6 +33,24 @@ CLVR_INLINE float fetch(VOLUME_PARAM, const ClvrBlock* blk, int x, int y, int z)
   const size_t i = ((size_t)z * (size_t)blk->data_dims.y + (size_t)y) * (size_t)blk->data_dims.x + (size_t)x;
   return (float)vol[i];
 #endif
+}
+
+/* This work-item's pixel of the block's footprint (one work-item per pixel):
+ * its frame index and its ray; 0 outside the footprint. */
+CLVR_INLINE int footprint_ray(const ClvrCamera* cam, const ClvrBlock* blk, size_t* pixel, float* o, float* d) {
+  const int gx = get_global_id(0), gy = get_global_id(1);
+  if (gx >= blk->footprint.z || gy >= blk->footprint.w) return 0;
+  const int px = blk->footprint.x + gx, py = blk->footprint.y + gy;
+  *pixel = (size_t)py * (size_t)cam->width + (size_t)px;
+  clvr_pixel_ray(cam, px, py, o, d);
+  return 1;
+}
+
+/* Adds a work-item's samples to the block's sample counters (spread over
+ * blk.counter_mask + 1 of them by work-group). */
+CLVR_INLINE void count_taken(__global uint* counters, const ClvrBlock* blk, uint taken) {
+  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
+  atomic_add(&counters[group & blk->counter_mask], taken);
 }
 
 /* A bound on the values fetch returns for voxels of value at most (`upper`)

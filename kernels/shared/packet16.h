@@ -1,7 +1,9 @@
 /* 16-ray packets for the CPU-variant kernels (raycast_cpu.cl, project_cpu.cl):
  * the 16 rays of a 4x4 pixel packet as the lanes of float16/int16 values.
  * - pixel_rays, position, owns: clvr_pixel_ray, clvr_sample_position and
- *   clvr_owns lane by lane, the same float operations.
+ *   clvr_owns lane by lane, the same float operations; packet_rays, a
+ *   work-item's packet of footprint pixels and their rays; count_taken16,
+ *   the samples a packet took into the block's counters.
  * - owned_interval: per ray the exact interval [first, last] of owned sample
  *   indices, found once: positions o + ((float)n*step)*d are monotone in n on
  *   every axis (each float operation is), so the samples clvr_owns accepts
@@ -80,6 +82,31 @@ INL void pixel_rays(const ClvrCamera* cam, int16 px, int16 py, vec3x16* o, vec3x
   d->x = wd.x * cam->inv_spacing.x;
   d->y = wd.y * cam->inv_spacing.y;
   d->z = wd.z * cam->inv_spacing.z;
+}
+
+/* This work-item's 4x4 packet of the block's footprint (one work-item per
+ * packet, global = ceil(footprint.zw / 4)): which lanes lie in the
+ * footprint, their pixels' frame indices (0 for the others) and their rays.
+ * 0 when no lane does (the work-item has nothing to do). */
+INL int packet_rays(const ClvrCamera* cam, const ClvrBlock* b, int16* inside, int16* pixel, vec3x16* o,
+                    vec3x16* d) {
+  const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
+  *inside = (gx < b->footprint.z) & (gy < b->footprint.w);
+  if (!any16(*inside)) return 0;
+  const int16 px = b->footprint.x + gx, py = b->footprint.y + gy;
+  *pixel = select((int16)0, py * cam->width + px, *inside);
+  pixel_rays(cam, px, py, o, d);
+  return 1;
+}
+
+/* Adds the samples the packet's lanes took to the block's sample counters
+ * (spread over blk.counter_mask + 1 of them by work-group). */
+INL void count_taken16(__global uint* counters, const ClvrBlock* b, int16 taken) {
+  const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
+  atomic_add(&counters[group & b->counter_mask],
+             (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 + taken.s5 + taken.s6 + taken.s7 + taken.s8 +
+                    taken.s9 + taken.sa + taken.sb + taken.sc + taken.sd + taken.se + taken.sf));
 }
 
 /* clvr_sample_position for 16 rays. */
