@@ -278,12 +278,13 @@ INL int16 macro_cell16(const ClvrBlock* b, const vec3x16* x, int16 live, int16* 
   return (*cz * b->macro_dims.y + *cy) * b->macro_dims.x + *cx;
 }
 
-/* The ray's exit distance from cell c on one axis (cell_last_sample's). */
+/* The ray's exit distance from cell c on one axis (cell_last_sample's):
+ * one division by the face the ray leaves by, the same float operations. */
 INL float16 cell_exit16(float16 t_exit, float16 o, float16 d, float lo, int16 c) {
   const float m = (float)(1 << MACRO_SHIFT);
   const float16 cell_lo = lo + convert_float16(c) * m;
-  t_exit = select(t_exit, fmin(t_exit, (cell_lo + m - o) / d), d > 0.0f);
-  return select(t_exit, fmin(t_exit, (cell_lo - o) / d), d < 0.0f);
+  const float16 face = select(cell_lo, cell_lo + m, d > 0.0f);
+  return select(t_exit, fmin(t_exit, (face - o) / d), d != 0.0f);
 }
 
 /* block_sample.h's cell_last_sample for 16 rays in cells (cx, cy, cz). */
