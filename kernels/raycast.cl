@@ -8,11 +8,12 @@
  * Inputs: the camera, the block, its voxels (a 3D image or a buffer, chosen
  * by STORAGE_IMAGE / STORAGE_BUFFER), the table (1D, or 2D over front and
  * back values with CLASSIFY_PREINTEGRATED), the frame so far, and the
- * block's macro-cell occupancy (src/render/macro_cells.h): with
- * post-classification, runs of samples in empty cells are skipped, which is
- * exact because each would have added zero. (A pre-integrated segment spans
- * two samples whose cells may differ, so it skips nothing.) In iso mode a
- * cell is empty when its range excludes the iso value (iso_ray).
+ * block's macro-cell occupancy (src/render/macro_cells.h; not read with
+ * blk.macro_full): with post-classification, runs of samples in empty cells
+ * are skipped, which is exact because each would have added zero. (A
+ * pre-integrated segment spans two samples whose cells may differ, so it
+ * skips nothing.) In iso mode a cell is empty when its range excludes the
+ * iso value (iso_ray).
  * Output: premultiplied RGBA for each footprint pixel in block_image (row
  * pitch cam.width), the samples taken added to counters, and
  * contributed[blk.leaf] set when any pixel got opacity.
@@ -150,7 +151,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, VOLUME_PA
       if (!clvr_owns(x, lo, hi, closed)) continue;
 #if !defined(CLASSIFY_PREINTEGRATED)
       int c[3];
-      if (!macro[macro_cell(&blk, x, c)]) {
+      if (!blk.macro_full && !macro[macro_cell(&blk, x, c)]) {
         // Jump to the last sample before the ray leaves the empty cell.
         const float last = cell_last_sample(&blk, o, d, c);
         if (last > (float)n) n = (int)fmin(last, (float)n1);

@@ -52,7 +52,7 @@ typedef struct {
   int counter_mask;       /* sample counters - 1 (a power of two minus one) */
   float ert;              /* stop a ray once its opacity reaches this */
   int leaf;               /* the block's index, for its contribution flag */
-  int macro_full;         /* 1: every macro-cell is occupied (the CPU kernel skips the lookup) */
+  int macro_full;         /* 1: no macro-cell is skipped (the kernels read none of them) */
   int pad1, pad2, pad3;
 } ClvrBlock;
 

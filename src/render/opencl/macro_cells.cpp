@@ -98,14 +98,14 @@ std::vector<uint8_t> isoOccupancy(const MacroRanges& r, double iso) {
   return occ;
 }
 
-std::vector<std::byte> projectionCellBounds(const MacroRanges& r, RenderMode mode, DType t) {
+std::vector<uint8_t> projectionCellBounds(const MacroRanges& r, RenderMode mode, DType t) {
   if (mode != RenderMode::Mip && mode != RenderMode::Minip) return {};
   const size_t cells = r.lo.size(), size = size_t(dtypeBytes(t));
-  std::vector<std::byte> out(cells * size);
+  std::vector<uint8_t> out(cells * size);
   for (size_t i = 0; i < cells; ++i) {
     const float v = r.lo[i] > r.hi[i] ? std::numeric_limits<float>::quiet_NaN()
                                       : mode == RenderMode::Mip ? r.hi[i] : r.lo[i];
-    std::byte* at = out.data() + i * size;
+    uint8_t* at = out.data() + i * size;
     const auto put = [at](auto sample) { std::memcpy(at, &sample, sizeof sample); };
     switch (t) {
       case DType::U8: put(uint8_t(v)); break;

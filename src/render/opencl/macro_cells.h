@@ -41,7 +41,7 @@ std::vector<uint8_t> isoOccupancy(const MacroRanges& r, double iso);
 /// cell's largest (smallest) value as a sample of `t`, the kernels'
 /// VOXEL_T (exact: the ranges are of such samples), NaN for a cell of no
 /// value (float data only). Empty for average, which skips nothing.
-std::vector<std::byte> projectionCellBounds(const MacroRanges& r, RenderMode mode, DType t);
+std::vector<uint8_t> projectionCellBounds(const MacroRanges& r, RenderMode mode, DType t);
 /// Bytes per cell of the macro-cell buffer under `mode`: a bound as a
 /// sample of `t` in mip and minip, else one occupancy byte.
 int macroCellBytes(RenderMode mode, DType t);

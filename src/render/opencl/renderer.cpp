@@ -66,13 +66,13 @@ struct BlockTask {
   int gate = -1;       ///< the task after which its occlusion test runs (-1: none)
 };
 
-/// A block's macro-cells: ranges from its data, occupancy under the table,
-/// and in mip and minip the bounds rays skip cells by (projectionCellBounds;
-/// empty: no cell is skipped).
+/// A block's macro-cells: ranges from its data, and what the kernels read
+/// per cell to skip it (macroCellBytes each): the occupancy under the table
+/// (composite), under the iso value (iso), or the bounds of mip and minip
+/// (projectionCellBounds). Empty where no cell is skipped (blk.macro_full).
 struct BlockCells {
   MacroRanges ranges;
-  std::vector<uint8_t> occupancy;
-  std::vector<std::byte> bounds;
+  std::vector<uint8_t> skip;
 };
 
 }  // namespace
@@ -417,14 +417,17 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
 }
 
 std::shared_ptr<const BlockCells> Renderer::Impl::blockCells(const std::byte* data, const BlockTask& t) const {
-  // The one place macro-cells are made: ranges from the block's data and
-  // occupancy under the table (which holds for the renderer's life).
+  // The one place macro-cells are made: ranges from the block's data, and
+  // what skips them under the settings (which hold for the renderer's life).
   auto bc = std::make_shared<BlockCells>();
   bc->ranges = blockMacroRanges(*levels[size_t(t.level)], data, t.data, t.bases);
-  bc->occupancy = !s.cull                   ? std::vector<uint8_t>(bc->ranges.lo.size(), 1)
-                  : s.mode == RenderMode::Iso ? isoOccupancy(bc->ranges, s.iso)
-                                              : macroOccupancy(bc->ranges, table);
-  if (projection && s.cull) bc->bounds = projectionCellBounds(bc->ranges, s.mode, src.info().dtype);
+  if (!s.cull) return bc;
+  if (projection) {
+    bc->skip = projectionCellBounds(bc->ranges, s.mode, src.info().dtype);
+  } else {
+    bc->skip = s.mode == RenderMode::Iso ? isoOccupancy(bc->ranges, s.iso) : macroOccupancy(bc->ranges, table);
+    if (std::all_of(bc->skip.begin(), bc->skip.end(), [](uint8_t c) { return c != 0; })) bc->skip.clear();
+  }
   return bc;
 }
 
@@ -506,8 +509,7 @@ bool Renderer::Impl::prepareCast() {
 void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc) {
   const VolumeInfo& v = src.info();
   cl::CommandQueue& q = dev.queue();
-  if (!projection) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.occupancy.size(), bc.occupancy.data());
-  else if (!bc.bounds.empty()) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.bounds.size(), bc.bounds.data());
+  if (!bc.skip.empty()) q.enqueueWriteBuffer(macro.get(), CL_FALSE, 0, bc.skip.size(), bc.skip.data());
   ClvrBlock blk{};
   blk.own_lo = {t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f};
   blk.own_hi = {t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f};
@@ -525,8 +527,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.counter_mask = kCounters - 1;
   blk.ert = s.terminationOpacity();
   blk.leaf = t.leaf;
-  blk.macro_full = projection ? bc.bounds.empty()
-                              : std::all_of(bc.occupancy.begin(), bc.occupancy.end(), [](uint8_t c) { return c != 0; });
+  blk.macro_full = bc.skip.empty();
   const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
   if (projection) {
     f.kernels.emplace_back();
