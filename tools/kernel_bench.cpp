@@ -253,6 +253,41 @@ bool projectionRates(DeviceContext& dev, int64_t n, int image, int repeats) {
   return ok;
 }
 
+/// One scene rendered with culling off and on (`settings(cull)`): per
+/// setting, the untimed first render's stats and the best of `repeats`
+/// per variant.
+struct CullingOffOn {
+  Run runs[2][2];  ///< [cull][variant: cpu, gpu]
+  RenderStats stats[2];
+};
+CullingOffOn timeCullingOffOn(DeviceContext& dev, const BrickSource& src,
+                              const std::function<RenderSettings(bool)>& settings, int repeats) {
+  CullingOffOn r;
+  for (const bool cull : {false, true}) {
+    const RenderSettings s = settings(cull);
+    renderOpenCL(src, dev, s, &r.stats[cull]);
+    for (int k = 0; k < repeats; ++k)
+      for (const KernelChoice v : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+        Run& run = r.runs[cull][v == KernelChoice::Gpu];
+        run = renderVariant(src, dev, s, v, std::move(run));
+      }
+  }
+  return r;
+}
+
+/// Prints what culling saved in `r` (`what` names the scene), and returns
+/// whether the variants agreed with each other and the images culled and
+/// not are equal.
+bool reportCullingOffOn(const char* what, const CullingOffOn& r) {
+  bool ok = agree("not culled", r.runs[0][0], r.runs[0][1]);
+  ok = agree("culled", r.runs[1][0], r.runs[1][1]) && ok;
+  const float diff = maxAbsDifference(r.runs[0][0].image, r.runs[1][0].image);
+  std::printf("  %s: %.1fx fewer samples, cpu %.2fx, gpu %.2fx faster; max |image diff| culled vs not %.3g\n", what,
+              double(r.runs[0][0].samples) / double(std::max<uint64_t>(r.runs[1][0].samples, 1)),
+              r.runs[0][0].kernel_s / r.runs[1][0].kernel_s, r.runs[0][1].kernel_s / r.runs[1][1].kernel_s, diff);
+  return diff == 0.0f && ok;
+}
+
 /// MIP and MinIP culling, off and on, per variant: on the sparse scene (its
 /// blocks of about 1/32 of the volume value-culled whole), and on the dense
 /// field and the demo volume (one block of 256^3 or so: what saves samples
@@ -275,34 +310,23 @@ bool projectionCulling(DeviceContext& dev, int64_t n, int image, int repeats) {
         const double f = std::clamp(sc.f(x, y, z), 0.0, 1.0);
         return m == RenderMode::Minip ? 1.0 - f : f;
       });
-      Run runs[2][2];  // [cull][variant: cpu, gpu]
-      RenderStats st[2];
-      for (const bool cull : {false, true}) {
+      const CullingOffOn r = timeCullingOffOn(dev, *src, [&](bool cull) {
         RenderSettings s = settingsFor(image, loadTransferFunction("fire", 0, 255), cull);
         s.mode = m;
         s.device_mem = std::max(minimumDeviceMemory(*src, s),
                                 fixedDeviceBytes(*src, s) + uint64_t(n * n * n) / uint64_t(sc.blocks) * 2);
-        renderOpenCL(*src, dev, s, &st[cull]);
-        for (int r = 0; r < repeats; ++r)
-          for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
-            Run& run = runs[cull][k == KernelChoice::Gpu];
-            run = renderVariant(*src, dev, s, k, std::move(run));
-          }
+        return s;
+      }, repeats);
+      for (const bool cull : {false, true}) {
         int culled = 0;
-        for (const auto& [why, k] : st[cull].blocks_culled) culled += why == "frustum" ? 0 : k;
-        const Run& cpu = runs[cull][0];
-        const Run& gpu = runs[cull][1];
+        for (const auto& [why, k] : r.stats[cull].blocks_culled) culled += why == "frustum" ? 0 : k;
         std::printf("  %-6s %-6s cull %-3s %11llu samples, cpu %8.4f s, gpu %8.4f s, %3d of %3d blocks value-culled, "
                     "%10llu bytes read\n",
-                    sc.name, projectionName(m), cull ? "on" : "off", (unsigned long long)cpu.samples, cpu.kernel_s,
-                    gpu.kernel_s, culled, st[cull].blocks_total, (unsigned long long)st[cull].bytes_read);
-        ok = agree(cull ? "culled" : "not culled", cpu, gpu) && ok;
+                    sc.name, projectionName(m), cull ? "on" : "off", (unsigned long long)r.runs[cull][0].samples,
+                    r.runs[cull][0].kernel_s, r.runs[cull][1].kernel_s, culled, r.stats[cull].blocks_total,
+                    (unsigned long long)r.stats[cull].bytes_read);
       }
-      const float diff = maxAbsDifference(runs[0][0].image, runs[1][0].image);
-      std::printf("  %s %s: %.1fx fewer samples, cpu %.2fx, gpu %.2fx faster; max |image diff| culled vs not %.3g\n",
-                  sc.name, projectionName(m), double(runs[0][0].samples) / double(std::max<uint64_t>(runs[1][0].samples, 1)),
-                  runs[0][0].kernel_s / runs[1][0].kernel_s, runs[0][1].kernel_s / runs[1][1].kernel_s, diff);
-      ok = diff == 0.0f && ok;
+      ok = reportCullingOffOn(fmt(sc.name, " ", projectionName(m)).c_str(), r) && ok;
     }
   return ok;
 }
@@ -323,31 +347,22 @@ bool isoCulling(DeviceContext& dev, int64_t n, int image, int repeats) {
   bool ok = true;
   for (const Scene& sc : scenes) {
     const auto src = volume(n, [&sc](double x, double y, double z) { return std::clamp(sc.f(x, y, z), 0.0, 1.0); });
-    Run runs[2][2];  // [cull][variant: cpu, gpu]
-    for (const bool cull : {false, true}) {
+    const CullingOffOn r = timeCullingOffOn(dev, *src, [&](bool cull) {
       RenderSettings s = settingsFor(image, loadTransferFunction("demo", 0, 255), cull);
       s.mode = RenderMode::Iso;
       s.iso = sc.iso;
-      RenderStats st;
-      renderOpenCL(*src, dev, s, &st);
-      for (int r = 0; r < repeats; ++r)
-        for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
-          Run& run = runs[cull][k == KernelChoice::Gpu];
-          run = renderVariant(*src, dev, s, k, std::move(run));
-        }
+      return s;
+    }, repeats);
+    for (const bool cull : {false, true}) {
+      const RenderStats& st = r.stats[cull];
       const int by_range = st.blocks_culled.count("iso_range") ? st.blocks_culled.at("iso_range") : 0;
       std::printf("  %-6s iso %5.1f cull %-3s %11llu samples, cpu %8.4f s, gpu %8.4f s, %3d of %3d blocks culled "
                   "iso_range, %10llu bytes read\n",
-                  sc.name, sc.iso, cull ? "on" : "off", (unsigned long long)runs[cull][0].samples,
-                  runs[cull][0].kernel_s, runs[cull][1].kernel_s, by_range, st.blocks_total,
+                  sc.name, sc.iso, cull ? "on" : "off", (unsigned long long)r.runs[cull][0].samples,
+                  r.runs[cull][0].kernel_s, r.runs[cull][1].kernel_s, by_range, st.blocks_total,
                   (unsigned long long)st.bytes_read);
-      ok = agree(cull ? "culled" : "not culled", runs[cull][0], runs[cull][1]) && ok;
     }
-    const float diff = maxAbsDifference(runs[0][0].image, runs[1][0].image);
-    std::printf("  %s iso: %.1fx fewer samples, cpu %.2fx, gpu %.2fx faster; max |image diff| culled vs not %.3g\n",
-                sc.name, double(runs[0][0].samples) / double(std::max<uint64_t>(runs[1][0].samples, 1)),
-                runs[0][0].kernel_s / runs[1][0].kernel_s, runs[0][1].kernel_s / runs[1][1].kernel_s, diff);
-    ok = diff == 0.0f && ok;
+    ok = reportCullingOffOn(fmt(sc.name, " iso").c_str(), r) && ok;
   }
   return ok;
 }

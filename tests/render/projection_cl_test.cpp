@@ -300,11 +300,7 @@ TEST_P(ProjectionCulling, UploadsFewerBytesAndKeepsTheImage) {
   s.camera.azimuth = 30, s.camera.elevation = 20, s.camera.distance = 2.0;
   s.block_cost_s = 1e-4;
   s.device_mem = test::budgetForBlocks(*src, s, 3 * 20 * 20 * 20);
-  RenderSettings off = s;
-  off.cull = false;
-  RenderStats on_st, off_st;
-  const ImageRGBA on_img = renderOpenCL(*src, test::testDevice(), s, &on_st);
-  const ImageRGBA off_img = renderOpenCL(*src, test::testDevice(), off, &off_st);
+  const auto [on_img, off_img, on_st, off_st] = test::renderCulledAndNot(*src, s);
   const ImageRGBA ref = renderReference(*src, s);
   const std::string why = GetParam() == RenderMode::Mip ? "mip_below" : "minip_above";
   const int value_culled = on_st.blocks_culled.count(why) ? on_st.blocks_culled.at(why) : 0;
@@ -344,11 +340,7 @@ TEST(ProjectionCullingNaN, BlocksOfOnlyNaNAreNotRead) {
     s.mode = m;
     s.block_cost_s = 1e-4;
     s.device_mem = test::budgetForBlocks(*src, s, 4 * 12 * 12 * 12 * 4);
-    RenderSettings off = s;
-    off.cull = false;
-    RenderStats on_st, off_st;
-    const ImageRGBA on_img = renderOpenCL(*src, test::testDevice(), s, &on_st);
-    renderOpenCL(*src, test::testDevice(), off, &off_st);
+    const auto [on_img, off_img, on_st, off_st] = test::renderCulledAndNot(*src, s);
     const float diff = maxAbsDifference(on_img, renderReference(*src, s));
     const int nan = on_st.blocks_culled.count("nan") ? on_st.blocks_culled.at("nan") : 0;
     std::printf("  %-7s %d blocks, %d culled as all NaN; bytes read %llu, %llu with --no-cull; max |diff| to the "
@@ -396,11 +388,7 @@ TEST_P(ProjectionCellSkipping, OneBlockSkipsTheCellsItsRaysHaveSettled) {
   s.tf.points = {{0, 0.1, 0.2, 0.8, 0.3}, {128, 1, 0.6, 0.1, 0.7}, {255, 1, 1, 1, 1}};
   s.camera.azimuth = 200, s.camera.elevation = 35;
   s.block_cost_s = 1e-4;  // blocks alone: the whole volume is one block
-  RenderSettings off = s;
-  off.cull = false;
-  RenderStats on_st, off_st;
-  const ImageRGBA on_img = renderOpenCL(*src, test::testDevice(), s, &on_st);
-  const ImageRGBA off_img = renderOpenCL(*src, test::testDevice(), off, &off_st);
+  const auto [on_img, off_img, on_st, off_st] = test::renderCulledAndNot(*src, s);
   const ImageRGBA ref = renderReference(*src, s);
   std::printf("  %s %s: %d block(s); samples %llu against %llu with --no-cull (%.1fx fewer); max |diff| to --no-cull "
               "%.3g, to the reference %.3g\n",

@@ -179,11 +179,7 @@ TEST(ShadingOpenCL, IsoCullingReadsFewerBytesForTheSameImage) {
   s.device_mem = test::budgetForBlocks(*src, s, largestBrick(*src));
   for (const KernelChoice kernel : {KernelChoice::Cpu, KernelChoice::Gpu}) {
     s.kernel = kernel;
-    RenderSettings all = s;
-    all.cull = false;
-    RenderStats culled, full;
-    const ImageRGBA a = renderOpenCL(*src, test::testDevice(), s, &culled);
-    const ImageRGBA b = renderOpenCL(*src, test::testDevice(), all, &full);
+    const auto [a, b, culled, full] = test::renderCulledAndNot(*src, s);
     const int by_iso = culled.blocks_culled.count("iso_range") ? culled.blocks_culled.at("iso_range") : 0;
     const float diff = computeErrorMetrics(a, b).maxAbs();
     std::printf("  %s: %llu bytes read culled (%d blocks culled iso_range), %llu with --no-cull; max difference %g\n",
@@ -220,11 +216,7 @@ TEST(ShadingOpenCL, IsoRaysJumpOverTheCellsThatExcludeTheValue) {
   const ImageRGBA ref = renderReference(*src, s);
   for (const KernelChoice kernel : {KernelChoice::Cpu, KernelChoice::Gpu}) {
     s.kernel = kernel;
-    RenderSettings all = s;
-    all.cull = false;
-    RenderStats culled, full;
-    const ImageRGBA a = renderOpenCL(*src, test::testDevice(), s, &culled);
-    const ImageRGBA b = renderOpenCL(*src, test::testDevice(), all, &full);
+    const auto [a, b, culled, full] = test::renderCulledAndNot(*src, s);
     std::printf("  %s: %d block(s), %llu samples, %llu with --no-cull (%.1fx fewer); max difference to --no-cull %g, "
                 "to the reference %g\n",
                 culled.kernel.c_str(), culled.blocks_rendered, (unsigned long long)culled.samples,

@@ -80,6 +80,15 @@ uint64_t budgetForBlocks(const BrickSource& src, const RenderSettings& s, uint64
   return fixedDeviceBytes(src, s) + block_bytes + block_bytes / 256 + 64;
 }
 
+CulledAndNot renderCulledAndNot(const BrickSource& src, const RenderSettings& s) {
+  RenderSettings off = s;
+  off.cull = false;
+  CulledAndNot r;
+  r.culled = renderOpenCL(src, testDevice(), s, &r.culled_stats);
+  r.unculled = renderOpenCL(src, testDevice(), off, &r.unculled_stats);
+  return r;
+}
+
 float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderStats* stats,
                        const ImageRGBA* reference) {
   ImageRGBA ref;

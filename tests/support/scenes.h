@@ -41,6 +41,14 @@ RenderSettings baseSettings(int w, int h, double vlo = 0.0, double vhi = 255.0);
 /// blocks of at most about that size).
 uint64_t budgetForBlocks(const BrickSource& src, const RenderSettings& s, uint64_t block_bytes);
 
+/// A render of `s` on the test device and the same with culling off
+/// (--no-cull), with their stats: what culling tests compare.
+struct CulledAndNot {
+  ImageRGBA culled, unculled;
+  RenderStats culled_stats, unculled_stats;
+};
+CulledAndNot renderCulledAndNot(const BrickSource& src, const RenderSettings& s);
+
 /// Renders on the test device and checks the result against the reference:
 /// returns the largest channel difference and fills `stats`.
 float renderAndCompare(const BrickSource& src, const RenderSettings& s, RenderStats* stats,
