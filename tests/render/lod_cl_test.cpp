@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "io/memory_region_reader.h"
 #include "io/procedural.h"
@@ -35,11 +36,12 @@ struct Pyramid {
   }
 };
 
-std::unique_ptr<Pyramid> makePyramid(int64_t n, int64_t brick) {
+std::unique_ptr<Pyramid> makePyramid(int64_t n, int64_t brick,
+                                     const std::function<double(double, double, double)>& field = smoothField) {
   auto p = std::make_unique<Pyramid>();
   VolumeInfo v;
   v.dims = {n, n, n};
-  convertToStore(MemoryRegionReader(sampleField(v, smoothField), v), p->dir.file("s"),
+  convertToStore(MemoryRegionReader(sampleField(v, field), v), p->dir.file("s"),
                  ConvertOptions{brick, 2, 8u << 20});
   buildPyramid(p->dir.file("s"), 0, ConvertOptions{brick, 2, 8u << 20});
   p->levels = openPyramid(p->dir.file("s"));
@@ -101,6 +103,62 @@ TEST(Lod, AutoReadsFarFewerBytesForASmallImage) {
   std::printf("), %.3f s; %.1fx fewer bytes, PSNR %.1f dB\n", lod.total_s, ratio, psnr(a, b));
   EXPECT_GE(ratio, 8.0);
   EXPECT_GT(psnr(a, b), 25.0);
+}
+
+TEST(Lod, IsoCullingAtCoarserLevelsKeepsTheImage) {
+  // A ball of radius 0.5 (32 voxels) in 129^3 of 8^3 bricks, its
+  // isosurface at half that radius, in a noise of 0 and 1 (so that no brick
+  // is constant: those are filled, not read). With --lod 1 and --lod 2 iso
+  // mode culls the bricks whose ranges, and those of the bricks round them
+  // that the level's tent filter reaches, exclude the value
+  // (isoExcludedBricks; before, nothing was culled with levels in use), and
+  // the image is --no-cull's. Level 1 then reads fewer bytes; a level-2
+  // brick spans 4^3 of level 0's, and every one is under a kept block here.
+  // --lod auto culls by the store's coarsest level, which reaches past
+  // every brick of this one: nothing, and still the same image.
+  auto p = makePyramid(129, 8, [](double x, double y, double z) {
+    const auto voxel = [](double c) { return int64_t(std::lround((c + 1.0) * 64.0)); };
+    const double noise = double((voxel(x) + voxel(y) + voxel(z)) & 1) / 255.0;
+    return std::max(noise, 1.0 - glm::length(glm::dvec3(x - 0.2, y + 0.1, z - 0.1)) / 0.5);
+  });
+  ASSERT_GE(p->levels.size(), 3u);
+  RenderSettings s = test::baseSettings(64, 64);
+  s.camera.azimuth = 35;
+  s.camera.elevation = 25;
+  s.mode = RenderMode::Iso;
+  s.iso = 128.0;
+  s.step = 0.7;
+  s.device_mem = test::budgetForBlocks(*p->levels[0], s, 40 * 40 * 40);
+  for (const int lod : {1, 2, -1}) {
+    s.lod = lod;
+    if (lod < 0) s.width = s.height = 24;  // auto draws the blocks from coarse levels
+    for (const KernelChoice k : {KernelChoice::Cpu, KernelChoice::Gpu}) {
+      s.kernel = k;
+      RenderStats culled, full;
+      const ImageRGBA a = renderOpenCL(p->ptrs(), test::testDevice(), s, &culled);
+      RenderSettings off = s;
+      off.cull = false;
+      const ImageRGBA b = renderOpenCL(p->ptrs(), test::testDevice(), off, &full);
+      const int by_iso = culled.blocks_culled.count("iso_range") ? culled.blocks_culled.at("iso_range") : 0;
+      std::printf("  --lod %2d %s: %llu bytes read (%d blocks culled iso_range, levels", lod, culled.kernel.c_str(),
+                  (unsigned long long)culled.bytes_read, by_iso);
+      for (const auto& [l, n] : culled.blocks_by_lod) std::printf(" %d:%d", l, n);
+      std::printf("), %llu with --no-cull; max difference %g\n", (unsigned long long)full.bytes_read,
+                  double(maxAbsDifference(a, b)));
+      EXPECT_EQ(maxAbsDifference(a, b), 0.0f);
+      EXPECT_GT(test::meanAlpha(a), 0.02);
+      EXPECT_LE(culled.bytes_read, full.bytes_read);
+      if (lod > 0) {
+        EXPECT_EQ(culled.blocks_by_lod.begin()->first, lod);
+        EXPECT_GT(by_iso, 0);
+      } else {
+        EXPECT_GT(culled.blocks_by_lod.rbegin()->first, 0);
+      }
+      if (lod == 1) {
+        EXPECT_LT(double(culled.bytes_read), 0.9 * double(full.bytes_read));
+      }
+    }
+  }
 }
 
 TEST(Lod, ProjectionsAtLevelOneSampleLikeLevelOneAlone) {

@@ -48,6 +48,33 @@ TEST(Shading, IsoCullingKeepsEveryBrickWhoseRangeHoldsTheValue) {
   EXPECT_FALSE(brickExcludesIso(b, 100.0)) << "a brick without a range is read";
 }
 
+TEST(Shading, IsoCullingAtCoarserLevelsTakesTheRangesOfTheBricksTheirFilterReaches) {
+  // Four bricks of 16 along x, 0 or 1 but for 200 in x < 4 (brick 0 only:
+  // brick 1's data box starts at x = 14). At level l a brick takes the
+  // ranges of the bricks within 2^(l+1) voxels of its core: 4 at level 1
+  // and 16 at level 3 reach one brick, 32 at level 4 two, 64 at level 5 all.
+  VolumeInfo v;
+  v.dims = {64, 16, 16};
+  v.dtype = DType::U8;
+  std::vector<std::byte> data(size_t(v.voxelCount()));
+  for (int64_t z = 0; z < 16; ++z)
+    for (int64_t y = 0; y < 16; ++y)
+      for (int64_t x = 0; x < 64; ++x)
+        data[size_t((z * 16 + y) * 64 + x)] = std::byte(x < 4 ? 200 : (x + y + z) & 1);
+  const MemorySource src(data.data(), v, 16, 2);
+  ASSERT_EQ(src.brickCount(), 4);
+  using Culled = std::vector<uint8_t>;
+  EXPECT_EQ(isoExcludedBricks(src, 100.0, 0), (Culled{0, 1, 1, 1})) << "level 0: each brick's own range";
+  EXPECT_EQ(isoExcludedBricks(src, 100.0, 1), (Culled{0, 0, 1, 1}));
+  EXPECT_EQ(isoExcludedBricks(src, 100.0, 3), (Culled{0, 0, 1, 1}));
+  EXPECT_EQ(isoExcludedBricks(src, 100.0, 4), (Culled{0, 0, 0, 1}));
+  EXPECT_EQ(isoExcludedBricks(src, 100.0, 5), (Culled{0, 0, 0, 0}));
+  EXPECT_EQ(isoExcludedBricks(src, 0.5, 1), (Culled{0, 0, 0, 0})) << "every brick holds 0 and 1";
+  EXPECT_EQ(isoExcludedBricks(src, 250.0, 5), (Culled{1, 1, 1, 1})) << "no brick reaches 250";
+  for (int64_t i = 0; i < 4; ++i)
+    EXPECT_EQ(isoExcludedBricks(src, 100.0, 0)[size_t(i)], brickExcludesIso(src.brick(i), 100.0) ? 1 : 0);
+}
+
 TEST(Shading, GradientReadersNeedTwoGhostVoxels) {
   VolumeInfo v;
   v.dims = {16, 16, 16};

@@ -46,7 +46,8 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
   return fixedDeviceBytes(src, s) + largest;
 }
 
-RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& s, const TfTable& table) {
+RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& s, const TfTable& table,
+                      int coarsest_level) {
   const DeviceLimits& lim = dev.limits();
   const VolumeInfo& v = src.info();
   RenderPlan plan;
@@ -71,14 +72,13 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
 
   // Bricks culled unread: those the transfer function makes transparent, or
   // in iso mode those whose range excludes the iso value (a transparent
-  // table says nothing about an isosurface). The projection modes count
-  // every sample, transparent or not: no brick is empty by the transfer
-  // function there. Iso ranges are level 0's: with levels in use (--lod
-  // other than 0) a coarser level's tent-filtered values may reach past
-  // them, so nothing is culled by range then.
+  // table says nothing about an isosurface), with the ranges of the bricks
+  // round each that a coarser level's tent filter reaches into it. The
+  // projection modes count every sample, transparent or not: no brick is
+  // empty by the transfer function there.
   std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
-  if (s.cull && s.mode == RenderMode::Iso && s.lod == 0)
-    for (int64_t i = 0; i < src.brickCount(); ++i) empty[size_t(i)] = brickExcludesIso(src.brick(i), s.iso);
+  if (s.cull && s.mode == RenderMode::Iso)
+    empty = isoExcludedBricks(src, s.iso, coarsest_level);
   else if (s.cull && s.mode != RenderMode::Iso && !isProjection(s.mode))
     empty = transparentBricks(src, table);
 

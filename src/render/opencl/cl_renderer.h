@@ -45,8 +45,10 @@ struct RenderPlan {
 /// Derives the partition and slot pool for `src` on `dev` under `settings`.
 /// Throws BudgetError when --device-mem cannot hold the frame buffers plus
 /// the smallest block (one brick with ghosts), saying the minimum.
+/// `coarsest_level`: the coarsest pyramid level a block may be drawn from
+/// (0 without levels), which iso mode's brick culling must allow for.
 RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& settings,
-                      const TfTable& table);
+                      const TfTable& table, int coarsest_level = 0);
 
 /// Device bytes a render of `src` holds whatever the partition: the frame and
 /// block images, the transfer-function table, counters and flags.

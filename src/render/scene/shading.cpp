@@ -46,6 +46,39 @@ void checkGhostsForGradient(const RenderSettings& s, const std::vector<const Bri
 
 bool brickExcludesIso(const BrickInfo& b, double iso) { return b.has_range && rangeExcludesIso(b.vmin, b.vmax, iso); }
 
+std::vector<uint8_t> isoExcludedBricks(const BrickSource& src, double iso, int coarsest_level) {
+  const Index3 grid = src.brickGrid();
+  const size_t n = size_t(src.brickCount());
+  // Each brick's range, NaN where it has none (which then spreads through
+  // the min and max below and keeps every brick in reach).
+  std::vector<float> lo(n), hi(n);
+  for (size_t i = 0; i < n; ++i) {
+    const BrickInfo& b = src.brick(int64_t(i));
+    lo[i] = b.has_range ? b.vmin : NAN;
+    hi[i] = b.has_range ? b.vmax : NAN;
+  }
+  const int64_t reach = coarsest_level > 0 ? int64_t(2) << coarsest_level : 0;  // level-0 voxels
+  const int64_t r = (reach + src.brickSize() - 1) / src.brickSize();             // bricks
+  // The union over the (2r+1)^3 bricks round each: three passes of a 1D window.
+  const auto nanMin = [](float a, float b) { return std::isnan(a) || std::isnan(b) ? NAN : std::min(a, b); };
+  const auto nanMax = [](float a, float b) { return std::isnan(a) || std::isnan(b) ? NAN : std::max(a, b); };
+  for (int a = 0; a < 3 && r > 0; ++a) {
+    const int64_t stride = a == 0 ? 1 : a == 1 ? grid[0] : grid[0] * grid[1];
+    std::vector<float> lo2(lo), hi2(hi);
+    for (size_t i = 0; i < n; ++i) {
+      const int64_t at = (int64_t(i) / stride) % grid[a];
+      for (int64_t d = std::max(-r, -at); d <= std::min(r, grid[a] - 1 - at); ++d) {
+        const size_t j = size_t(int64_t(i) + d * stride);
+        lo2[i] = nanMin(lo2[i], lo[j]), hi2[i] = nanMax(hi2[i], hi[j]);
+      }
+    }
+    lo.swap(lo2), hi.swap(hi2);
+  }
+  std::vector<uint8_t> out(n, 0);
+  for (size_t i = 0; i < n; ++i) out[i] = !std::isnan(lo[i]) && rangeExcludesIso(lo[i], hi[i], iso) ? 1 : 0;
+  return out;
+}
+
 bool rangeExcludesIso(float lo, float hi, double iso) {
   if (lo > hi) return true;
   // The kernels compare float(iso). Float rounding may carry an interpolant

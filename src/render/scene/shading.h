@@ -3,6 +3,7 @@
 // defines that select them, and the checks they need of the data.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ void checkGhostsForGradient(const RenderSettings& s, const std::vector<const Bri
 /// 2 above), and the interpolant never leaves the range of its corners, so a
 /// brick whose recorded range (ghosts included) excludes `iso` has none.
 bool brickExcludesIso(const BrickInfo& b, double iso);
+/// The bricks of `src` that hold no isosurface hit of `iso` when blocks may
+/// be drawn from pyramid levels up to `coarsest_level` (1 per brick; level
+/// 0: brickExcludesIso). A level-l sample is a tent average of level-0
+/// voxels within 2^l - 1 of it (CONVENTIONS.md, "Pyramid levels"), and a
+/// segment a brick owns at level l interpolates level-l voxels within 2^l
+/// of its core, one step (under a voxel) in front of it: every value it
+/// meets lies in the range of the level-0 voxels within 2^(l+1) of the
+/// core. So a brick is culled when the union of the recorded ranges of the
+/// bricks within that reach (itself included) excludes `iso`; a brick
+/// without a range in reach keeps it.
+std::vector<uint8_t> isoExcludedBricks(const BrickSource& src, double iso, int coarsest_level);
 /// The same test for a value range [lo, hi] (a macro-cell's; lo > hi: no
 /// value at all, which excludes every iso value).
 bool rangeExcludesIso(float lo, float hi, double iso);
