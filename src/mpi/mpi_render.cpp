@@ -59,18 +59,17 @@ struct ViewCosts {
   double total = 0.0;
 };
 
-ViewCosts viewCosts(const BrickSource& src, DeviceContext& dev, const RenderSettings& s) {
+ViewCosts viewCosts(const BrickSource& src, int levels, DeviceContext& dev, const RenderSettings& s) {
   const double step = s.stepFor(src.info().spacing);
   const TfTable table = classificationTable(s, step);
-  // As planRender: the projections count every sample, transparent or not.
-  const std::vector<uint8_t> empty = s.cull && !isProjection(s.mode)
-                                         ? transparentBricks(src, table)
-                                         : std::vector<uint8_t>(size_t(src.brickCount()), 0);
+  // What each rank's planRender will cull and sample.
+  const BrickCulling culling = cullBricks(src, s, table, coarsestLevel(s, levels));
+  const std::vector<uint8_t>& empty = culling.empty;
   PartitionLimits pl;
   const bool blocks_only = !s.cost && s.block_cost_s > 0.0;
   pl.cost = s.cost ? *s.cost : blocks_only ? CostModel{s.block_cost_s} : deviceCostModel(dev, s, &src);
   const ViewWork view(src, resolveCamera(s.camera, src.info(), s.width, s.height), step,
-                      brickOccupancy(src, empty, table), brickBytesOnDisk(src));
+                      culling.occupied, brickBytesOnDisk(src));
   pl.view = &view;
   ViewCosts c;
   c.bricks = brickCosts(src, pl, empty);
@@ -161,7 +160,7 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
     dev = &sharedDevice(device);
     RenderSettings first = r.settings;
     first.camera = cams.front();
-    costs = viewCosts(src, *dev, first);
+    costs = viewCosts(src, int(vol.input.levels.size()), *dev, first);
   });
   const RankPartition part = agreeOnRegions(src, costs, rank, size);
   const Box3 region = part.region(rank);

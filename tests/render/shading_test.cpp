@@ -6,7 +6,9 @@
 #include <cmath>
 #include <limits>
 
+#include "render/opencl/cl_renderer.h"
 #include "render/scene/shading.h"
+#include "render/scene/preintegration.h"
 #include "store/memory_source.h"
 #include "support/expect_throw.h"
 #include "util/error.h"
@@ -48,11 +50,9 @@ TEST(Shading, IsoCullingKeepsEveryBrickWhoseRangeHoldsTheValue) {
   EXPECT_FALSE(brickExcludesIso(b, 100.0)) << "a brick without a range is read";
 }
 
-TEST(Shading, IsoCullingAtCoarserLevelsTakesTheRangesOfTheBricksTheirFilterReaches) {
-  // Four bricks of 16 along x, 0 or 1 but for 200 in x < 4 (brick 0 only:
-  // brick 1's data box starts at x = 14). At level l a brick takes the
-  // ranges of the bricks within 2^(l+1) voxels of its core: 4 at level 1
-  // and 16 at level 3 reach one brick, 32 at level 4 two, 64 at level 5 all.
+/// Four bricks of 16 along x (2 ghosts): 0 or 1, but 200 in x < 4 (brick 0
+/// only: brick 1's data box starts at x = 14).
+MemorySource fourBricksHotInTheFirst() {
   VolumeInfo v;
   v.dims = {64, 16, 16};
   v.dtype = DType::U8;
@@ -61,7 +61,16 @@ TEST(Shading, IsoCullingAtCoarserLevelsTakesTheRangesOfTheBricksTheirFilterReach
     for (int64_t y = 0; y < 16; ++y)
       for (int64_t x = 0; x < 64; ++x)
         data[size_t((z * 16 + y) * 64 + x)] = std::byte(x < 4 ? 200 : (x + y + z) & 1);
-  const MemorySource src(data.data(), v, 16, 2);
+  return MemorySource(std::move(data), v, 16, 2);
+}
+
+TEST(Shading, IsoCullingAtCoarserLevelsTakesTheRangesOfTheBricksTheirFilterReaches) {
+  // Four bricks of 16 along x, 0 or 1 but for 200 in x < 4 (brick 0 only:
+  // brick 1's data box starts at x = 14). At level l a brick takes the
+  // ranges of the bricks within 2^(l+1) voxels of its core: 4 at level 1
+  // and 16 at level 3 reach one brick, 32 at level 4 two, 64 at level 5 all.
+  const MemorySource src = fourBricksHotInTheFirst();
+  const VolumeInfo& v = src.info();
   ASSERT_EQ(src.brickCount(), 4);
   using Culled = std::vector<uint8_t>;
   EXPECT_EQ(isoExcludedBricks(src, 100.0, 0), (Culled{0, 1, 1, 1})) << "level 0: each brick's own range";
@@ -73,6 +82,43 @@ TEST(Shading, IsoCullingAtCoarserLevelsTakesTheRangesOfTheBricksTheirFilterReach
   EXPECT_EQ(isoExcludedBricks(src, 250.0, 5), (Culled{1, 1, 1, 1})) << "no brick reaches 250";
   for (int64_t i = 0; i < 4; ++i)
     EXPECT_EQ(isoExcludedBricks(src, 100.0, 0)[size_t(i)], brickExcludesIso(src.brick(i), 100.0) ? 1 : 0);
+}
+
+TEST(Shading, EachModeCullsTheBricksItsRaysCannotUse) {
+  // The same four bricks: 200 in brick 0 only, 0 or 1 elsewhere. A transfer
+  // function transparent below 100 culls bricks 1-3 in composite mode and
+  // nothing in iso mode (which ignores it: iso 0.5 holds in every brick) or
+  // in the projections; iso 100 culls by range (and at level 1 by the
+  // ranges in reach); --no-cull culls nothing. The planner and, under MPI,
+  // the ranks' regions take these same bricks (cullBricks).
+  const MemorySource src = fourBricksHotInTheFirst();
+  const VolumeInfo& v = src.info();
+  RenderSettings s;
+  s.tf.points = {{0, 1, 1, 1, 0}, {100, 1, 1, 1, 0}, {101, 1, 1, 1, 0.5}, {255, 1, 1, 1, 0.5}};
+  const auto culled = [&](const RenderSettings& r, int level) {
+    return cullBricks(src, r, classificationTable(r, r.stepFor(v.spacing)), level).empty;
+  };
+  using Culled = std::vector<uint8_t>;
+  EXPECT_EQ(culled(s, 0), (Culled{0, 1, 1, 1})) << "composite: transparent bricks";
+  s.mode = RenderMode::Mip;
+  EXPECT_EQ(culled(s, 0), (Culled{0, 0, 0, 0})) << "mip takes every sample";
+  s.mode = RenderMode::Iso;
+  s.iso = 0.5;
+  EXPECT_EQ(culled(s, 0), (Culled{0, 0, 0, 0})) << "iso ignores the transfer function";
+  s.iso = 100.0;
+  EXPECT_EQ(culled(s, 0), (Culled{0, 1, 1, 1}));
+  EXPECT_EQ(culled(s, 1), (Culled{0, 0, 1, 1}));
+  const BrickCulling iso = cullBricks(src, s, classificationTable(s, s.stepFor(v.spacing)), 0);
+  EXPECT_GT(iso.occupied[0], 0.0f);
+  EXPECT_EQ(iso.occupied[1], 0.0f) << "a culled brick has no samples";
+  s.cull = false;
+  EXPECT_EQ(culled(s, 0), (Culled{0, 0, 0, 0})) << "--no-cull";
+  EXPECT_EQ(coarsestLevel(s, 5), 0);
+  s.lod = 3;
+  EXPECT_EQ(coarsestLevel(s, 5), 3);
+  EXPECT_EQ(coarsestLevel(s, 2), 1);
+  s.lod = -1;
+  EXPECT_EQ(coarsestLevel(s, 5), 4) << "auto may pick any level";
 }
 
 TEST(Shading, GradientReadersNeedTwoGhostVoxels) {

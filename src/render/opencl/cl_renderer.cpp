@@ -46,6 +46,32 @@ uint64_t minimumDeviceMemory(const BrickSource& src, const RenderSettings& s) {
   return fixedDeviceBytes(src, s) + largest;
 }
 
+BrickCulling cullBricks(const BrickSource& src, const RenderSettings& s, const TfTable& table, int coarsest_level) {
+  BrickCulling c;
+  // Bricks culled unread: those the transfer function makes transparent, or
+  // in iso mode those whose range excludes the iso value (a transparent
+  // table says nothing about an isosurface), with the ranges of the bricks
+  // round each that a coarser level's tent filter reaches into it. The
+  // projection modes count every sample, transparent or not: no brick is
+  // empty by the transfer function there.
+  c.empty.assign(size_t(src.brickCount()), 0);
+  if (s.cull && s.mode == RenderMode::Iso)
+    c.empty = isoExcludedBricks(src, s.iso, coarsest_level);
+  else if (s.cull && !isProjection(s.mode))
+    c.empty = transparentBricks(src, table);
+  // Projections may take any sample (which cells a ray skips depends on
+  // the extremes it meets); iso rays take the cells that may hold the
+  // value; without culling every sample is taken.
+  c.occupied = isProjection(s.mode) || !s.cull ? std::vector<float>(size_t(src.brickCount()), 1.0f)
+               : s.mode == RenderMode::Iso   ? brickIsoOccupancy(src, c.empty, s.iso)
+                                             : brickOccupancy(src, c.empty, table);
+  return c;
+}
+
+int coarsestLevel(const RenderSettings& s, int levels) {
+  return s.lod == 0 ? 0 : s.lod > 0 ? std::min(s.lod, levels - 1) : levels - 1;
+}
+
 RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSettings& s, const TfTable& table,
                       int coarsest_level) {
   const DeviceLimits& lim = dev.limits();
@@ -70,17 +96,8 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
                           minimum - plan.fixed_bytes, "; use at least ", minimum));
   const uint64_t block_budget = plan.device_mem - plan.fixed_bytes;
 
-  // Bricks culled unread: those the transfer function makes transparent, or
-  // in iso mode those whose range excludes the iso value (a transparent
-  // table says nothing about an isosurface), with the ranges of the bricks
-  // round each that a coarser level's tent filter reaches into it. The
-  // projection modes count every sample, transparent or not: no brick is
-  // empty by the transfer function there.
-  std::vector<uint8_t> empty(size_t(src.brickCount()), 0);
-  if (s.cull && s.mode == RenderMode::Iso)
-    empty = isoExcludedBricks(src, s.iso, coarsest_level);
-  else if (s.cull && s.mode != RenderMode::Iso && !isProjection(s.mode))
-    empty = transparentBricks(src, table);
+  const BrickCulling culling = cullBricks(src, s, table, coarsest_level);
+  const std::vector<uint8_t>& empty = culling.empty;
 
   PartitionLimits pl;
   if (s.region) {
@@ -116,12 +133,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
     // The disk is timed only when some brick must come from it.
     if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
-    // Projections may take any sample (which cells a ray skips depends on
-    // the extremes it meets); iso rays take the cells that may hold the
-    // value; without culling every sample is taken.
-    occupied = isProjection(s.mode) || !s.cull ? std::vector<float>(size_t(src.brickCount()), 1.0f)
-               : s.mode == RenderMode::Iso ? brickIsoOccupancy(src, empty, s.iso)
-                                           : brickOccupancy(src, empty, table);
+    occupied = culling.occupied;
     // Opacity stops rays in composite mode only (projections take every
     // sample; an isosurface stops at its hit, which no transfer function says).
     att.extinction = brickExtinction(src, empty, s.tf);

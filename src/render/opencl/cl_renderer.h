@@ -42,6 +42,23 @@ struct RenderPlan {
   std::function<std::vector<BlockWork>(const ResolvedCamera&)> leaf_work;
 };
 
+/// What a render reads and samples of each brick, before any view: the
+/// bricks culled unread (1 each: those the transfer function makes
+/// transparent, or in iso mode isoExcludedBricks) and the share of each
+/// brick's samples the rays take (the rest they jump over). The partition
+/// and, under MPI, the ranks' regions are priced by these.
+struct BrickCulling {
+  std::vector<uint8_t> empty;
+  std::vector<float> occupied;
+};
+/// `coarsest_level`: the coarsest pyramid level a block may be drawn from
+/// (coarsestLevel), which iso mode's culling must allow for.
+BrickCulling cullBricks(const BrickSource& src, const RenderSettings& settings, const TfTable& table,
+                        int coarsest_level);
+/// The coarsest level chooseLevel may pick for a pyramid of `levels` levels
+/// under settings.lod (0 when it is 0).
+int coarsestLevel(const RenderSettings& settings, int levels);
+
 /// Derives the partition and slot pool for `src` on `dev` under `settings`.
 /// Throws BudgetError when --device-mem cannot hold the frame buffers plus
 /// the smallest block (one brick with ghosts), saying the minimum.

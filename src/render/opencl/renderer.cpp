@@ -177,7 +177,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   checkGhostsForGradient(s, s.lod == 0 ? std::vector<const BrickSource*>{&src} : levels);
   const auto t0 = std::chrono::steady_clock::now();
   nlevels = s.lod == 0 ? 1 : int(levels.size());
-  plan = planRender(src, dev, s, table, s.lod >= 0 ? std::min(s.lod, nlevels - 1) : nlevels - 1);
+  plan = planRender(src, dev, s, table, coarsestLevel(s, nlevels));
   plan_s = seconds(t0);
   ledger = DeviceMemoryLedger(plan.device_mem);
   allocateDevice();
