@@ -182,20 +182,26 @@ std::vector<Image> renderDistributed(const Volume& volume, const Options& settin
   std::vector<Image> images;
   for (const CameraSpec& cam : cams) {
     const auto t0 = std::chrono::steady_clock::now();
-    RenderStats st;
-    ImageRGBA frame;
-    double render_s = 0.0;  // this rank's own work, not its wait for the others
-    collectively([&] {
-      if (renderer) frame = renderer->render(cam, &st);
-      render_s = since(t0);
-    });
+    // The schedule needs the camera alone: each rank reads back just the
+    // pixels it composites, its region's footprint.
     const ResolvedCamera rc = resolveCamera(cam, src.info(), r.settings.width, r.settings.height);
     std::vector<PixelRect> fp(static_cast<size_t>(size));
     for (int k = 0; k < size; ++k) fp[size_t(k)] = regionFootprint(src, part, k, rc);
     const CompositeSchedule schedule =
         planComposite(r.settings.width, r.settings.height, rankOrder(part, rc, src.info()), fp, factors);
     const PixelRect& own = schedule.initial[size_t(rank)];
-    Tile mine = renderer ? cutTile(frame, own) : blankTile(own, rule);
+    RenderStats st;
+    Tile mine;
+    double render_s = 0.0;  // this rank's own work, not its wait for the others
+    const auto r0 = std::chrono::steady_clock::now();
+    collectively([&] {
+      if (renderer) {
+        const FrameWindow window = own.empty() ? FrameWindow{} : FrameWindow{own.x0, own.y0, own.w, own.h};
+        mine = Tile{own, renderer->render(cam, &st, window).rgba};
+      }
+      render_s = since(r0);
+    });
+    if (!renderer) mine = blankTile(own, rule);
     ExchangeStats ex;
     ImageRGBA img = exchangeAndMerge(schedule, std::move(mine), rule, r.settings.width, r.settings.height, &ex);
     if (rank == 0 && isProjection(r.settings.mode)) resolveProjection(r.settings, src, img);

@@ -27,14 +27,6 @@ void mergeIdentity(MergeRule rule, float* px) {
   px[1] = px[2] = px[3] = 0.0f;
 }
 
-Tile cutTile(const ImageRGBA& frame, const PixelRect& rect) {
-  Tile t{rect, std::vector<float>(size_t(rect.pixels()) * 4)};
-  for (int y = 0; y < rect.h; ++y)
-    std::copy_n(&frame.rgba[(size_t(rect.y0 + y) * size_t(frame.width) + size_t(rect.x0)) * 4], size_t(rect.w) * 4,
-                &t.rgba[size_t(y) * size_t(rect.w) * 4]);
-  return t;
-}
-
 std::vector<float> extract(const Tile& t, const PixelRect& r) {
   CLVR_CHECK(r.empty() || intersect(t.rect, r) == r);
   std::vector<float> out(size_t(r.pixels()) * 4);

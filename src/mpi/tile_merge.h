@@ -31,8 +31,6 @@ MergeRule mergeRuleFor(RenderMode mode);
 /// accumulator (identity, 0, 0, 0) for the projections.
 void mergeIdentity(MergeRule rule, float* pixel);
 
-/// `frame`'s pixels in `rect`.
-Tile cutTile(const ImageRGBA& frame, const PixelRect& rect);
 /// The pixels of `t` in `rect` (inside t.rect), packed.
 std::vector<float> extract(const Tile& t, const PixelRect& rect);
 /// A tile over `rect` holding the rule's identity.

@@ -162,7 +162,7 @@ struct Renderer::Impl {
   void timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const;
   void compositeBlock(Frame& f, const BlockTask& t);
   void testOcclusion(Frame& f, size_t k, Prefetcher& pf);
-  ImageRGBA finishFrame(Frame& f, RenderStats* stats);
+  ImageRGBA finishFrame(Frame& f, RenderStats* stats, const FrameWindow& window);
 };
 
 Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const RenderSettings& settings)
@@ -597,15 +597,22 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
   pf.openGate(k, answer, &f.visible[k]);
 }
 
-ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats) {
+ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats, const FrameWindow& window) {
   cl::CommandQueue& q = dev.queue();
   const size_t leaves = plan.tree.leaves.size();
-  ImageRGBA img(s.width, s.height);
+  ImageRGBA img(window.w, window.h);
   // Under MPI (a region) the frame stays accumulators (v, n): rank 0 resolves
   // them after compositing (mpi/mpi_render.cpp).
   if (projection && !s.region)
     projection->resolve(frame.get(), uint64_t(s.width) * uint64_t(s.height), tf.get(), table);
-  q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
+  if (window.w == s.width && window.h == s.height) {
+    q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
+  } else if (window.w > 0 && window.h > 0) {
+    const size_t pixel = 16;
+    q.enqueueReadBufferRect(frame.get(), CL_TRUE, {size_t(window.x0) * pixel, size_t(window.y0), 0}, {0, 0, 0},
+                            {size_t(window.w) * pixel, size_t(window.h), 1}, size_t(s.width) * pixel, 0,
+                            size_t(window.w) * pixel, 0, img.rgba.data());
+  }
   std::vector<cl_uint> counts(kCounters), contrib(leaves);
   q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
   q.enqueueReadBuffer(contributed.get(), CL_TRUE, 0, leaves * 4, contrib.data());
@@ -683,7 +690,13 @@ Renderer::~Renderer() {
 const RenderPlan& Renderer::plan() const { return impl_->plan; }
 
 ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
+  return render(camera, stats, FrameWindow{0, 0, impl_->s.width, impl_->s.height});
+}
+
+ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats, const FrameWindow& window) {
   Impl& r = *impl_;
+  CLVR_CHECK(window.x0 >= 0 && window.y0 >= 0 && window.w >= 0 && window.h >= 0 &&
+             window.x0 + window.w <= r.s.width && window.y0 + window.h <= r.s.height);
   Impl::Frame f = r.beginFrame(camera, stats != nullptr);
   r.cull(f);
   f.read_threads = r.readThreads(f);
@@ -747,7 +760,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats) {
     for (const size_t k : f.tests_after[i]) r.testOcclusion(f, k, pf);
     q.flush();  // let the device start on what is queued while the host goes on
   }
-  ImageRGBA img = r.finishFrame(f, stats);
+  ImageRGBA img = r.finishFrame(f, stats, window);
   if (r.s.progress) r.s.progress(f.tasks.size(), f.tasks.size());
   return img;
 }

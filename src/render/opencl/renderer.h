@@ -18,6 +18,11 @@
 
 namespace clvr {
 
+/// A window of a frame's pixels: columns x0 .. x0 + w - 1, rows y0 .. y0 + h - 1.
+struct FrameWindow {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+};
+
 class Renderer {
  public:
   /// levels[0] at full resolution, levels[l] at 1/2^l (store/pyramid.h). The
@@ -31,6 +36,12 @@ class Renderer {
   /// Renders one frame from `camera`; `stats` gets this frame's figures
   /// (bytes read and uploaded by this frame; peaks so far).
   ImageRGBA render(const CameraSpec& camera, RenderStats* stats = nullptr);
+  /// The same frame, of which only `window` (within the frame) is read back
+  /// from the device: the image is window.w x window.h, its pixel (0, 0) the
+  /// frame's (x0, y0). A rank under MPI composites only its region's
+  /// footprint, and a whole frame read back and cut was most of the bytes
+  /// it copied.
+  ImageRGBA render(const CameraSpec& camera, RenderStats* stats, const FrameWindow& window);
 
   /// The partition every frame uses.
   const RenderPlan& plan() const;
