@@ -114,8 +114,9 @@ TEST(Lod, IsoCullingAtCoarserLevelsKeepsTheImage) {
   // (isoExcludedBricks; before, nothing was culled with levels in use), and
   // the image is --no-cull's. Level 1 then reads fewer bytes; a level-2
   // brick spans 4^3 of level 0's, and every one is under a kept block here.
-  // --lod auto culls by the store's coarsest level, which reaches past
-  // every brick of this one: nothing, and still the same image.
+  // Under --lod auto the partition allows for the store's coarsest level,
+  // which reaches past every brick of this one, and each frame culls the
+  // blocks whose bricks all hold no hit at the level they are drawn from.
   auto p = makePyramid(129, 8, [](double x, double y, double z) {
     const auto voxel = [](double c) { return int64_t(std::lround((c + 1.0) * 64.0)); };
     const double noise = double((voxel(x) + voxel(y) + voxel(z)) & 1) / 255.0;
@@ -148,9 +149,9 @@ TEST(Lod, IsoCullingAtCoarserLevelsKeepsTheImage) {
       EXPECT_EQ(maxAbsDifference(a, b), 0.0f);
       EXPECT_GT(test::meanAlpha(a), 0.02);
       EXPECT_LE(culled.bytes_read, full.bytes_read);
+      EXPECT_GT(by_iso, 0);
       if (lod > 0) {
         EXPECT_EQ(culled.blocks_by_lod.begin()->first, lod);
-        EXPECT_GT(by_iso, 0);
       } else {
         EXPECT_GT(culled.blocks_by_lod.rbegin()->first, 0);
       }

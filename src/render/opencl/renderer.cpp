@@ -113,6 +113,9 @@ struct Renderer::Impl {
   RenderPlan plan;
   double plan_s = 0.0;
   int nlevels = 1;
+  /// Iso mode with levels: per level l, the bricks that hold no hit when
+  /// drawn from it (isoExcludedBricks), made at l's first use.
+  std::vector<std::vector<uint8_t>> iso_excluded;
   DeviceMemoryLedger ledger;
   LedgerBuffer frame, block_image, tf, counters, contributed, visible, macro;
   std::unique_ptr<ResidencyManager> residency;
@@ -310,6 +313,27 @@ void Renderer::Impl::cull(Frame& f) {
     } else {
       f.tasks.push_back(t);
     }
+  }
+  if (s.mode == RenderMode::Iso && s.cull && nlevels > 1) {
+    // The bricks the partition culled allow for the coarsest level a block
+    // may be drawn from; a block drawn from a finer one is culled unread
+    // when that level's rule excludes every brick of it (under --lod auto,
+    // where the coarsest level reaches past most bricks, this is most of
+    // iso mode's culling).
+    iso_excluded.resize(size_t(nlevels));
+    const auto excluded = [&](const BlockTask& t) {
+      std::vector<uint8_t>& flags = iso_excluded[size_t(t.level)];
+      if (flags.empty()) flags = isoExcludedBricks(src, s.iso, t.level);
+      const Box3& b = plan.tree.leaves[size_t(t.leaf)].bricks;
+      for (int64_t z = b.lo[2]; z < b.hi[2]; ++z)
+        for (int64_t y = b.lo[1]; y < b.hi[1]; ++y)
+          for (int64_t x = b.lo[0]; x < b.hi[0]; ++x)
+            if (!flags[size_t(src.brickIndex({x, y, z}))]) return false;
+      return true;
+    };
+    const auto n = std::count_if(f.tasks.begin(), f.tasks.end(), excluded);
+    if (n) f.st.blocks_culled["iso_range"] += int(n);
+    f.tasks.erase(std::remove_if(f.tasks.begin(), f.tasks.end(), excluded), f.tasks.end());
   }
   if (projection) {
     // Projections merge in any order: mip casts the blocks by descending
