@@ -85,7 +85,10 @@ json combineRanks(const std::vector<json>& ranks, const std::string& scheme) {
     addNumbers(out, add);
     for (const char* k : {"device_mem_peak", "device_mem_limit", "host_mem_peak", "slots"})
       out[k] = std::max(num(out, k), num(s, k));
-    for (const json& w : s["warnings"]) out["warnings"].push_back(w);
+    // A warning every rank gives (a --lod past the store's levels) once.
+    for (const json& w : s["warnings"])
+      if (std::find(out["warnings"].begin(), out["warnings"].end(), w) == out["warnings"].end())
+        out["warnings"].push_back(w);
   }
   std::vector<json> times;
   json per_rank = json::array();

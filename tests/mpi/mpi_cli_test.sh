@@ -8,7 +8,8 @@
 #     (CLVR_TEST_FAIL_RANK=2, a test hook: rank 2's --device-mem becomes
 #     1 KiB), no device (CLVR_TEST_FAIL_RANK=3:device), and a corrupt brick
 #     in the middle of the volume, which only its owner reads, in frame 1
-#     of 2 (after every rank has planned).
+#     of 2 (after every rank has planned);
+#  3. a warning that every rank gives is printed once.
 # usage: mpi_cli_test.sh CLVR MPIEXEC STORE WORKDIR
 set -u
 clvr=$1 mpiexec=$2 store=$3 work=$4
@@ -23,6 +24,11 @@ ranks=$(python3 -c "import json; j=json.load(open('stats.json')); print(len(j['r
 test "$ranks" = "3 direct-send 2" || fail "3 ranks: stats say '$ranks'"
 test "$(grep -c 'clvr: wrote' ok.err)" = 1 || { cat ok.err; fail "3 ranks: expected one 'wrote' line"; }
 echo "ok: 3 ranks wrote 2 frames and stats with 3 ranks"
+
+# A warning every rank gives (a --lod past the store's 2 pyramid levels) is printed once.
+run -n 3 "$clvr" render "$store" --size 32x32 --lod 5 -o lod.png 2>lod.err || { cat lod.err; fail "--lod 5: exit status $?"; }
+test "$(grep -c '^clvr: warning: --lod 5: .* has pyramid levels 1 to 2; blocks are drawn from level 2' lod.err)" = 1 || { cat lod.err; fail "--lod 5: expected one warning line"; }
+echo "ok: a warning of every rank printed once"
 
 # expect_failure NAME PATTERN [ENV=VALUE] -- MPIRUN ARGS: one clean failure.
 expect_failure() {

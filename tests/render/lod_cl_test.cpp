@@ -162,6 +162,30 @@ TEST(Lod, IsoCullingAtCoarserLevelsKeepsTheImage) {
   }
 }
 
+TEST(Lod, ALevelPastTheSourcesLevelsIsDrawnFromItsCoarsestWithAWarning) {
+  auto p = makePyramid(65, 8);
+  RenderSettings s = test::baseSettings(32, 32);
+  s.lod = int(p->levels.size()) + 2;
+  RenderStats st;
+  renderOpenCL(p->ptrs(), test::testDevice(), s, &st);
+  ASSERT_EQ(st.warnings.size(), 1u);
+  EXPECT_NE(st.warnings[0].find("--lod " + std::to_string(s.lod) + ": "), std::string::npos) << st.warnings[0];
+  EXPECT_NE(st.warnings[0].find("levels 1 to " + std::to_string(p->levels.size() - 1)), std::string::npos)
+      << st.warnings[0];
+  EXPECT_EQ(st.blocks_by_lod.begin()->first, int(p->levels.size()) - 1);
+  // One level alone: no pyramid at all.
+  s.lod = 1;
+  RenderStats one;
+  renderOpenCL(*p->levels[0], test::testDevice(), s, &one);
+  ASSERT_EQ(one.warnings.size(), 1u);
+  EXPECT_NE(one.warnings[0].find("has no pyramid levels (clvr convert --levels makes them)"), std::string::npos)
+      << one.warnings[0];
+  s.lod = int(p->levels.size()) - 1;
+  RenderStats within;
+  renderOpenCL(p->ptrs(), test::testDevice(), s, &within);
+  EXPECT_TRUE(within.warnings.empty());
+}
+
 TEST(Lod, ProjectionsAtLevelOneSampleLikeLevelOneAlone) {
   // The projection modes take LOD as compositing does; their value culling
   // bounds a level-1 block by level 1's brick ranges (the tent filter may

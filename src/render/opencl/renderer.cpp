@@ -126,6 +126,8 @@ struct Renderer::Impl {
   std::vector<uint8_t> saturating;  ///< per leaf: may turn a ray opaque (ert) on its own
   std::map<int, std::shared_ptr<const BlockCells>> cells;  ///< per residency key, kept across frames
   bool first = true;
+  /// What the first frame's stats warn of: a --lod past the source's levels.
+  std::string lod_warning;
   double price_s = 0.0;       ///< what pricing the last priced frame's view took
   double last_frame_s = 0.0;  ///< the last frame's wall time
 
@@ -180,6 +182,11 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   checkGhostsForGradient(s, s.lod == 0 ? std::vector<const BrickSource*>{&src} : levels);
   const auto t0 = std::chrono::steady_clock::now();
   nlevels = s.lod == 0 ? 1 : int(levels.size());
+  if (s.lod >= int(levels.size()))
+    lod_warning = fmt("--lod ", s.lod, ": ", src.describe(),
+                      levels.size() == 1 ? std::string(" has no pyramid levels (clvr convert --levels makes them)")
+                                         : fmt(" has pyramid levels 1 to ", levels.size() - 1),
+                      "; blocks are drawn from level ", levels.size() - 1);
   plan = planRender(src, dev, s, table, coarsestLevel(s, nlevels));
   plan_s = seconds(t0);
   ledger = DeviceMemoryLedger(plan.device_mem);
@@ -271,6 +278,7 @@ void Renderer::Impl::findSaturating() {
 Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool stats) {
   Frame f;
   f.start = std::chrono::steady_clock::now();
+  if (first && !lod_warning.empty()) f.st.warnings.push_back(lod_warning);
   const VolumeInfo& v = src.info();
   f.rc = resolveCamera(camera, v, s.width, s.height);
   f.cam = toDevice(f.rc, v);
