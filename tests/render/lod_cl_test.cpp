@@ -163,6 +163,7 @@ TEST(Lod, IsoCullingAtCoarserLevelsKeepsTheImage) {
 }
 
 TEST(Lod, ALevelPastTheSourcesLevelsIsDrawnFromItsCoarsestWithAWarning) {
+  // And --lod auto on a source without levels: full resolution, said once.
   auto p = makePyramid(65, 8);
   RenderSettings s = test::baseSettings(32, 32);
   s.lod = int(p->levels.size()) + 2;
@@ -180,6 +181,11 @@ TEST(Lod, ALevelPastTheSourcesLevelsIsDrawnFromItsCoarsestWithAWarning) {
   ASSERT_EQ(one.warnings.size(), 1u);
   EXPECT_NE(one.warnings[0].find("has no pyramid levels (clvr convert --levels makes them)"), std::string::npos)
       << one.warnings[0];
+  s.lod = -1;
+  RenderStats automatic;
+  renderOpenCL(*p->levels[0], test::testDevice(), s, &automatic);
+  ASSERT_EQ(automatic.warnings.size(), 1u);
+  EXPECT_EQ(automatic.warnings[0].rfind("--lod auto: ", 0), 0u) << automatic.warnings[0];
   s.lod = int(p->levels.size()) - 1;
   RenderStats within;
   renderOpenCL(p->ptrs(), test::testDevice(), s, &within);

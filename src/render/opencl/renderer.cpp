@@ -126,7 +126,8 @@ struct Renderer::Impl {
   std::vector<uint8_t> saturating;  ///< per leaf: may turn a ray opaque (ert) on its own
   std::map<int, std::shared_ptr<const BlockCells>> cells;  ///< per residency key, kept across frames
   bool first = true;
-  /// What the first frame's stats warn of: a --lod past the source's levels.
+  /// What the first frame's stats warn of: a --lod past the source's levels
+  /// (or auto with none).
   std::string lod_warning;
   double price_s = 0.0;       ///< what pricing the last priced frame's view took
   double last_frame_s = 0.0;  ///< the last frame's wall time
@@ -182,8 +183,8 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   checkGhostsForGradient(s, s.lod == 0 ? std::vector<const BrickSource*>{&src} : levels);
   const auto t0 = std::chrono::steady_clock::now();
   nlevels = s.lod == 0 ? 1 : int(levels.size());
-  if (s.lod >= int(levels.size()))
-    lod_warning = fmt("--lod ", s.lod, ": ", src.describe(),
+  if (s.lod >= int(levels.size()) || (s.lod < 0 && levels.size() == 1))
+    lod_warning = fmt("--lod ", s.lod < 0 ? std::string("auto") : std::to_string(s.lod), ": ", src.describe(),
                       levels.size() == 1 ? std::string(" has no pyramid levels (clvr convert --levels makes them)")
                                          : fmt(" has pyramid levels 1 to ", levels.size() - 1),
                       "; blocks are drawn from level ", levels.size() - 1);
