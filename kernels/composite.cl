@@ -22,3 +22,13 @@ __kernel void footprint_visible(const int4 footprint, const int width, const flo
   const size_t i = (size_t)(footprint.y + gy) * (size_t)width + (size_t)(footprint.x + gx);
   if (frame[i].w < threshold) visible[index] = 1u;
 }
+
+/* Fills a window of the frame with `value` (the empty pixel: 0, or a
+ * projection's empty accumulator): a frame of which only that window is
+ * read back (an MPI rank's footprint) need not be cleared elsewhere.
+ * Launch: 2D over window.zw. */
+__kernel void fill_window(const int4 window, const int width, const float4 value, __global float4* frame) {
+  const int gx = get_global_id(0), gy = get_global_id(1);
+  if (gx >= window.z || gy >= window.w) return;
+  frame[(size_t)(window.y + gy) * (size_t)width + (size_t)(window.x + gx)] = value;
+}

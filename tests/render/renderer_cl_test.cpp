@@ -63,26 +63,32 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
 }
 
 TEST(Renderer, AWindowOfTheFrameIsThoseOfItsPixelsExactly) {
-  // What a rank under MPI reads back: a window, off the frame's corner and
-  // one pixel wide, and the whole frame, each the full render's pixels.
+  // What a rank under MPI reads back (and clears): a window, off the
+  // frame's corner and one pixel wide, and the whole frame, each the full
+  // render's pixels, in composite mode and in mip (whose empty pixel is its
+  // accumulator's identity).
   auto src = test::fieldVolume("marschner-lobb", 48, DType::U8, 16);
-  RenderSettings s = test::baseSettings(40, 30);
-  Renderer renderer({src.get()}, test::testDevice(), s);
-  const ImageRGBA full = renderer.render(s.camera);
-  ASSERT_GT(test::meanAlpha(full), 0.05);
-  for (const FrameWindow w : {FrameWindow{7, 5, 21, 13}, FrameWindow{39, 0, 1, 30}, FrameWindow{0, 0, 40, 30},
-                              FrameWindow{3, 4, 0, 0}}) {
-    const ImageRGBA part = renderer.render(s.camera, nullptr, w);
-    ASSERT_EQ(part.width, w.w);
-    ASSERT_EQ(part.height, w.h);
-    float worst = 0.0f;
-    for (int y = 0; y < w.h; ++y)
-      for (int x = 0; x < w.w; ++x)
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(part.at(x, y)[c] - full.at(w.x0 + x, w.y0 + y)[c]));
-    EXPECT_EQ(worst, 0.0f) << w.x0 << "," << w.y0 << " " << w.w << "x" << w.h;
+  for (const RenderMode mode : {RenderMode::Composite, RenderMode::Mip}) {
+    RenderSettings s = test::baseSettings(40, 30);
+    s.mode = mode;
+    Renderer renderer({src.get()}, test::testDevice(), s);
+    const ImageRGBA full = renderer.render(s.camera);
+    ASSERT_GT(test::meanAlpha(full), 0.05);
+    for (const FrameWindow w : {FrameWindow{7, 5, 21, 13}, FrameWindow{39, 0, 1, 30}, FrameWindow{0, 0, 40, 30},
+                                FrameWindow{3, 4, 0, 0}}) {
+      const ImageRGBA part = renderer.render(s.camera, nullptr, w);
+      ASSERT_EQ(part.width, w.w);
+      ASSERT_EQ(part.height, w.h);
+      float worst = 0.0f;
+      for (int y = 0; y < w.h; ++y)
+        for (int x = 0; x < w.w; ++x)
+          for (int c = 0; c < 4; ++c)
+            worst = std::max(worst, std::abs(part.at(x, y)[c] - full.at(w.x0 + x, w.y0 + y)[c]));
+      EXPECT_EQ(worst, 0.0f) << w.x0 << "," << w.y0 << " " << w.w << "x" << w.h;
+    }
+    EXPECT_THROW(renderer.render(s.camera, nullptr, FrameWindow{30, 0, 11, 1}), std::logic_error)
+        << "a window past the frame is a bug of the caller";
   }
-  EXPECT_THROW(renderer.render(s.camera, nullptr, FrameWindow{30, 0, 11, 1}), std::logic_error)
-      << "a window past the frame is a bug of the caller";
 }
 
 TEST(Renderer, EachFramesBlocksArePredictedForItsOwnView) {

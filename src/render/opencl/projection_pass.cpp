@@ -18,9 +18,12 @@ ProjectionPass::ProjectionPass(DeviceContext& dev, RenderMode mode, KernelVarian
   resolve_ = cl::Kernel(frame, "project_resolve");
 }
 
+cl_float4 ProjectionPass::emptyPixel() const {
+  return cl_float4{{clvr_project_identity(projectionKernelMode(mode_)), 0.0f, 0.0f, 0.0f}};
+}
+
 void ProjectionPass::clear(cl::Buffer& frame, uint64_t pixels) {
-  const cl_float4 empty{{clvr_project_identity(projectionKernelMode(mode_)), 0.0f, 0.0f, 0.0f}};
-  dev_.queue().enqueueFillBuffer(frame, empty, 0, pixels * 16);
+  dev_.queue().enqueueFillBuffer(frame, emptyPixel(), 0, pixels * 16);
 }
 
 void ProjectionPass::cast(const ClvrCamera& cam, const ClvrBlock& blk, cl::Memory& voxels, float bound,

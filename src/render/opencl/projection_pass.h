@@ -31,6 +31,8 @@ class ProjectionPass {
   /// The stats' reason for a block the value test culled.
   const char* culledReason() const { return mode_ == RenderMode::Mip ? "mip_below" : "minip_above"; }
 
+  /// The empty accumulator (no sample yet).
+  cl_float4 emptyPixel() const;
   /// Enqueues filling `frame` with the empty accumulator.
   void clear(cl::Buffer& frame, uint64_t pixels);
   /// Enqueues the projection of a block over blk.footprint into block_image

@@ -119,7 +119,7 @@ struct Renderer::Impl {
   DeviceMemoryLedger ledger;
   LedgerBuffer frame, block_image, tf, counters, contributed, visible, macro;
   std::unique_ptr<ResidencyManager> residency;
-  cl::Kernel raycast, composite, occlusion;
+  cl::Kernel raycast, composite, occlusion, fill;
   std::unique_ptr<ProjectionPass> projection;  ///< the projection modes' kernels (null in other modes)
   std::vector<std::unique_ptr<BrickCache>> caches;
   std::unique_ptr<StagingPool> staging;
@@ -136,7 +136,7 @@ struct Renderer::Impl {
   void allocateDevice();
   void openCaches();
   void findSaturating();
-  Frame beginFrame(const CameraSpec& camera, bool stats);
+  Frame beginFrame(const CameraSpec& camera, bool stats, const FrameWindow& window);
   void cull(Frame& f);
   bool placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const;
   void gateOcclusion(Frame& f);
@@ -196,6 +196,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   findSaturating();
   composite = cl::Kernel(dev.program("composite", ""), "composite_under");
   occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
+  fill = cl::Kernel(dev.program("composite", ""), "fill_window");
   if (isProjection(s.mode)) {
     checkProjectionSettings(s);  // (the flag parser already has: this is for the C++ API)
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
@@ -276,7 +277,7 @@ void Renderer::Impl::findSaturating() {
   }
 }
 
-Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool stats) {
+Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool stats, const FrameWindow& window) {
   Frame f;
   f.start = std::chrono::steady_clock::now();
   if (first && !lod_warning.empty()) f.st.warnings.push_back(lod_warning);
@@ -298,10 +299,19 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool 
   cl::CommandQueue& q = dev.queue();
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
   const size_t leaves = plan.tree.leaves.size();
-  if (projection)
-    projection->clear(frame.get(), pixels);
-  else
-    q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
+  if (window.w == s.width && window.h == s.height) {
+    if (projection)
+      projection->clear(frame.get(), pixels);
+    else
+      q.enqueueFillBuffer(frame.get(), cl_float(0.0f), 0, pixels * 16);
+  } else if (window.w > 0 && window.h > 0) {
+    // Only the window is read back, and every block's footprint lies in it.
+    fill.setArg(0, cl_int4{{window.x0, window.y0, window.w, window.h}});
+    fill.setArg(1, cl_int(s.width));
+    fill.setArg(2, projection ? projection->emptyPixel() : cl_float4{{0.0f, 0.0f, 0.0f, 0.0f}});
+    fill.setArg(3, frame.get());
+    q.enqueueNDRangeKernel(fill, cl::NullRange, coveringRange(size_t(window.w), size_t(window.h), 8), cl::NDRange(8, 8));
+  }
   q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
   q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
   q.enqueueFillBuffer(visible.get(), cl_uint(0), 0, leaves * 4);
@@ -730,7 +740,7 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats, const F
   Impl& r = *impl_;
   CLVR_CHECK(window.x0 >= 0 && window.y0 >= 0 && window.w >= 0 && window.h >= 0 &&
              window.x0 + window.w <= r.s.width && window.y0 + window.h <= r.s.height);
-  Impl::Frame f = r.beginFrame(camera, stats != nullptr);
+  Impl::Frame f = r.beginFrame(camera, stats != nullptr, window);
   r.cull(f);
   f.read_threads = r.readThreads(f);
   Prefetcher::Plan pp;
