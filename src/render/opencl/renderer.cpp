@@ -136,6 +136,8 @@ struct Renderer::Impl {
   void allocateDevice();
   void openCaches();
   void findSaturating();
+  /// Whether `w` is the whole frame (a window within it, as render checks).
+  bool wholeFrame(const FrameWindow& w) const;
   Frame beginFrame(const CameraSpec& camera, bool stats, const FrameWindow& window);
   void cull(Frame& f);
   bool placeBlock(const Frame& f, const BspLeaf& leaf, int id, BlockTask& t) const;
@@ -277,6 +279,8 @@ void Renderer::Impl::findSaturating() {
   }
 }
 
+bool Renderer::Impl::wholeFrame(const FrameWindow& w) const { return w.w == s.width && w.h == s.height; }
+
 Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool stats, const FrameWindow& window) {
   Frame f;
   f.start = std::chrono::steady_clock::now();
@@ -299,7 +303,7 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool 
   cl::CommandQueue& q = dev.queue();
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
   const size_t leaves = plan.tree.leaves.size();
-  if (window.w == s.width && window.h == s.height) {
+  if (wholeFrame(window)) {
     if (projection)
       projection->clear(frame.get(), pixels);
     else
@@ -339,8 +343,12 @@ void Renderer::Impl::cull(Frame& f) {
     // when that level's rule excludes every brick of it (under --lod auto,
     // where the coarsest level reaches past most bricks, this is most of
     // iso mode's culling).
+    // (At the coarsest level itself it culls nothing more: a leaf whose
+    // bricks the partition all culled is empty.)
+    const int coarsest = coarsestLevel(s, nlevels);
     iso_excluded.resize(size_t(nlevels));
     const auto excluded = [&](const BlockTask& t) {
+      if (t.level >= coarsest) return false;
       std::vector<uint8_t>& flags = iso_excluded[size_t(t.level)];
       if (flags.empty()) flags = isoExcludedBricks(src, s.iso, t.level);
       const Box3& b = plan.tree.leaves[size_t(t.leaf)].bricks;
@@ -648,7 +656,7 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats, const FrameW
   // them after compositing (mpi/mpi_render.cpp).
   if (projection && !s.region)
     projection->resolve(frame.get(), uint64_t(s.width) * uint64_t(s.height), tf.get(), table);
-  if (window.w == s.width && window.h == s.height) {
+  if (wholeFrame(window)) {
     q.enqueueReadBuffer(frame.get(), CL_TRUE, 0, uint64_t(s.width) * uint64_t(s.height) * 16, img.rgba.data());
   } else if (window.w > 0 && window.h > 0) {
     const size_t pixel = 16;
