@@ -77,6 +77,11 @@ static cl::ImageFormat imageFormat(DType t) {
   return {CL_R, CL_FLOAT};
 }
 
+cl::Memory placeholderBlockMemory(DeviceContext& dev, Storage s, DType t) {
+  if (s == Storage::Image) return cl::Image3D(dev.context(), CL_MEM_READ_ONLY, imageFormat(t), 1, 1, 1);
+  return cl::Buffer(dev.context(), CL_MEM_READ_ONLY, size_t(dtypeBytes(t) + kBufferSlotPadding));
+}
+
 ResidencyManager::ResidencyManager(DeviceContext& dev, DeviceMemoryLedger& ledger, Storage storage, DType dtype,
                                    const SlotShape& shape, int max_slots)
     : dev_(dev),

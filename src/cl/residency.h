@@ -75,6 +75,9 @@ uint64_t slotBytes(Storage s, DType t, const SlotShape& shape);
 /// Bytes a buffer slot holds past its last voxel: the CPU ray caster reads a
 /// voxel and its +x neighbour as one 32-bit word (kernels/raycast_cpu.cl).
 constexpr uint64_t kBufferSlotPadding = 4;
+/// A one-voxel block memory of `s` and `t`, for a kernel launch that reads
+/// no voxel (a launch on an empty footprint, made to build the kernel).
+cl::Memory placeholderBlockMemory(DeviceContext& dev, Storage s, DType t);
 
 /// A pool of up to `max_slots` slots of one shape. Slots are created on first
 /// need and then reused: creating a device object costs ~50x more than

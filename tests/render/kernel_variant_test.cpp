@@ -55,6 +55,19 @@ TEST(KernelVariant, CpuLaunchCoversTheFootprintInPacketsOfFourByFour) {
   EXPECT_EQ(g.local[0], 8u);
 }
 
+TEST(KernelVariant, AnEmptyFootprintIsLaunchedAsOneGroup) {
+  // The renderer builds its kernels by launching them over no pixels before
+  // a frame is timed; OpenCL 1.2 rejects a global range of 0.
+  const KernelLaunch c = kernelLaunch(KernelVariant::Cpu, 0, 0, 8);
+  EXPECT_EQ(c.global[0], c.local[0]);
+  EXPECT_EQ(c.global[1], c.local[1]);
+  const KernelLaunch g = kernelLaunch(KernelVariant::Gpu, 0, 0, 8);
+  EXPECT_EQ(g.global[0], 8u);
+  EXPECT_EQ(g.global[1], 8u);
+  EXPECT_EQ(coveringRange(0, 5, 4)[0], 4u);
+  EXPECT_EQ(coveringRange(0, 5, 4)[1], 8u);
+}
+
 TEST(KernelVariant, DefinesSelectTheStorageOnlyForTheGpuVariant) {
   const std::string cpu = kernelDefines(KernelVariant::Cpu, DType::F32, Storage::Buffer, false, true, 3);
   EXPECT_NE(cpu.find("-DVOXEL_T=float"), std::string::npos);

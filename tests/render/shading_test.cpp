@@ -70,7 +70,6 @@ TEST(Shading, IsoCullingAtCoarserLevelsTakesTheRangesOfTheBricksTheirFilterReach
   // ranges of the bricks within 2^(l+1) voxels of its core: 4 at level 1
   // and 16 at level 3 reach one brick, 32 at level 4 two, 64 at level 5 all.
   const MemorySource src = fourBricksHotInTheFirst();
-  const VolumeInfo& v = src.info();
   ASSERT_EQ(src.brickCount(), 4);
   using Culled = std::vector<uint8_t>;
   EXPECT_EQ(isoExcludedBricks(src, 100.0, 0), (Culled{0, 1, 1, 1})) << "level 0: each brick's own range";

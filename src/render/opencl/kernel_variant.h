@@ -48,7 +48,9 @@ uint64_t maxBlockVoxels(KernelVariant v);
 /// `v` rounded up to a multiple of `m`: an NDRange's global size over `v`
 /// work-items in groups of `m`.
 size_t roundUpToMultiple(size_t v, size_t m);
-/// The global NDRange over w x h work-items in groups of local x local.
+/// The global NDRange over w x h work-items in groups of local x local: one
+/// group at least (OpenCL 1.2 rejects an empty range, and a launch over an
+/// empty footprint is how a kernel is built before a frame; see renderer.cpp).
 cl::NDRange coveringRange(size_t w, size_t h, size_t local);
 
 /// NDRange of a raycast launch over a footprint of w x h pixels.

@@ -162,9 +162,15 @@ struct Renderer::Impl {
   void hintBlock(const BlockTask& t) const;
   std::shared_ptr<const BlockCells> blockCells(const std::byte* data, const BlockTask& t) const;
   cl::Memory& uploadBlock(Frame& f, const BlockTask& t, Staged& b, cl::Event* done);
-  /// Creates the ray-casting kernel (loading its program) if this renderer
-  /// has none yet; false if it had one (or projects instead).
+  /// Creates the ray-casting kernel (loading its program) and builds the
+  /// cast kernels (warmUpCast) if this renderer has not yet; false if it had.
   bool prepareCast();
+  /// Launch the kernels once each over an empty footprint, so that the
+  /// device builds them now (see the constructor): the compositing kernels,
+  /// and the cast's (ray caster or projection).
+  void warmUpCompositing();
+  void warmUpCast();
+  bool cast_ready = false;
   void castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc);
   /// Records the cost model's prediction and the events of a block just cast.
   void timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const;
@@ -205,6 +211,65 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
     const std::string defines = kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift);
     projection = std::make_unique<ProjectionPass>(dev, s.mode, plan.kernel, defines);
   }
+  // PoCL builds a kernel's work-group function at its first launch with each
+  // local size, on its device thread (0.6-1.1 s for the ray caster with an
+  // empty kernel cache, 25 ms for the compositing kernels): a frame that
+  // launched one first counted the build in its wall time, which the cost
+  // model's frame terms learn from (one such frame fitted frame_s at 0.46 s,
+  // and every later frame of that mode was predicted 0.4 s too long). Each
+  // kernel is launched once over an empty footprint before a frame is timed.
+  warmUpCompositing();
+}
+
+void Renderer::Impl::warmUpCompositing() {
+  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+  const cl_int4 none{{0, 0, 0, 0}};
+  const cl::NDRange group = coveringRange(0, 0, local), shape(local, local);
+  composite.setArg(0, none);
+  composite.setArg(1, cl_int(s.width));
+  composite.setArg(2, block_image.get());
+  composite.setArg(3, frame.get());
+  occlusion.setArg(0, none);
+  occlusion.setArg(1, cl_int(s.width));
+  occlusion.setArg(2, cl_float(1.0f));
+  occlusion.setArg(3, frame.get());
+  occlusion.setArg(4, visible.get());
+  occlusion.setArg(5, cl_int(0));
+  fill.setArg(0, none);
+  fill.setArg(1, cl_int(s.width));
+  fill.setArg(2, cl_float4{{0.0f, 0.0f, 0.0f, 0.0f}});
+  fill.setArg(3, frame.get());
+  cl::CommandQueue& q = dev.queue();
+  for (cl::Kernel* k : {&composite, &occlusion, &fill}) q.enqueueNDRangeKernel(*k, cl::NullRange, group, shape);
+  q.finish();
+}
+
+void Renderer::Impl::warmUpCast() {
+  // Every work-item of an empty footprint returns before it reads a voxel.
+  const ClvrCamera cam{};
+  const ClvrBlock blk{};
+  cl::Memory voxels = placeholderBlockMemory(dev, plan.storage, src.info().dtype);
+  if (projection) {
+    const float origin[3] = {0.0f, 0.0f, 0.0f};
+    projection->cast(cam, blk, voxels, 0.0f, frame.get(), macro.get(), block_image.get(), counters.get(),
+                     contributed.get(), nullptr);
+    projection->merge(Footprint{}, s.width, block_image.get(), frame.get(), nullptr);
+    projection->testNeeded(cam, origin, origin, float(step), Footprint{}, 0.0f, frame.get(), visible.get(), 0);
+  } else {
+    raycast.setArg(0, cam);
+    raycast.setArg(1, blk);
+    raycast.setArg(2, voxels);
+    raycast.setArg(3, tf.get());
+    raycast.setArg(4, frame.get());
+    raycast.setArg(5, macro.get());
+    raycast.setArg(6, block_image.get());
+    raycast.setArg(7, counters.get());
+    raycast.setArg(8, contributed.get());
+    raycast.setArg(9, shadeParams(s, src.info()));
+    const KernelLaunch launch = kernelLaunch(plan.kernel, 0, 0, dev.limits().max_work_group >= 64 ? 8 : 1);
+    dev.queue().enqueueNDRangeKernel(raycast, cl::NullRange, launch.global, launch.local);
+  }
+  dev.queue().finish();
 }
 
 void Renderer::Impl::allocateDevice() {
@@ -548,12 +613,16 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
 }
 
 bool Renderer::Impl::prepareCast() {
-  if (projection || raycast()) return false;
-  const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
-  const std::string defines =
-      kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
-      shadingDefines(s);
-  raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
+  if (cast_ready) return false;
+  if (!projection) {
+    const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
+    const std::string defines =
+        kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
+        shadingDefines(s);
+    raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
+  }
+  warmUpCast();
+  cast_ready = true;
   return true;
 }
 
