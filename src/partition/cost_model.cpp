@@ -150,6 +150,10 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
   ownedWorldBox(src, Box3{bi, {bi[0] + 1, bi[1] + 1, bi[2] + 1}}, lo, hi);
   const glm::dvec3 e = glm::max(hi - lo, glm::dvec3(1e-12));
   const double own_sigma = att.extinction[size_t(i)];
+  // Iso mode: the side of the value the brick's cells mostly lie on (0:
+  // neither), which a ray reaching them has not left.
+  const bool iso = !att.above.empty();
+  const int side = !iso ? 0 : att.above[size_t(i)] > att.below[size_t(i)] ? 1 : att.below[size_t(i)] > att.above[size_t(i)] ? -1 : 0;
   // Mean chord of a box, 4 V / S (Cauchy): the depth a random ray travels in it.
   const double chord = 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x));
   const glm::dvec3 centre = 0.5 * (lo + hi);
@@ -169,9 +173,20 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
     for (int a = 0; a < 3; ++a)
       c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
     if (c == bi) continue;
-    depth += double(att.extinction[size_t(src.brickIndex(c))]) * h;
+    const size_t ci = size_t(src.brickIndex(c));
+    double sigma = double(att.extinction[ci]);
+    if (side != 0) {
+      const double other = side > 0 ? att.below[ci] : att.above[ci];
+      sigma += -std::log(std::max(1.0 - other, 1e-12)) / att.cell_chord;
+    }
+    depth += sigma * h;
     *front = depth;
-    if (depth >= att.stop_depth) return 0.0;
+    if (depth >= att.stop_depth || (iso && depth >= kIsoOpaqueDepth)) return 0.0;
+  }
+  if (iso) {
+    // The mean of exp(-sigma x) over the brick's chord, behind exp(-depth).
+    const double x = own_sigma * chord;
+    return std::exp(-depth) * (x > 1e-9 ? -std::expm1(-x) / x : 1.0);
   }
   if (!(own_sigma > 0.0)) return 1.0;
   return std::clamp((att.stop_depth - depth) / (own_sigma * chord), 0.0, 1.0);

@@ -146,11 +146,24 @@ void frameBounds(const CostModel& c, const std::vector<BlockWork>& in_cast_order
 /// extinction (per world unit, by brick index: the transfer function's
 /// -ln(1 - a) / unit_distance averaged over its macro-cells' value ranges)
 /// and the optical depth at which early ray termination stops a ray
-/// (-ln(1 - terminationOpacity)).
+/// (-ln(1 - terminationOpacity)); in iso mode, the isosurface's hits.
 struct Attenuation {
   std::vector<float> extinction;
   double stop_depth = 0.0;
+  /// Iso mode (empty otherwise): each brick's shares of macro-cells wholly
+  /// above and wholly below the isovalue (the rest may hold it, and
+  /// `extinction` prices their hits). The interpolant is continuous along a
+  /// ray, so a ray that meets a cell on the other side of the value from the
+  /// brick it is to reach has crossed the surface first: a brick in front
+  /// whose share f of cells lies on that side adds -ln(1 - f) per
+  /// `cell_chord` of depth, and a wall on the other side hides the brick
+  /// outright. Iso rays survive as exp(-depth) (each cell a chance of a hit,
+  /// Beer-Lambert) rather than stopping at stop_depth.
+  std::vector<float> above, below;
+  double cell_chord = 1.0;  ///< a macro-cell's mean chord, world units
 };
+/// The depth past which an iso ray is taken as stopped (e^-30 of the rays).
+constexpr double kIsoOpaqueDepth = 30.0;
 
 /// Per-brick sample estimates for one view, summed over boxes of bricks in
 /// O(1) by 3D prefix sums. A brick's samples are its owned world volume over

@@ -23,10 +23,11 @@ std::vector<uint8_t> transparentBricks(const BrickSource& src, const TfTable& ta
 namespace {
 
 /// The fraction of each brick's macro-cells whose range (lo, hi) `keep`
-/// keeps: 0 for `empty` bricks, 1 where the ranges are not at hand.
+/// keeps: 0 for `empty` bricks, `unknown` where the ranges are not at hand.
 template <typename Keep>
-std::vector<float> keptCellFraction(const BrickSource& src, const std::vector<uint8_t>& empty, const Keep& keep) {
-  std::vector<float> f(size_t(src.brickCount()), 1.0f);
+std::vector<float> keptCellFraction(const BrickSource& src, const std::vector<uint8_t>& empty, const Keep& keep,
+                                    float unknown = 1.0f) {
+  std::vector<float> f(size_t(src.brickCount()), unknown);
   const bool in_memory = dynamic_cast<const MemorySource*>(&src) != nullptr;
   for (int64_t i = 0; i < src.brickCount(); ++i) {
     if (size_t(i) < empty.size() && empty[size_t(i)]) {
@@ -53,6 +54,31 @@ std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint
 
 std::vector<float> brickIsoOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, double iso) {
   return keptCellFraction(src, empty, [iso](float lo, float hi) { return !rangeExcludesIso(lo, hi, iso); });
+}
+
+double macroCellChord(const glm::dvec3& spacing) {
+  const glm::dvec3 e = double(kMacroCell) * spacing;
+  return 2.0 * e.x * e.y * e.z / (e.x * e.y + e.y * e.z + e.z * e.x);
+}
+
+std::vector<float> brickIsoExtinction(const BrickSource& src, const std::vector<uint8_t>& empty, double iso) {
+  const double per_world = -std::log(kIsoCellPass) / macroCellChord(src.info().spacing);
+  std::vector<float> f = keptCellFraction(
+      src, empty, [iso](float lo, float hi) { return !rangeExcludesIso(lo, hi, iso); }, 0.0f);
+  for (float& x : f) x = float(double(x) * per_world);
+  return f;
+}
+
+void brickIsoSides(const BrickSource& src, const std::vector<uint8_t>& empty, double iso, std::vector<float>* above,
+                   std::vector<float>* below) {
+  *above = keptCellFraction(src, empty, [iso](float lo, float hi) { return lo <= hi && double(lo) > iso; }, -1.0f);
+  *below = keptCellFraction(src, empty, [iso](float lo, float hi) { return lo <= hi && double(hi) < iso; }, -1.0f);
+  for (int64_t i = 0; i < src.brickCount(); ++i) {
+    if ((*above)[size_t(i)] >= 0.0f) continue;
+    const BrickInfo& b = src.brick(i);
+    (*above)[size_t(i)] = b.has_range && double(b.vmin) > iso ? 1.0f : 0.0f;
+    (*below)[size_t(i)] = b.has_range && double(b.vmax) < iso ? 1.0f : 0.0f;
+  }
 }
 
 namespace {

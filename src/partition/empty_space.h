@@ -41,4 +41,26 @@ std::vector<float> brickIsoOccupancy(const BrickSource& src, const std::vector<u
 std::vector<float> brickExtinction(const BrickSource& src, const std::vector<uint8_t>& empty,
                                    const TransferFunction& tf);
 
+/// A macro-cell's mean chord in world units, 4 V / S (Cauchy): the depth a
+/// ray crossing it travels in it.
+double macroCellChord(const glm::dvec3& spacing);
+/// Iso mode's first hits as the same estimate sees them: a ray crossing a
+/// macro-cell whose range may hold the value passes it without a hit with
+/// probability kIsoCellPass, so a brick's extinction is -ln(kIsoCellPass)
+/// times the share of its cells that may hold `iso` over macroCellChord:
+/// the expected hits per world unit. 0 for `empty` bricks and where the
+/// cells' ranges are not at hand (no estimate: rays are not stopped).
+/// Calibrated on Colin27 (README "The cost model"): with the sides'
+/// crossings (Attenuation), the ray caster's counted samples over six views
+/// fit a taken + b skipped with a = 1 near 0.85 (0.5, 0.7 and 0.85 gave
+/// a = 2.39, 1.54 and 0.93): a cell's range may hold the value where the
+/// surface only clips a corner of it.
+constexpr double kIsoCellPass = 0.85;
+std::vector<float> brickIsoExtinction(const BrickSource& src, const std::vector<uint8_t>& empty, double iso);
+/// Each brick's shares of macro-cells wholly above (`above`) and wholly
+/// below (`below`) `iso`, for Attenuation: 0 for `empty` bricks; where the
+/// cells' ranges are not at hand, the brick's own range says 1 or 0.
+void brickIsoSides(const BrickSource& src, const std::vector<uint8_t>& empty, double iso, std::vector<float>* above,
+                   std::vector<float>* below);
+
 }  // namespace clvr

@@ -4,6 +4,9 @@
 // its leaves equal to the hand-computed ones.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 
 #include "partition/alternatives.h"
 #include "partition/bsp.h"
@@ -157,6 +160,61 @@ TEST(CostModel, IsoRaysSampleTheCellsWhoseRangeMayHoldTheValue) {
   EXPECT_FLOAT_EQ(brickIsoOccupancy(src, none, 200.0)[0], 1.0f);
   EXPECT_FLOAT_EQ(brickIsoOccupancy(src, none, 20.0)[0], 0.0f);
   EXPECT_FLOAT_EQ(brickIsoOccupancy(src, {1}, 100.0)[0], 0.0f) << "a brick culled by range takes nothing";
+}
+
+TEST(CostModel, IsoRaysStopWhereTheyCrossTheValue) {
+  // 200 in x-brick 3 (x >= 96), 50 elsewhere, iso 100. Brick 3's cells lie
+  // wholly above; bricks 0 and 1 wholly below; brick 2's last cell layer
+  // (x in [88, 96), whose corners reach x = 96) may hold the value: 1/4 of
+  // its cells, the rest below.
+  const auto src = slabVolume([](int64_t x) { return x >= 96 ? 200 : 50; });
+  const int64_t n = src->brickCount();
+  const std::vector<uint8_t> none(size_t(n), 0);
+  Attenuation att;
+  att.extinction = brickIsoExtinction(*src, none, 100.0);
+  att.stop_depth = std::numeric_limits<double>::infinity();
+  brickIsoSides(*src, none, 100.0, &att.above, &att.below);
+  att.cell_chord = macroCellChord(src->info().spacing);
+  const double cell_chord = 2.0 * 8.0 / 3.0;  // 4 V / S of an 8^3 cell
+  EXPECT_DOUBLE_EQ(att.cell_chord, cell_chord);
+  const size_t b2 = size_t(src->brickIndex({2, 0, 0})), b3 = size_t(src->brickIndex({3, 0, 0}));
+  EXPECT_FLOAT_EQ(att.above[b3], 1.0f);
+  EXPECT_FLOAT_EQ(att.below[size_t(src->brickIndex({1, 1, 1}))], 1.0f);
+  EXPECT_FLOAT_EQ(att.below[b2], 0.75f);
+  EXPECT_FLOAT_EQ(att.above[b2], 0.0f);
+  EXPECT_NEAR(att.extinction[b2], 0.25 * -std::log(kIsoCellPass) / cell_chord, 1e-7);
+  EXPECT_FLOAT_EQ(att.extinction[b3], 0.0f);
+
+  const std::vector<float> occupied(size_t(n), 1.0f);
+  const auto brickX = [](int64_t x) { return Box3{{x, 0, 0}, {x + 1, 2, 2}}; };
+  {
+    // Down -x: rays meet brick 3 (above) first and take all of it; every
+    // ray that goes on has crossed into the values below, so bricks 2..0
+    // (mostly below) are out of reach: hidden, no samples.
+    const ResolvedCamera cam = sideView(src->info());
+    const ViewWork plain(*src, cam, 0.5, occupied), w(*src, cam, 0.5, occupied, {}, &att);
+    EXPECT_DOUBLE_EQ(w.samples(brickX(3)), plain.samples(brickX(3)));
+    EXPECT_DOUBLE_EQ(w.reach(brickX(3)), 1.0);
+    for (int64_t x = 0; x < 3; ++x) {
+      EXPECT_NEAR(w.samples(brickX(x)), 0.0, 1e-9 * plain.samples(brickX(x))) << "x-brick " << x;  // prefix sums' rounding
+      EXPECT_LT(w.reach(brickX(x)), kHiddenReach) << "x-brick " << x;
+    }
+  }
+  {
+    // Up +x: bricks 0 and 1 (below, nothing in front that may hold 100) take
+    // all their samples; brick 2 the mean of exp(-sigma t) over its chord
+    // (64/3); brick 3 lies beyond the crossing: hidden.
+    const ResolvedCamera cam = orthoView(src->info(), {-200, 0, 0}, {0, 0, 1}, 64);
+    const ViewWork plain(*src, cam, 0.5, occupied), w(*src, cam, 0.5, occupied, {}, &att);
+    for (int64_t x = 0; x < 2; ++x) EXPECT_DOUBLE_EQ(w.samples(brickX(x)), plain.samples(brickX(x)));
+    const double tau = att.extinction[b2] * (2.0 * 32.0 / 3.0);
+    EXPECT_NEAR(w.samples(brickX(2)), plain.samples(brickX(2)) * (1.0 - std::exp(-tau)) / tau,
+                1e-9 * plain.samples(brickX(2)));
+    EXPECT_DOUBLE_EQ(w.reach(brickX(2)), 1.0);
+    EXPECT_NEAR(w.samples(brickX(3)), 0.0, 1e-9 * plain.samples(brickX(3)));
+    EXPECT_GT(plain.samples(brickX(3)), 0.0);
+    EXPECT_LT(w.reach(brickX(3)), kHiddenReach);
+  }
 }
 
 TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {

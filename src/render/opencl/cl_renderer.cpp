@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <memory>
 
@@ -127,17 +128,24 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   // What a view's work is estimated from, kept for later frames' cameras.
   std::vector<float> occupied;
   Attenuation att;
-  const bool attenuated = s.mode == RenderMode::Composite;
+  const bool attenuated = s.mode == RenderMode::Composite || s.mode == RenderMode::Iso;
   if (!blocks_only) {
     const std::vector<float> on_disk = brickBytesOnDisk(src);
     // The disk is timed only when some brick must come from it.
     if (!s.cost && std::any_of(on_disk.begin(), on_disk.end(), [](float f) { return f > 0.0f; }))
       pl.cost.read_byte_s = sourceDiskByteSeconds(src, pl.cost.read_byte_s);
     occupied = culling.occupied;
-    // Opacity stops rays in composite mode only (projections take every
-    // sample; an isosurface stops at its hit, which no transfer function says).
-    att.extinction = brickExtinction(src, empty, s.tf);
-    att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
+    // Opacity stops rays in composite mode, the first hit in iso mode
+    // (projections take every sample).
+    if (s.mode == RenderMode::Iso) {
+      att.extinction = brickIsoExtinction(src, empty, s.iso);
+      att.stop_depth = std::numeric_limits<double>::infinity();
+      brickIsoSides(src, empty, s.iso, &att.above, &att.below);
+      att.cell_chord = macroCellChord(v.spacing);
+    } else {
+      att.extinction = brickExtinction(src, empty, s.tf);
+      att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
+    }
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
                                       occupied, on_disk, attenuated ? &att : nullptr);
     pl.view = view.get();

@@ -501,8 +501,8 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   // footprint and can saturate rays; blocks nothing in front can hide are
   // read ahead at once. A resident block is not tested: casting it costs one
   // launch whose rays all return at once when it is hidden. In composite
-  // mode, neither is a block the cost model expects rays to reach (at least
-  // kHiddenReach of the light arrives at one of its bricks): waiting serialises its
+  // and iso mode, neither is a block the cost model expects rays to reach (at least
+  // kHiddenReach of the light, or of the rays, arrives at one of its bricks): waiting serialises its
   // read behind the blocks in front, and a large block's read then leaves
   // the device idle, for a test that would only say "visible".
   const size_t n = f.tasks.size();
@@ -514,7 +514,7 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
     if (!t.fetch) continue;
     // Rays are expected to reach it (by this frame's view where the model has one).
     const bool expected_visible =
-        !projection && s.mode == RenderMode::Composite &&
+        !projection && (s.mode == RenderMode::Composite || s.mode == RenderMode::Iso) &&
         (f.work.empty() ? plan.tree.leaves[size_t(t.leaf)].reach >= kHiddenReach : !f.work[size_t(t.leaf)].gated);
     // A projection's test waits for every earlier block that can raise
     // (lower) the frame over the footprint: the last one that overlaps it.
