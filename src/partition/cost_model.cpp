@@ -173,6 +173,9 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
     for (int a = 0; a < 3; ++a)
       c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
     if (c == bi) continue;
+    if (!att.region.empty() && !(c[0] >= att.region.lo[0] && c[0] < att.region.hi[0] && c[1] >= att.region.lo[1] &&
+                                 c[1] < att.region.hi[1] && c[2] >= att.region.lo[2] && c[2] < att.region.hi[2]))
+      break;  // another rank's region: nothing more in front that this frame holds
     const size_t ci = size_t(src.brickIndex(c));
     double sigma = double(att.extinction[ci]);
     if (side != 0) {

@@ -161,6 +161,10 @@ struct Attenuation {
   /// Beer-Lambert) rather than stopping at stop_depth.
   std::vector<float> above, below;
   double cell_chord = 1.0;  ///< a macro-cell's mean chord, world units
+  /// The bricks whose blocks this frame casts (an MPI rank's region; empty:
+  /// all): what lies outside is another rank's to composite, and stops no
+  /// ray of this frame.
+  Box3 region;
 };
 /// The depth past which an iso ray is taken as stopped (e^-30 of the rays).
 constexpr double kIsoOpaqueDepth = 30.0;

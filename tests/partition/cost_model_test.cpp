@@ -116,6 +116,16 @@ TEST(CostModel, EarlyTerminationStopsTheSamplesBehindAnOpaqueBrick) {
   const Box3 b3{{3, 0, 0}, {4, 2, 2}};
   EXPECT_NEAR(w.samples(b3), plain.samples(b3) * 10.0 / (1e6 * 2.0 * 32.0 / 3.0), 1e-9 * plain.samples(b3));
   EXPECT_GT(plain.samples(b3), 0.0);
+  // An MPI rank whose region is x-bricks 0..2 composites brick 3 elsewhere:
+  // nothing of its own frame stops its rays, so it takes what the faint
+  // bricks leave (stop depth 10 is never reached: 0.01 x 32 x 3 < 10).
+  att.region = Box3{{0, 0, 0}, {3, 2, 2}};
+  const ViewWork rank(*src, cam, 0.5, occupied, {}, &att);
+  for (int64_t x = 0; x < 3; ++x) {
+    const Box3 b{{x, 0, 0}, {x + 1, 2, 2}};
+    EXPECT_NEAR(rank.samples(b), plain.samples(b), 1e-9 * plain.samples(b)) << "x-brick " << x;
+    EXPECT_GT(rank.reach(b), kHiddenReach);
+  }
 }
 
 TEST(CostModel, BrickExtinctionIsTheTransferFunctionsAbsorption) {

@@ -146,6 +146,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       att.extinction = brickExtinction(src, empty, s.tf);
       att.stop_depth = -std::log1p(-double(s.terminationOpacity()));
     }
+    if (s.region) att.region = *s.region;
     view = std::make_unique<ViewWork>(src, resolveCamera(s.camera, v, s.width, s.height), s.stepFor(v.spacing),
                                       occupied, on_disk, attenuated ? &att : nullptr);
     pl.view = view.get();
