@@ -26,9 +26,10 @@
 // partition; --scene S keeps the scenes whose name
 // contains S (out of core). --stats FILE writes every frame's --stats JSON,
 // one line a frame, with its scene, partition and round (out of core also
-// its frame of the turntable).
+// its frame of the turntable). --iso V (out of core) renders every scene as
+// its shaded isosurface at V instead, with the cost model's iso hits.
 //   partition_compare [--size N] [--repeats R] [--quick] [--blocks] [--csv FILE] [--stats FILE]
-//                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--csv FILE] [--stats FILE]]
+//                     [--ooc DIR [--real FILE] [--frames F] [--scene S] [--iso V] [--csv FILE] [--stats FILE]]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,6 +37,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -218,10 +220,14 @@ std::unique_ptr<StoreSource> storeOf(const std::string& dir, const RegionReader&
 }
 
 /// The out-of-core comparison: each scene from disk, every partition, an
-/// F-frame turntable, cold page cache per partition.
+/// F-frame turntable, cold page cache per partition; with `iso`, every scene
+/// as its shaded isosurface at that value instead of composited.
 int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int frames, int repeats,
                  const std::string& csv_path, const std::string& only, bool print_rounds,
-                 std::FILE* stats_file) {
+                 std::FILE* stats_file, std::optional<double> iso) {
+  const auto setMode = [&iso](RenderSettings& s) {
+    if (iso) s.mode = RenderMode::Iso, s.iso = *iso, s.shading = true;
+  };
   DeviceContext dev;
   std::filesystem::create_directories(dir);
   struct OocScene {
@@ -252,6 +258,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
   std::printf("out of core: %s page cache; stores of 32^3 bricks; %d-frame turntable at 256x256; --host-mem a "
               "quarter of the store, --device-mem half; paired medians of %d rounds\n\n",
               cold ? "cold (dropped before each partition)" : "WARM (cannot drop caches)", frames, repeats);
+  if (iso) std::printf("every scene as its shaded isosurface at %g\n\n", *iso);
   // block err, frame err: the cold first frame's; tt: over the turntable's frames.
   std::printf("%-16s %-12s %7s %9s %12s %13s %13s %9s %9s %9s %9s %9s %9s %9s\n", "scene", "partition", "blocks",
               "first s", "turntable s", "bytes read", "uploaded", "frame pred", "blk meas", "block err", "frame err",
@@ -264,6 +271,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     RenderSettings s;
     s.width = s.height = 64;
     s.tf = scenes.front().tf;
+    setMode(s);
     StoreSource store(scenes.front().store->path());
     Renderer(std::vector<const BrickSource*>{&store}, dev, s).render(s.camera, nullptr);
   }
@@ -287,6 +295,7 @@ int runOutOfCore(const std::string& dir, const std::string& real, int64_t n, int
     s.partition = p;
     s.camera.azimuth = 35;
     s.camera.elevation = 25;
+    setMode(s);
     s.host_mem = std::max<uint64_t>(bytes / 4, 4u << 20);
     s.device_mem = std::max<uint64_t>(bytes / 2, 8u << 20);
     const std::vector<CameraSpec> cams = turntable(s.camera, frames);
@@ -398,6 +407,7 @@ static int compareMain(int argc, char** argv) {
   int repeats = 3, frames = 8, ooc_repeats = 1;
   bool print_blocks = false, quick = false;
   std::string ooc, real, csv, only, stats;
+  std::optional<double> iso;
   CLI::App app("The semi-adaptive partition against uniform blocks and an octree, side by side: in core, or with "
                "--ooc from stores on disk with a cold page cache.",
                "partition_compare");
@@ -411,6 +421,7 @@ static int compareMain(int argc, char** argv) {
   app.add_option("--ooc", ooc, "render from stores written under DIR (kept between runs)");
   app.add_option("--real", real, "with --ooc: also a real volume, converted once");
   app.add_option("--scene", only, "with --ooc: only the scenes whose name contains S");
+  app.add_option("--iso", iso, "with --ooc: render every scene as its shaded isosurface at V (uint8 values)");
   app.add_option("--csv", csv, "write the table as CSV");
   app.add_option("--stats", stats, "write every frame's --stats JSON, one line a frame");
   if (const auto stop = parseToolArgs(app, argc, argv)) return *stop;
@@ -426,7 +437,7 @@ static int compareMain(int argc, char** argv) {
   std::FILE* stats_file = stats.empty() ? nullptr : std::fopen(stats.c_str(), "w");
   if (!stats.empty() && !stats_file) throw InputError(fmt("--stats '", stats, "': cannot write"));
   if (!ooc.empty()) {
-    const int rc = runOutOfCore(ooc, real, n, frames, ooc_repeats, csv, only, print_blocks, stats_file);
+    const int rc = runOutOfCore(ooc, real, n, frames, ooc_repeats, csv, only, print_blocks, stats_file, iso);
     if (stats_file) std::fclose(stats_file);
     return rc;
   }
