@@ -170,6 +170,10 @@ struct Renderer::Impl {
   /// and the cast's (ray caster or projection).
   void warmUpCompositing();
   void warmUpCast();
+  /// The ray caster's arguments for a block of `blk` in `voxels`, drawn from a level of `level`'s info.
+  void setCastArgs(const ClvrCamera& cam, const ClvrBlock& blk, const cl::Memory& voxels, const VolumeInfo& level);
+  /// The 2D work-groups' edge: 8 where the device takes groups of 64.
+  size_t groupEdge() const { return dev.limits().max_work_group >= 64 ? 8 : 1; }
   bool cast_ready = false;
   void castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, const BlockCells& bc);
   /// Records the cost model's prediction and the events of a block just cast.
@@ -222,7 +226,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
 }
 
 void Renderer::Impl::warmUpCompositing() {
-  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+  const size_t local = groupEdge();
   const cl_int4 none{{0, 0, 0, 0}};
   const cl::NDRange group = coveringRange(0, 0, local), shape(local, local);
   composite.setArg(0, none);
@@ -244,6 +248,20 @@ void Renderer::Impl::warmUpCompositing() {
   q.finish();
 }
 
+void Renderer::Impl::setCastArgs(const ClvrCamera& cam, const ClvrBlock& blk, const cl::Memory& voxels,
+                                 const VolumeInfo& level) {
+  raycast.setArg(0, cam);
+  raycast.setArg(1, blk);
+  raycast.setArg(2, voxels);
+  raycast.setArg(3, tf.get());
+  raycast.setArg(4, frame.get());
+  raycast.setArg(5, macro.get());
+  raycast.setArg(6, block_image.get());
+  raycast.setArg(7, counters.get());
+  raycast.setArg(8, contributed.get());
+  raycast.setArg(9, shadeParams(s, level));
+}
+
 void Renderer::Impl::warmUpCast() {
   // Every work-item of an empty footprint returns before it reads a voxel.
   const ClvrCamera cam{};
@@ -256,17 +274,8 @@ void Renderer::Impl::warmUpCast() {
     projection->merge(Footprint{}, s.width, block_image.get(), frame.get(), nullptr);
     projection->testNeeded(cam, origin, origin, float(step), Footprint{}, 0.0f, frame.get(), visible.get(), 0);
   } else {
-    raycast.setArg(0, cam);
-    raycast.setArg(1, blk);
-    raycast.setArg(2, voxels);
-    raycast.setArg(3, tf.get());
-    raycast.setArg(4, frame.get());
-    raycast.setArg(5, macro.get());
-    raycast.setArg(6, block_image.get());
-    raycast.setArg(7, counters.get());
-    raycast.setArg(8, contributed.get());
-    raycast.setArg(9, shadeParams(s, src.info()));
-    const KernelLaunch launch = kernelLaunch(plan.kernel, 0, 0, dev.limits().max_work_group >= 64 ? 8 : 1);
+    setCastArgs(cam, blk, voxels, src.info());
+    const KernelLaunch launch = kernelLaunch(plan.kernel, 0, 0, groupEdge());
     dev.queue().enqueueNDRangeKernel(raycast, cl::NullRange, launch.global, launch.local);
   }
   dev.queue().finish();
@@ -379,7 +388,8 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool 
     fill.setArg(1, cl_int(s.width));
     fill.setArg(2, projection ? projection->emptyPixel() : cl_float4{{0.0f, 0.0f, 0.0f, 0.0f}});
     fill.setArg(3, frame.get());
-    q.enqueueNDRangeKernel(fill, cl::NullRange, coveringRange(size_t(window.w), size_t(window.h), 8), cl::NDRange(8, 8));
+    q.enqueueNDRangeKernel(fill, cl::NullRange, coveringRange(size_t(window.w), size_t(window.h), groupEdge()),
+                           cl::NDRange(groupEdge(), groupEdge()));
   }
   q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
   q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
@@ -655,18 +665,8 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
                      contributed.get(), &f.kernels.back());
     return;
   }
-  raycast.setArg(0, block_cam);
-  raycast.setArg(1, blk);
-  raycast.setArg(2, mem);
-  raycast.setArg(3, tf.get());
-  raycast.setArg(4, frame.get());
-  raycast.setArg(5, macro.get());
-  raycast.setArg(6, block_image.get());
-  raycast.setArg(7, counters.get());
-  raycast.setArg(8, contributed.get());
-  raycast.setArg(9, shadeParams(s, levels[size_t(t.level)]->info()));
-  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
-  const KernelLaunch launch = kernelLaunch(plan.kernel, t.fp.w, t.fp.h, local);
+  setCastArgs(block_cam, blk, mem, levels[size_t(t.level)]->info());
+  const KernelLaunch launch = kernelLaunch(plan.kernel, t.fp.w, t.fp.h, groupEdge());
   f.kernels.emplace_back();
   q.enqueueNDRangeKernel(raycast, cl::NullRange, launch.global, launch.local, nullptr, &f.kernels.back());
 }
@@ -677,7 +677,7 @@ void Renderer::Impl::compositeBlock(Frame& f, const BlockTask& t) {
     projection->merge(t.fp, s.width, block_image.get(), frame.get(), &f.composites.back());
     return;
   }
-  const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+  const size_t local = groupEdge();
   composite.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
   composite.setArg(1, cl_int(s.width));
   composite.setArg(2, block_image.get());
@@ -701,7 +701,7 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
     projection->testNeeded(block_cam, t.own_lo, t.own_hi, float(step), t.fp, t.bound, frame.get(), visible.get(),
                            int(k));
   } else {
-    const size_t local = dev.limits().max_work_group >= 64 ? 8 : 1;
+    const size_t local = groupEdge();
     occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
     occlusion.setArg(1, cl_int(s.width));
     occlusion.setArg(2, cl_float(s.terminationOpacity()));
