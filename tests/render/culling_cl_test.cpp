@@ -128,15 +128,15 @@ TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
   EXPECT_GT(test::meanAlpha(p.all), 0.99);
 }
 
-TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStillWait) {
-  // An opaque slab at x < 20 and, beyond it, small opaque beads in empty
-  // space, with the view-dependent cost model (fixed costs). Looking along
-  // +x, the blocks behind the slab are expected hidden (early termination
-  // stops rays in the slab), so they still wait for their occlusion test and
-  // are not read. Looking along -x, the slab lies behind the beads: their
-  // blocks can saturate a ray (a bead is opaque), so the slab's blocks could
-  // be hidden, but on average rays cross the beads' blocks, so the slab is
-  // read without waiting. Both images equal rendering everything.
+/// An opaque slab at x < 20 of a 128^3 volume and, beyond it, small opaque
+/// beads in empty space, rendered with `s` (its mode and transfer function)
+/// and the view-dependent cost model (fixed costs) from both sides. Looking
+/// along +x, the blocks behind the slab are expected hidden, so they still
+/// wait for their occlusion test and are not read. Looking along -x, the
+/// slab lies behind the beads: their blocks can stop a ray, so the slab's
+/// blocks could be hidden, but on average rays cross the beads' blocks, so
+/// the slab is read without waiting. Both images equal rendering everything.
+void expectHiddenBlocksWaitAndVisibleOnesDoNot(RenderSettings s) {
   VolumeInfo v;
   v.dims = {128, 128, 128};
   const auto field = [](double x, double y, double z) {
@@ -145,56 +145,6 @@ TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStil
     return std::sqrt(lattice(x) * lattice(x) + lattice(y) * lattice(y) + lattice(z) * lattice(z)) < 0.09 ? 1.0 : 0.0;
   };
   MemorySource src(sampleField(v, field), v, 32, 2);
-  RenderSettings s = test::baseSettings(64, 64);
-  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
-  s.block_cost_s = 0.0;
-  s.cost = CostModel{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-9, 1e-10};
-  s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
-  s.camera.up = glm::dvec3(0, 0, 1);
-  s.camera.ortho_half_height = 63.5;
-  s.device_mem = test::budgetForBlocks(src, s, 36 * 68 * 68 + 200);
-  const auto culledCount = [](const RenderStats& st, const char* why) {
-    return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0;
-  };
-
-  s.camera.eye = glm::dvec3(-400, 63.5, 63.5);  // the slab in front
-  Pair p = renderBoth(src, s);
-  std::printf("  slab in front: blocks %d, rendered %d, occluded %d, ungated %d\n", p.culled_stats.blocks_total,
-              p.culled_stats.blocks_rendered, culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_ungated);
-  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
-  EXPECT_GE(culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_total / 2);
-  EXPECT_EQ(p.culled_stats.blocks_ungated, 0);
-
-  s.camera.eye = glm::dvec3(527, 63.5, 63.5);  // the slab behind
-  p = renderBoth(src, s);
-  std::printf("  slab behind: blocks %d, rendered %d, occluded %d, ungated %d\n", p.culled_stats.blocks_total,
-              p.culled_stats.blocks_rendered, culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_ungated);
-  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
-  EXPECT_EQ(culledCount(p.culled_stats, "occluded"), 0);
-  EXPECT_GE(p.culled_stats.blocks_ungated, p.culled_stats.blocks_rendered / 2);
-}
-
-TEST(Culling, IsoBlocksTheModelExpectsRaysToReachAreReadWithoutWaitingAndHiddenOnesStillWait) {
-  // The scene of the test above in iso mode (value 128): the slab is wholly
-  // above the value and the space around the beads below, so every ray that
-  // meets the slab's face hits it. Looking along +x, the blocks behind the
-  // slab are expected hidden (a ray reaching them has crossed the value);
-  // they wait for their occlusion test and are not read. Looking along -x,
-  // the beads' blocks hold a hit for few rays, so the slab's blocks are read
-  // without waiting (before iso mode had an estimate of its hits, every
-  // block behind another waited). Both images equal rendering everything.
-  VolumeInfo v;
-  v.dims = {128, 128, 128};
-  const auto field = [](double x, double y, double z) {
-    if (x < -1.0 + 2.0 * 20 / 127) return 1.0;
-    const auto lattice = [](double c) { return c - 0.5 * std::round(2.0 * c); };
-    return std::sqrt(lattice(x) * lattice(x) + lattice(y) * lattice(y) + lattice(z) * lattice(z)) < 0.09 ? 1.0 : 0.0;
-  };
-  MemorySource src(sampleField(v, field), v, 32, 2);
-  RenderSettings s = test::baseSettings(64, 64);
-  s.mode = RenderMode::Iso;
-  s.iso = 128.0;
-  s.tf.points = {{0, 0.8, 0.7, 0.6, 1.0}, {255, 0.8, 0.7, 0.6, 1.0}};
   s.block_cost_s = 0.0;
   s.cost = CostModel{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-9, 1e-10};
   s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
@@ -212,7 +162,7 @@ TEST(Culling, IsoBlocksTheModelExpectsRaysToReachAreReadWithoutWaitingAndHiddenO
               p.culled_stats.blocks_ungated, (unsigned long long)p.culled_stats.bytes_read,
               (unsigned long long)p.all_stats.bytes_read);
   EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
-  EXPECT_GT(test::meanAlpha(p.all), 0.99) << "every ray hits the slab";
+  EXPECT_GT(test::meanAlpha(p.all), 0.99) << "every ray stops in the slab";
   EXPECT_GE(culledCount(p.culled_stats, "occluded"), p.culled_stats.blocks_total / 2);
   EXPECT_EQ(p.culled_stats.blocks_ungated, 0);
 
@@ -223,6 +173,25 @@ TEST(Culling, IsoBlocksTheModelExpectsRaysToReachAreReadWithoutWaitingAndHiddenO
   EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
   EXPECT_EQ(culledCount(p.culled_stats, "occluded"), 0);
   EXPECT_GE(p.culled_stats.blocks_ungated, p.culled_stats.blocks_rendered / 2);
+}
+
+TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStillWait) {
+  // Composite: early termination stops rays in the slab, and a bead is opaque.
+  RenderSettings s = test::baseSettings(64, 64);
+  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+  expectHiddenBlocksWaitAndVisibleOnesDoNot(s);
+}
+
+TEST(Culling, IsoBlocksTheModelExpectsRaysToReachAreReadWithoutWaitingAndHiddenOnesStillWait) {
+  // Iso mode at 128: the slab lies wholly above the value and the space
+  // around the beads below, so a ray reaching the blocks behind the slab
+  // has crossed the value (the model's iso hits). Before iso mode had an
+  // estimate of its hits, every block behind another waited.
+  RenderSettings s = test::baseSettings(64, 64);
+  s.mode = RenderMode::Iso;
+  s.iso = 128.0;
+  s.tf.points = {{0, 0.8, 0.7, 0.6, 1.0}, {255, 0.8, 0.7, 0.6, 1.0}};
+  expectHiddenBlocksWaitAndVisibleOnesDoNot(s);
 }
 
 TEST(Culling, BlocksOutsideTheViewAreNeverRead) {
