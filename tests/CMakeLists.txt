@@ -128,9 +128,10 @@ if(CLVR_BUILD_TOOLS)
   # must render every scene, and --stats keeps one line per in-core frame
   # (3 scenes x 4 partitions x 1 round), each with its blocks' predictions;
   # out of core every CSV row has its 16 fields, and a partition counted as
-  # rendering the semi-adaptive blocks has as many blocks as it.
+  # rendering the semi-adaptive blocks has as many blocks as it; the same in
+  # iso mode (--iso, which without --ooc is an error).
   add_test(NAME PartitionCompare.QuickRunsInCoreAndOutOfCore
-    COMMAND sh -c "$<TARGET_FILE:partition_compare> --quick --stats pc.jsonl > pc.txt && test $(grep -c '\"frame_predicted_s\"' pc.jsonl) -eq 12 && test $(wc -l < pc.jsonl) -eq 12 && $<TARGET_FILE:partition_compare> --quick --ooc pc-ooc --csv pc-ooc.csv > pc-ooc.txt && cat pc.txt pc-ooc.txt && test $(grep -c ',' pc-ooc.csv) -eq 16 && ! grep -q 'too small' pc-ooc.txt && awk -F, 'NR == 1 { next } NF != 16 { exit 1 } $2 == \"semi\" { s[$1] = $3; next } $16 > 0 && s[$1] != $3 { exit 1 }' pc-ooc.csv"
+    COMMAND sh -c "$<TARGET_FILE:partition_compare> --quick --stats pc.jsonl > pc.txt && test $(grep -c '\"frame_predicted_s\"' pc.jsonl) -eq 12 && test $(wc -l < pc.jsonl) -eq 12 && for iso in '' '--iso 100'; do $<TARGET_FILE:partition_compare> --quick --ooc pc-ooc $iso --csv pc-ooc.csv > pc-ooc.txt && cat pc.txt pc-ooc.txt && test $(grep -c ',' pc-ooc.csv) -eq 16 && ! grep -q 'too small' pc-ooc.txt && awk -F, 'NR == 1 { next } NF != 16 { exit 1 } $2 == \"semi\" { s[$1] = $3; next } $16 > 0 && s[$1] != $3 { exit 1 }' pc-ooc.csv || exit 1; done && grep -q 'isosurface at 100' pc-ooc.txt && ! $<TARGET_FILE:partition_compare> --iso 100 2>/dev/null"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(PartitionCompare.QuickRunsInCoreAndOutOfCore PROPERTIES LABELS opencl)
 endif()

@@ -431,6 +431,8 @@ static int compareMain(int argc, char** argv) {
     if (!frames_given->count()) frames = 2;
   }
   if (repeats_given->count()) ooc_repeats = repeats;
+  for (const auto& [given, flag] : {std::pair{!real.empty(), "--real"}, {!only.empty(), "--scene"}, {iso.has_value(), "--iso"}})
+    if (given && ooc.empty()) throw InputError(fmt(flag, " is for the out-of-core comparison: give --ooc DIR too"));
   // Before any store is written under DIR: a missing real volume stops the run at once.
   if (!real.empty() && !std::filesystem::is_regular_file(real))
     throw InputError(fmt("--real '", real, "': no such file"));
