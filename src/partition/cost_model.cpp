@@ -136,6 +136,12 @@ double boxSamples(const ResolvedCamera& cam, double step, const glm::dvec3& lo, 
                   : all * onScreenFraction(r, cam.width, cam.height);
 }
 
+bool inBox(const Box3& b, const Index3& c) {
+  for (int a = 0; a < 3; ++a)
+    if (c[a] < b.lo[a] || c[a] >= b.hi[a]) return false;
+  return true;
+}
+
 /// The share of brick `i`'s samples that rays take before they stop (see
 /// ViewWork): 1 without attenuation.
 /// `front` receives the optical depth between the brick and the eye (at
@@ -153,7 +159,10 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
   // Iso mode: the side of the value the brick's cells mostly lie on (0:
   // neither), which a ray reaching them has not left.
   const bool iso = !att.above.empty();
-  const int side = !iso ? 0 : att.above[size_t(i)] > att.below[size_t(i)] ? 1 : att.below[size_t(i)] > att.above[size_t(i)] ? -1 : 0;
+  const int side = !iso                                        ? 0
+                   : att.above[size_t(i)] > att.below[size_t(i)] ? 1
+                   : att.below[size_t(i)] > att.above[size_t(i)] ? -1
+                                                                 : 0;
   // Mean chord of a box, 4 V / S (Cauchy): the depth a random ray travels in it.
   const double chord = 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x));
   const glm::dvec3 centre = 0.5 * (lo + hi);
@@ -173,9 +182,7 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
     for (int a = 0; a < 3; ++a)
       c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
     if (c == bi) continue;
-    if (!att.region.empty() && !(c[0] >= att.region.lo[0] && c[0] < att.region.hi[0] && c[1] >= att.region.lo[1] &&
-                                 c[1] < att.region.hi[1] && c[2] >= att.region.lo[2] && c[2] < att.region.hi[2]))
-      break;  // another rank's region: nothing more in front that this frame holds
+    if (!att.region.empty() && !inBox(att.region, c)) break;  // another rank's region: nothing in front of ours
     const size_t ci = size_t(src.brickIndex(c));
     double sigma = double(att.extinction[ci]);
     if (side != 0) {

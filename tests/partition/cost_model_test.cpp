@@ -206,7 +206,8 @@ TEST(CostModel, IsoRaysStopWhereTheyCrossTheValue) {
     EXPECT_DOUBLE_EQ(w.samples(brickX(3)), plain.samples(brickX(3)));
     EXPECT_DOUBLE_EQ(w.reach(brickX(3)), 1.0);
     for (int64_t x = 0; x < 3; ++x) {
-      EXPECT_NEAR(w.samples(brickX(x)), 0.0, 1e-9 * plain.samples(brickX(x))) << "x-brick " << x;  // prefix sums' rounding
+      // Near, not equal: the prefix sums round.
+      EXPECT_NEAR(w.samples(brickX(x)), 0.0, 1e-9 * plain.samples(brickX(x))) << "x-brick " << x;
       EXPECT_LT(w.reach(brickX(x)), kHiddenReach) << "x-brick " << x;
     }
   }

@@ -70,7 +70,8 @@ std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter
 size_t roundUpToMultiple(size_t v, size_t m) { return (v + m - 1) / m * m; }
 
 cl::NDRange coveringRange(size_t w, size_t h, size_t local) {
-  return cl::NDRange(roundUpToMultiple(std::max<size_t>(w, 1), local), roundUpToMultiple(std::max<size_t>(h, 1), local));
+  return cl::NDRange(roundUpToMultiple(std::max<size_t>(w, 1), local),
+                     roundUpToMultiple(std::max<size_t>(h, 1), local));
 }
 
 uint64_t maxBlockVoxels(KernelVariant v) { return v == KernelVariant::Cpu ? (uint64_t(1) << 31) - 1 : ~uint64_t(0); }

@@ -170,7 +170,8 @@ struct Renderer::Impl {
   /// and the cast's (ray caster or projection).
   void warmUpCompositing();
   void warmUpCast();
-  /// The ray caster's arguments for a block of `blk` in `voxels`, drawn from a level of `level`'s info.
+  /// Sets the ray caster's arguments for block `blk` in `voxels`, drawn
+  /// from the level whose info is `level`.
   void setCastArgs(const ClvrCamera& cam, const ClvrBlock& blk, const cl::Memory& voxels, const VolumeInfo& level);
   /// The 2D work-groups' edge: 8 where the device takes groups of 64.
   size_t groupEdge() const { return dev.limits().max_work_group >= 64 ? 8 : 1; }
@@ -511,10 +512,11 @@ void Renderer::Impl::gateOcclusion(Frame& f) {
   // footprint and can saturate rays; blocks nothing in front can hide are
   // read ahead at once. A resident block is not tested: casting it costs one
   // launch whose rays all return at once when it is hidden. In composite
-  // and iso mode, neither is a block the cost model expects rays to reach (at least
-  // kHiddenReach of the light, or of the rays, arrives at one of its bricks): waiting serialises its
-  // read behind the blocks in front, and a large block's read then leaves
-  // the device idle, for a test that would only say "visible".
+  // and iso mode, neither is a block the cost model expects rays to reach
+  // (at least kHiddenReach of the light, or of the rays, arrives at one of
+  // its bricks): waiting serialises its read behind the blocks in front,
+  // and a large block's read then leaves the device idle, for a test that
+  // would only say "visible".
   const size_t n = f.tasks.size();
   f.tests_after.assign(n, {});
   f.visible.assign(n, 0);
