@@ -4,6 +4,7 @@ against the bytes it read: out of core (--ooc) the cold first frame and the
 8-frame turntable, in core the frame's median time.
 
     /usr/bin/python3 tools/plot_partition.py docs/partition_ooc.csv docs/partition_ooc.png
+    /usr/bin/python3 tools/plot_partition.py docs/partition_ooc_iso.csv docs/partition_ooc_iso.png
     /usr/bin/python3 tools/plot_partition.py docs/partition_incore.csv docs/partition_incore.png
 """
 import csv
