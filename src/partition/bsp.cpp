@@ -28,15 +28,14 @@ BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const
     w.skipped = limits.view->skipped(bricks);
     w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
     w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
-    // Reads: one per run of bricks contiguous in the store's file (bricks
-    // are stored x fastest, then y, then z), for the share of them on disk.
-    if (const double on_disk = limits.view->diskReads(bricks); on_disk > 0.0) {
-      const Index3 g = src.brickGrid();
-      const double runs = bricks.extent(0) < g[0]   ? double(bricks.extent(1) * bricks.extent(2))
-                          : bricks.extent(1) < g[1] ? double(bricks.extent(2))
-                                                    : 1.0;
-      w.disk_reads = runs * on_disk / double(bricks.count());
-    }
+    // Reads: one a block, for the share of its bricks on disk. A block's
+    // bricks are hinted to the source together (BrickSource::willNeed), so
+    // the disk queues all their runs at once and the block waits one
+    // latency, not one per run: counted per run of bricks contiguous in the
+    // file, Marschner-Lobb's 8 cubes (16 runs each) were priced 3.4 ms a
+    // cold frame over 8 full-width slabs (1-3 runs) and read 1.4 ms faster.
+    if (const double on_disk = limits.view->diskReads(bricks); on_disk > 0.0)
+      w.disk_reads = on_disk / double(bricks.count());
   }
   return w;
 }

@@ -7,7 +7,7 @@
 // + bytes_read * read_byte_s       bytes read from disk
 // + bytes_cached * cache_byte_s    bytes read from the page cache
 // + bytes_uploaded * upload_byte_s bytes copied to the device
-// + disk_reads * read_op_s         reads from disk: runs of bricks contiguous in the file (latency)
+// + disk_reads * read_op_s         reads from disk: one a block, its bricks hinted together (latency)
 // and the per-view estimate of a block's work that the terms multiply. The
 // BSP (bsp.h) chooses its planes and its number of blocks by this cost.
 #pragma once
@@ -54,7 +54,7 @@ struct BlockWork {
   uint64_t bytes_read = 0;    ///< from disk
   uint64_t bytes_cached = 0;  ///< from the page cache
   uint64_t bytes_uploaded = 0;
-  double disk_reads = 0.0;    ///< runs of contiguous bricks read from disk (x-rows, merged where the block spans the grid)
+  double disk_reads = 0.0;    ///< reads from disk: the share of the block's bricks on disk (one read a block)
   /// Its read waits for the block in front to be cast (and tested for
   /// occlusion): the model expects it hidden (reach below kHiddenReach).
   bool gated = false;

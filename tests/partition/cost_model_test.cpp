@@ -340,12 +340,12 @@ TEST(CostModel, DiskBricksCountOneReadEachAndTheirBytesOnDisk) {
   EXPECT_DOUBLE_EQ(w.diskReads(Box3{{2, 0, 0}, src->brickGrid()}), 0.0);
   PartitionLimits lim{uint64_t(1) << 30, {1 << 20, 1 << 20, 1 << 20}};
   lim.view = &w;
-  // Reads are runs of bricks contiguous in the file (x fastest): bricks 0
-  // and 1 are one run; the 2 x 2 x 2 box's four x-rows are four runs, for
-  // the 2 of its 8 bricks on disk; the whole grid is one run.
+  // One read a block (its bricks are hinted together), for the share of its
+  // bricks on disk: bricks 0 and 1 both; 2 of the 2 x 2 x 2 box's 8 (four
+  // x-rows in the file, still one read); 2 of the whole grid's.
   EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 1, 1}}).disk_reads, 1.0);
-  EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 2, 2}}).disk_reads, 4.0 * 2.0 / 8.0);
-  EXPECT_DOUBLE_EQ(blockWork(*src, lim, all).disk_reads, 1.0 * 2.0 / double(all.count()));
+  EXPECT_DOUBLE_EQ(blockWork(*src, lim, Box3{{0, 0, 0}, {2, 2, 2}}).disk_reads, 2.0 / 8.0);
+  EXPECT_DOUBLE_EQ(blockWork(*src, lim, all).disk_reads, 2.0 / double(all.count()));
 }
 
 TEST(CostModel, ConstantBricksAreNeitherReadNorPricedForReading) {
