@@ -77,7 +77,7 @@ static cl::ImageFormat imageFormat(DType t) {
   return {CL_R, CL_FLOAT};
 }
 
-cl::Memory placeholderBlockMemory(DeviceContext& dev, Storage s, DType t) {
+cl::Memory oneVoxelBlockMemory(DeviceContext& dev, Storage s, DType t) {
   if (s == Storage::Image) return cl::Image3D(dev.context(), CL_MEM_READ_ONLY, imageFormat(t), 1, 1, 1);
   return cl::Buffer(dev.context(), CL_MEM_READ_ONLY, size_t(dtypeBytes(t) + kBufferSlotPadding));
 }

@@ -77,7 +77,7 @@ uint64_t slotBytes(Storage s, DType t, const SlotShape& shape);
 constexpr uint64_t kBufferSlotPadding = 4;
 /// A one-voxel block memory of `s` and `t`, for a kernel launch that reads
 /// no voxel (a launch on an empty footprint, made to build the kernel).
-cl::Memory placeholderBlockMemory(DeviceContext& dev, Storage s, DType t);
+cl::Memory oneVoxelBlockMemory(DeviceContext& dev, Storage s, DType t);
 
 /// A pool of up to `max_slots` slots of one shape. Slots are created on first
 /// need and then reused: creating a device object costs ~50x more than

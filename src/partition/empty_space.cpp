@@ -45,6 +45,12 @@ std::vector<float> keptCellFraction(const BrickSource& src, const std::vector<ui
   return f;
 }
 
+/// Whether a macro-cell of range (lo, hi) may hold `iso` (rangeExcludesIso).
+struct MayHoldIso {
+  double iso;
+  bool operator()(float lo, float hi) const { return !rangeExcludesIso(lo, hi, iso); }
+};
+
 }  // namespace
 
 std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, const TfTable& table) {
@@ -53,7 +59,7 @@ std::vector<float> brickOccupancy(const BrickSource& src, const std::vector<uint
 }
 
 std::vector<float> brickIsoOccupancy(const BrickSource& src, const std::vector<uint8_t>& empty, double iso) {
-  return keptCellFraction(src, empty, [iso](float lo, float hi) { return !rangeExcludesIso(lo, hi, iso); });
+  return keptCellFraction(src, empty, MayHoldIso{iso});
 }
 
 double macroCellChord(const glm::dvec3& spacing) {
@@ -63,8 +69,7 @@ double macroCellChord(const glm::dvec3& spacing) {
 
 std::vector<float> brickIsoExtinction(const BrickSource& src, const std::vector<uint8_t>& empty, double iso) {
   const double per_world = -std::log(kIsoCellPass) / macroCellChord(src.info().spacing);
-  std::vector<float> f = keptCellFraction(
-      src, empty, [iso](float lo, float hi) { return !rangeExcludesIso(lo, hi, iso); }, 0.0f);
+  std::vector<float> f = keptCellFraction(src, empty, MayHoldIso{iso}, 0.0f);
   for (float& x : f) x = float(double(x) * per_world);
   return f;
 }

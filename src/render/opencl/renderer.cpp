@@ -267,7 +267,7 @@ void Renderer::Impl::warmUpCast() {
   // Every work-item of an empty footprint returns before it reads a voxel.
   const ClvrCamera cam{};
   const ClvrBlock blk{};
-  cl::Memory voxels = placeholderBlockMemory(dev, plan.storage, src.info().dtype);
+  cl::Memory voxels = oneVoxelBlockMemory(dev, plan.storage, src.info().dtype);
   if (projection) {
     const float origin[3] = {0.0f, 0.0f, 0.0f};
     projection->cast(cam, blk, voxels, 0.0f, frame.get(), macro.get(), block_image.get(), counters.get(),
