@@ -91,7 +91,8 @@ std::vector<double> brickCosts(const BrickSource& src, const PartitionLimits& li
         const BlockWork w = blockWork(src, limits, Box3{{x, y, z}, {x + 1, y + 1, z + 1}});
         // The additive terms only: a block's fixed and per-ray costs belong
         // to the blocks each rank's own BSP makes, not to bricks.
-        out[i] = w.samples * c.sample_s + w.skipped * c.skip_s + double(w.bytes_read) * c.read_byte_s +
+        out[i] = w.samples * c.sample_s + w.skipped * c.skip_s + w.hits * c.hit_s +
+                 double(w.bytes_read) * c.read_byte_s +
                  double(w.bytes_cached) * c.cache_byte_s + double(w.bytes_uploaded) * c.upload_byte_s +
                  w.disk_reads * c.read_op_s;
       }

@@ -26,6 +26,7 @@ BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const
     w.rays = limits.view->rays(bricks);
     w.samples = limits.view->samples(bricks);
     w.skipped = limits.view->skipped(bricks);
+    w.hits = limits.view->hits(bricks);
     w.bytes_read = uint64_t(limits.view->diskBytes(bricks));
     w.bytes_cached = uint64_t(limits.view->cachedBytes(bricks));
     // Reads: one a block, for the share of its bricks on disk. A block's

@@ -56,9 +56,9 @@ std::vector<CastSample> probeCastSamples(const CostModel& probe) {
 
 namespace {
 
-constexpr int kTerms = 4;
+constexpr int kTerms = 5;
 
-std::array<double, kTerms> columns(const CastSample& r) { return {1.0, r.rays, r.samples, r.skipped}; }
+std::array<double, kTerms> columns(const CastSample& r) { return {1.0, r.rays, r.samples, r.skipped, r.hits}; }
 
 /// Solves the k x k system a x = b in place (Gaussian elimination, partial
 /// pivoting); false when a pivot is negligible (the chosen terms are not
@@ -117,7 +117,7 @@ NormalEquations normalEquations(const std::vector<const CastSample*>& rows, cons
 
 /// The non-negative least-squares fit from its normal equations: the
 /// least-squares fit on every subset of the terms (the others held at
-/// zero), the best of those whose terms are all non-negative. Exact, and 15
+/// zero), the best of those whose terms are all non-negative. Exact, and 31
 /// small solves. Empty when no subset is determined and non-negative.
 std::optional<std::array<double, kTerms>> nonNegativeFit(const NormalEquations& n,
                                                          const std::array<double, kTerms>& scale) {
@@ -220,7 +220,7 @@ bool fitCastTerms(const std::vector<CastSample>& all, CostModel& c) {
       },
       [](const std::array<double, kTerms>& t, const CastSample& r) { return predicted(t, r); });
   if (!fit) return false;
-  c.block_s = (*fit)[0], c.ray_s = (*fit)[1], c.sample_s = (*fit)[2], c.skip_s = (*fit)[3];
+  c.block_s = (*fit)[0], c.ray_s = (*fit)[1], c.sample_s = (*fit)[2], c.skip_s = (*fit)[3], c.hit_s = (*fit)[4];
   return true;
 }
 
@@ -290,18 +290,19 @@ bool fitFrameTerms(const std::vector<FrameSample>& all, CostModel& c) {
 
 namespace {
 
-/// The rows of `j` that are `width` non-negative numbers, or `width` - 1 (a
-/// history written before rows had weights: weight 1 is appended).
-std::vector<std::vector<double>> numberRows(const nlohmann::json& j, size_t width) {
+/// The rows of `j` that are `width` non-negative numbers, or up to
+/// tail.size() fewer (a history written before its last columns, weights
+/// and hits, existed): the missing columns take tail's last values.
+std::vector<std::vector<double>> numberRows(const nlohmann::json& j, size_t width, const std::vector<double>& tail) {
   std::vector<std::vector<double>> rows;
   if (!j.is_array()) return rows;
   for (const nlohmann::json& r : j) {
-    if (!r.is_array() || (r.size() != width && r.size() != width - 1)) continue;
+    if (!r.is_array() || r.size() > width || r.size() + tail.size() < width) continue;
     std::vector<double> v;
     for (const nlohmann::json& x : r)
       if (x.is_number() && x.get<double>() >= 0.0) v.push_back(x.get<double>());
     if (v.size() != r.size()) continue;
-    if (v.size() == width - 1) v.push_back(1.0);
+    while (v.size() < width) v.push_back(tail[tail.size() - (width - v.size())]);
     rows.push_back(v);
   }
   return rows;
@@ -311,13 +312,13 @@ std::vector<std::vector<double>> numberRows(const nlohmann::json& j, size_t widt
 
 nlohmann::json castHistoryJson(const std::vector<CastSample>& history) {
   nlohmann::json rows = nlohmann::json::array();
-  for (const CastSample& r : history) rows.push_back({r.rays, r.samples, r.skipped, r.seconds, r.weight});
+  for (const CastSample& r : history) rows.push_back({r.rays, r.samples, r.skipped, r.seconds, r.weight, r.hits});
   return rows;
 }
 
 std::vector<CastSample> castHistoryFromJson(const nlohmann::json& j) {
   std::vector<CastSample> rows;
-  for (const auto& v : numberRows(j, 5)) rows.push_back({v[0], v[1], v[2], v[3], v[4]});
+  for (const auto& v : numberRows(j, 6, {1.0, 0.0})) rows.push_back({v[0], v[1], v[2], v[3], v[4], v[5]});
   return rows;
 }
 
@@ -329,7 +330,7 @@ nlohmann::json frameHistoryJson(const std::vector<FrameSample>& history) {
 
 std::vector<FrameSample> frameHistoryFromJson(const nlohmann::json& j) {
   std::vector<FrameSample> rows;
-  for (const auto& v : numberRows(j, 4)) rows.push_back({v[0], v[1], v[2], v[3]});
+  for (const auto& v : numberRows(j, 4, {1.0})) rows.push_back({v[0], v[1], v[2], v[3]});
   return rows;
 }
 

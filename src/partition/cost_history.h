@@ -25,6 +25,7 @@ struct CastSample {
   double rays = 0.0, samples = 0.0, skipped = 0.0;
   double seconds = 0.0;
   double weight = 1.0;
+  double hits = 0.0;  ///< predicted isosurface hits (iso mode)
 };
 
 /// The newest blocks the fit keeps, by weight (512 full blocks' worth, and
@@ -72,9 +73,11 @@ struct LogErrorRow {
 };
 LogErrorRow logErrorRow(double seconds, double predicted);
 
-/// Sets `c`'s block_s, ray_s, sample_s and skip_s to the non-negative fit,
-/// in squared log error (each row weighted by its weight), of seconds =
-/// block_s + rays ray_s + samples sample_s + skipped skip_s over `rows`.
+/// Sets `c`'s block_s, ray_s, sample_s, skip_s and hit_s to the
+/// non-negative fit, in squared log error (each row weighted by its
+/// weight), of seconds = block_s + rays ray_s + samples sample_s + skipped
+/// skip_s + hits hit_s over `rows`. Rows without hits (composite modes)
+/// leave hit_s at 0.
 /// False (c unchanged) when no non-negative set of terms fits.
 bool fitCastTerms(const std::vector<CastSample>& rows, CostModel& c);
 
@@ -113,9 +116,9 @@ double frameWeight(double variable_s);
 /// possible overlap determine both.
 bool fitFrameTerms(const std::vector<FrameSample>& frames, CostModel& c);
 
-/// The histories as JSON rows [rays, samples, skipped, seconds, weight] and
-/// back (rows of four numbers have weight 1; rows that are not four or five
-/// non-negative numbers are dropped).
+/// The histories as JSON rows [rays, samples, skipped, seconds, weight,
+/// hits] and back (rows of four numbers have weight 1, of four or five no
+/// hits; rows that are not four to six non-negative numbers are dropped).
 nlohmann::json castHistoryJson(const std::vector<CastSample>& history);
 std::vector<CastSample> castHistoryFromJson(const nlohmann::json& j);
 /// ... and [serial, possible, seconds, weight].

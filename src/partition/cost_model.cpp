@@ -2,6 +2,7 @@
 #include "partition/cost_model.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -16,7 +17,7 @@ double readSeconds(const CostModel& c, const BlockWork& w) {
 }
 
 double castSeconds(const CostModel& c, const BlockWork& w) {
-  return c.block_s + w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s +
+  return c.block_s + w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s + w.hits * c.hit_s +
          double(w.bytes_uploaded) * c.upload_byte_s;
 }
 
@@ -83,16 +84,19 @@ double pipelinedSeconds(const CostModel& c, const std::vector<BlockWork>& in_cas
 
 nlohmann::json costModelJson(const CostModel& c) {
   return {{"block_s", c.block_s},         {"ray_s", c.ray_s},           {"sample_s", c.sample_s},
-          {"skip_s", c.skip_s},           {"read_byte_s", c.read_byte_s}, {"cache_byte_s", c.cache_byte_s},
+          {"skip_s", c.skip_s},           {"hit_s", c.hit_s},           {"read_byte_s", c.read_byte_s},
+          {"cache_byte_s", c.cache_byte_s},
           {"upload_byte_s", c.upload_byte_s}, {"read_op_s", c.read_op_s}, {"overlap", c.overlap}, {"frame_s", c.frame_s}};
 }
 
 CostModel costModelFromJson(const nlohmann::json& j) {
-  // read_op_s, overlap and frame_s came later: models cached before them have none.
-  return CostModel{j.at("block_s"),       j.at("ray_s"),        j.at("sample_s"),
-                   j.at("skip_s"),        j.at("read_byte_s"),  j.at("cache_byte_s"),
-                   j.at("upload_byte_s"), j.value("read_op_s", 0.0), j.value("overlap", 0.5),
-                   j.value("frame_s", 0.0)};
+  // hit_s, read_op_s, overlap and frame_s came later: models cached before them have none.
+  CostModel c;
+  c.block_s = j.at("block_s"), c.ray_s = j.at("ray_s"), c.sample_s = j.at("sample_s"), c.skip_s = j.at("skip_s");
+  c.hit_s = j.value("hit_s", 0.0);
+  c.read_byte_s = j.at("read_byte_s"), c.cache_byte_s = j.at("cache_byte_s"), c.upload_byte_s = j.at("upload_byte_s");
+  c.read_op_s = j.value("read_op_s", 0.0), c.overlap = j.value("overlap", 0.5), c.frame_s = j.value("frame_s", 0.0);
+  return c;
 }
 
 void ownedWorldBox(const BrickSource& src, const Box3& bricks, glm::dvec3& lo, glm::dvec3& hi) {
@@ -204,42 +208,109 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
 
 }  // namespace
 
+namespace {
+
+/// The brick behind brick `bi` seen from the camera (the first other brick
+/// along the ray from the eye through its centre), or -1 where that ray
+/// leaves the volume (or an MPI rank's `region`) first.
+int64_t brickBehind(const BrickSource& src, const ResolvedCamera& cam, const Index3& bi, const Box3& region) {
+  const VolumeInfo& v = src.info();
+  glm::dvec3 lo, hi;
+  ownedWorldBox(src, Box3{bi, {bi[0] + 1, bi[1] + 1, bi[2] + 1}}, lo, hi);
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const glm::dvec3 away = cam.ortho() ? cam.forward : centre - cam.eye;
+  if (!(glm::length(away) > 0.0)) return -1;
+  const glm::dvec3 dir = glm::normalize(away);
+  const double h = 0.5 * double(src.brickSize()) * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+  glm::dvec3 vhi;
+  for (int a = 0; a < 3; ++a) vhi[a] = v.origin[a] + double(v.dims[a] - 1) * v.spacing[a];
+  const Index3 g = src.brickGrid();
+  for (double t = h; t < 4.0 * double(src.brickSize()) * glm::length(v.spacing); t += h) {
+    const glm::dvec3 p = centre + t * dir;
+    if (glm::any(glm::lessThan(p, v.origin)) || glm::any(glm::greaterThan(p, vhi))) return -1;
+    Index3 c;
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
+    if (c == bi) continue;
+    if (!region.empty() && !inBox(region, c)) return -1;
+    return src.brickIndex(c);
+  }
+  return -1;
+}
+
+}  // namespace
+
 ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double step, const std::vector<float>& occupied,
                    const std::vector<float>& on_disk, const Attenuation* attenuation)
     : src_(src), cam_(cam), grid_(src.brickGrid()), attenuated_(attenuation != nullptr) {
   const Index3 g = grid_;
-  CLVR_CHECK(occupied.empty() || int64_t(occupied.size()) == g[0] * g[1] * g[2]);
-  CLVR_CHECK(!attenuation || int64_t(attenuation->extinction.size()) == g[0] * g[1] * g[2]);
-  CLVR_CHECK(on_disk.empty() || int64_t(on_disk.size()) == g[0] * g[1] * g[2]);
+  const size_t bricks = size_t(g[0] * g[1] * g[2]);
+  CLVR_CHECK(occupied.empty() || occupied.size() == bricks);
+  CLVR_CHECK(!attenuation || attenuation->extinction.size() == bricks);
+  CLVR_CHECK(on_disk.empty() || on_disk.size() == bricks);
+  const bool iso = attenuation && !attenuation->above.empty();
+  arrive_.assign(bricks, 1.0f);
+  // Each brick's own figures first (iso hits need the light that reaches
+  // the brick behind), then their prefix sums.
+  std::vector<std::array<double, 6>> own(bricks);  // taken, skipped, hits, disk, cached, reads
+  std::vector<double> rays(bricks, 0.0);           // through the brick: samples x step / mean chord
+  for (int64_t z = 0; z < g[2]; ++z)
+    for (int64_t y = 0; y < g[1]; ++y)
+      for (int64_t x = 0; x < g[0]; ++x) {
+        const Box3 b{{x, y, z}, {x + 1, y + 1, z + 1}};
+        glm::dvec3 lo, hi;
+        ownedWorldBox(src, b, lo, hi);
+        const size_t i = size_t(src.brickIndex(b.lo));
+        double front = 0.0;
+        const double all = boxSamples(cam, step, lo, hi);
+        const double s = all * (attenuation ? aliveFraction(src, cam, *attenuation, b.lo, &front) : 1.0);
+        arrive_[i] = attenuation && front < attenuation->stop_depth ? float(std::exp(-front)) : attenuation ? 0.0f : 1.0f;
+        if (iso) {
+          const glm::dvec3 e = hi - lo;
+          const double area = 2.0 * (e.x * e.y + e.y * e.z + e.z * e.x);
+          if (area > 0.0) rays[i] = all * step * area / (4.0 * e.x * e.y * e.z);
+        }
+        const double f = occupied.empty() ? 1.0 : double(occupied[i]);
+        // A constant brick is filled, never read (cache/block_assembly.h).
+        const BrickInfo& info = src.brick(int64_t(i));
+        const double bytes = isConstantBrick(info, src.info().dtype) ? 0.0 : double(info.bytes);
+        const double d = on_disk.empty() ? 0.0 : double(on_disk[i]);
+        own[i] = {s * f, s * (1.0 - f), 0.0, bytes * d, bytes * (1.0 - d), d > 0.0 && bytes > 0.0 ? 1.0 : 0.0};
+      }
+  if (iso) {
+    // A ray hits the surface in a brick when light reaches the brick but not
+    // the one behind it: a wall of cells on the other side of the value
+    // (brickIsoSides) or the brick's own cells that may hold it.
+    for (int64_t z = 0; z < g[2]; ++z)
+      for (int64_t y = 0; y < g[1]; ++y)
+        for (int64_t x = 0; x < g[0]; ++x) {
+          const size_t i = size_t(src.brickIndex({x, y, z}));
+          if (!(rays[i] > 0.0) || !(arrive_[i] > 0.0f)) continue;
+          const int64_t j = brickBehind(src, cam, {x, y, z}, attenuation->region);
+          glm::dvec3 lo, hi;
+          ownedWorldBox(src, Box3{{x, y, z}, {x + 1, y + 1, z + 1}}, lo, hi);
+          const glm::dvec3 e = hi - lo;
+          const double chord = 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x));
+          const double behind = j >= 0 ? double(arrive_[size_t(j)])
+                                       : double(arrive_[i]) * std::exp(-double(attenuation->extinction[i]) * chord);
+          own[i][2] = rays[i] * std::max(0.0, double(arrive_[i]) - behind);
+        }
+  }
   const size_t n = size_t((g[0] + 1) * (g[1] + 1) * (g[2] + 1));
-  for (auto* p : {&taken_, &skipped_, &disk_, &cached_, &reads_}) p->assign(n, 0.0);
-  arrive_.assign(size_t(g[0] * g[1] * g[2]), 1.0f);
+  std::vector<double>* sums[6] = {&taken_, &skipped_, &hits_, &disk_, &cached_, &reads_};
+  for (auto* p : sums) p->assign(n, 0.0);
   const auto at = [&](std::vector<double>& p, int64_t x, int64_t y, int64_t z) -> double& {
     return p[size_t((z * (g[1] + 1) + y) * (g[0] + 1) + x)];
   };
   for (int64_t z = 1; z <= g[2]; ++z)
     for (int64_t y = 1; y <= g[1]; ++y)
       for (int64_t x = 1; x <= g[0]; ++x) {
-        const Box3 b{{x - 1, y - 1, z - 1}, {x, y, z}};
-        glm::dvec3 lo, hi;
-        ownedWorldBox(src, b, lo, hi);
-        const size_t i = size_t(src.brickIndex(b.lo));
-        double front = 0.0;
-        const double s = boxSamples(cam, step, lo, hi) *
-                         (attenuation ? aliveFraction(src, cam, *attenuation, b.lo, &front) : 1.0);
-        arrive_[i] = attenuation && front < attenuation->stop_depth ? float(std::exp(-front)) : attenuation ? 0.0f : 1.0f;
-        const double f = occupied.empty() ? 1.0 : double(occupied[i]);
-        // A constant brick is filled, never read (cache/block_assembly.h).
-        const BrickInfo& info = src.brick(int64_t(i));
-        const double bytes = isConstantBrick(info, src.info().dtype) ? 0.0 : double(info.bytes);
-        const double d = on_disk.empty() ? 0.0 : double(on_disk[i]);
-        const double own5[5] = {s * f, s * (1.0 - f), bytes * d, bytes * (1.0 - d), d > 0.0 && bytes > 0.0 ? 1.0 : 0.0};
-        int k = 0;
-        for (auto* p : {&taken_, &skipped_, &disk_, &cached_, &reads_}) {
-          const double own = own5[k++];
-          at(*p, x, y, z) = own + at(*p, x - 1, y, z) + at(*p, x, y - 1, z) + at(*p, x, y, z - 1) -
-                            at(*p, x - 1, y - 1, z) - at(*p, x - 1, y, z - 1) - at(*p, x, y - 1, z - 1) +
-                            at(*p, x - 1, y - 1, z - 1);
+        const size_t i = size_t(src.brickIndex({x - 1, y - 1, z - 1}));
+        for (int k = 0; k < 6; ++k) {
+          std::vector<double>& p = *sums[k];
+          at(p, x, y, z) = own[i][size_t(k)] + at(p, x - 1, y, z) + at(p, x, y - 1, z) + at(p, x, y, z - 1) -
+                           at(p, x - 1, y - 1, z) - at(p, x - 1, y, z - 1) - at(p, x, y - 1, z - 1) +
+                           at(p, x - 1, y - 1, z - 1);
         }
       }
 }

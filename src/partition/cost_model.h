@@ -4,6 +4,7 @@
 // + rays      * ray_s              rays set up over the block's footprint rectangle
 // + samples   * sample_s           samples taken in occupied macro-cells
 // + skipped   * skip_s             samples jumped over in empty macro-cells
+// + hits      * hit_s              isosurface hits: bisection, gradient, shading (iso mode)
 // + bytes_read * read_byte_s       bytes read from disk
 // + bytes_cached * cache_byte_s    bytes read from the page cache
 // + bytes_uploaded * upload_byte_s bytes copied to the device
@@ -44,6 +45,11 @@ struct CostModel {
   /// What a frame costs outside its blocks (set-up, culling, the image's
   /// read-back): the same for every partition, so it never decides one.
   double frame_s = 0.0;
+  /// Per ray that meets the isosurface in the block (iso mode): the
+  /// bisection's CLVR_ISO_STEPS samples, the gradient and the shading, which
+  /// the march's samples do not count. Fitted to iso frames' blocks only
+  /// (each mode keeps its own model), 0 until they determine it.
+  double hit_s = 0.0;
 };
 
 /// The work one block does for one view.
@@ -51,6 +57,7 @@ struct BlockWork {
   double rays = 0.0;
   double samples = 0.0;  ///< in occupied macro-cells
   double skipped = 0.0;  ///< in empty macro-cells
+  double hits = 0.0;     ///< rays that meet the isosurface in the block (iso mode)
   uint64_t bytes_read = 0;    ///< from disk
   uint64_t bytes_cached = 0;  ///< from the page cache
   uint64_t bytes_uploaded = 0;
@@ -75,7 +82,7 @@ double predictSeconds(const CostModel& c, const BlockWork& w);
 /// What the read-ahead threads do for `w`: disk and page-cache bytes, read latency.
 double readSeconds(const CostModel& c, const BlockWork& w);
 /// What the cast loop and the device do for `w`: the block term, rays,
-/// samples, skips and the upload.
+/// samples, skips, hits and the upload.
 double castSeconds(const CostModel& c, const BlockWork& w);
 
 /// The renderer's read-ahead (render/opencl/prefetcher.h) as the frame's
@@ -193,6 +200,13 @@ class ViewWork {
   /// Samples taken / skipped by a block owning the bricks in `bricks`.
   double samples(const Box3& bricks) const { return sum(taken_, bricks); }
   double skipped(const Box3& bricks) const { return sum(skipped_, bricks); }
+  /// Rays expected to meet the isosurface in the bricks in `bricks` (iso
+  /// mode's attenuation; 0 otherwise): each sample a ray takes in brick i
+  /// hits with chance extinction_i * step (Beer-Lambert), so a brick's hits
+  /// are its samples times that, the rays reaching it times
+  /// 1 - exp(-extinction_i * its chord). Additive over bricks, as a ray hits
+  /// once.
+  double hits(const Box3& bricks) const { return sum(hits_, bricks); }
   /// Bytes of the bricks in `bricks` (ghosts included) on disk, and in the page cache.
   double diskBytes(const Box3& bricks) const { return sum(disk_, bricks); }
   double cachedBytes(const Box3& bricks) const { return sum(cached_, bricks); }
@@ -212,7 +226,7 @@ class ViewWork {
   const BrickSource& src_;
   ResolvedCamera cam_;
   Index3 grid_;
-  std::vector<double> taken_, skipped_, disk_, cached_, reads_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
+  std::vector<double> taken_, skipped_, hits_, disk_, cached_, reads_;  ///< (gx+1)(gy+1)(gz+1) prefix sums
   std::vector<float> arrive_;  ///< per brick: see reach()
   bool attenuated_ = false;
 };

@@ -11,8 +11,13 @@ namespace clvr {
 namespace {
 
 /// A block of the given work timed exactly by `c`'s cast terms.
-CastSample timed(const CostModel& c, double rays, double samples, double skipped) {
-  return {rays, samples, skipped, c.block_s + rays * c.ray_s + samples * c.sample_s + skipped * c.skip_s};
+CastSample timed(const CostModel& c, double rays, double samples, double skipped, double hits = 0.0) {
+  return {rays,
+          samples,
+          skipped,
+          c.block_s + rays * c.ray_s + samples * c.sample_s + skipped * c.skip_s + hits * c.hit_s,
+          1.0,
+          hits};
 }
 
 void expectCastTerms(const CostModel& c, const CostModel& want) {
@@ -20,6 +25,7 @@ void expectCastTerms(const CostModel& c, const CostModel& want) {
   EXPECT_NEAR(c.ray_s, want.ray_s, 1e-15);
   EXPECT_NEAR(c.sample_s, want.sample_s, 1e-16);
   EXPECT_NEAR(c.skip_s, want.skip_s, 1e-16);
+  EXPECT_NEAR(c.hit_s, want.hit_s, 1e-15);
 }
 
 TEST(CostHistory, BlocksOfDifferentShapesDetermineEveryCastTerm) {
@@ -31,6 +37,27 @@ TEST(CostHistory, BlocksOfDifferentShapesDetermineEveryCastTerm) {
   CostModel c;
   ASSERT_TRUE(fitCastTerms(rows, c));
   expectCastTerms(c, truth);
+}
+
+TEST(CostHistory, IsoBlocksHitsDetermineTheirOwnTerm) {
+  // The same shapes, some with hits at 0.1 us each (a bisection and a
+  // gradient of ~20 samples): the hits' term is recovered beside the
+  // others; without hits in the rows it stays 0.
+  CostModel truth;
+  truth.block_s = 5e-5, truth.ray_s = 2e-8, truth.sample_s = 5e-9, truth.skip_s = 1.5e-9, truth.hit_s = 1e-7;
+  const std::vector<CastSample> rows = {timed(truth, 1000, 1e5, 0, 800),    timed(truth, 4000, 2e4, 3e5, 0),
+                                        timed(truth, 500, 3e6, 1e6, 500),   timed(truth, 20000, 1e6, 0, 2000),
+                                        timed(truth, 100, 0, 0, 0),         timed(truth, 4000, 2e5, 1e5, 4000)};
+  CostModel c;
+  ASSERT_TRUE(fitCastTerms(rows, c));
+  expectCastTerms(c, truth);
+  CostModel composite = truth;
+  composite.hit_s = 0.0;
+  std::vector<CastSample> no_hits = rows;
+  for (CastSample& r : no_hits) r = timed(composite, r.rays, r.samples, r.skipped);
+  c.hit_s = 3.0;
+  ASSERT_TRUE(fitCastTerms(no_hits, c));
+  expectCastTerms(c, composite);
 }
 
 TEST(CostHistory, ANegativeTermIsHeldAtZeroAndTheOthersRefitted) {
@@ -162,22 +189,26 @@ TEST(CostHistory, SmallFramesFixTheFrameTermAndLargeOnesTheOverlap) {
 }
 
 TEST(CostHistory, TheHistoriesRoundTripThroughJsonAndDamagedRowsAreDropped) {
-  const std::vector<CastSample> blocks = {{1000, 2e5, 3e4, 1.5e-3}, {64, 0, 9e3, 2e-4}};
+  const std::vector<CastSample> blocks = {{1000, 2e5, 3e4, 1.5e-3}, {64, 0, 9e3, 2e-4, 0.5, 700}};
   const std::vector<CastSample> back = castHistoryFromJson(castHistoryJson(blocks));
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].samples, 2e5);
   EXPECT_EQ(back[1].seconds, 2e-4);
+  EXPECT_EQ(back[1].weight, 0.5);
+  EXPECT_EQ(back[1].hits, 700);
   const std::vector<FrameSample> frames = frameHistoryFromJson(frameHistoryJson({{16e-3, 5e-3, 14e-3}}));
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(frames[0].possible, 5e-3);
   EXPECT_EQ(frames[0].weight, 1.0);
-  // Rows of four numbers (written before rows had weights) weigh 1.
-  const nlohmann::json damaged =
-      nlohmann::json::parse(R"([[1, 2, 3, 4], [1, 2, 3, 4, 0.25], [1, 2, 3], [1, -2, 3, 4], [1, "x", 3, 4], 5])");
+  // Rows of four numbers (written before rows had weights) weigh 1; rows of
+  // four or five (before hits) have none.
+  const nlohmann::json damaged = nlohmann::json::parse(
+      R"([[1, 2, 3, 4], [1, 2, 3, 4, 0.25], [1, 2, 3], [1, -2, 3, 4], [1, "x", 3, 4], 5, [1, 2, 3, 4, 1, 9, 9]])");
   const std::vector<CastSample> kept = castHistoryFromJson(damaged);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_EQ(kept[0].weight, 1.0);
   EXPECT_EQ(kept[1].weight, 0.25);
+  EXPECT_EQ(kept[0].hits + kept[1].hits, 0.0);
   EXPECT_TRUE(castHistoryFromJson(nlohmann::json::object()).empty());
 }
 

@@ -52,12 +52,15 @@ ResolvedCamera orthoView(const VolumeInfo& v, const glm::dvec3& offset, const gl
 ResolvedCamera topView(const VolumeInfo& v) { return orthoView(v, {0, 0, 100}, {0, 1, 0}, 256); }
 
 TEST(CostModel, PredictsTheWeightedSumOfTheWork) {
-  const CostModel c{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
+  CostModel c{1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
+  c.hit_s = 9.0;
   BlockWork w;
   w.rays = 10, w.samples = 100, w.skipped = 1000, w.bytes_read = 7, w.bytes_cached = 11, w.bytes_uploaded = 13;
+  w.hits = 17;
   w.disk_reads = 3;
-  EXPECT_DOUBLE_EQ(predictSeconds(c, w), 1 + 2 * 10 + 3 * 100 + 4 * 1000 + 5 * 7 + 6 * 11 + 7 * 13 + 8 * 3);
+  EXPECT_DOUBLE_EQ(predictSeconds(c, w), 1 + 2 * 10 + 3 * 100 + 4 * 1000 + 5 * 7 + 6 * 11 + 7 * 13 + 8 * 3 + 9 * 17);
   EXPECT_DOUBLE_EQ(costModelFromJson(costModelJson(c)).read_op_s, 8.0);
+  EXPECT_DOUBLE_EQ(costModelFromJson(costModelJson(c)).hit_s, 9.0);
   EXPECT_DOUBLE_EQ(costModelFromJson(costModelJson(c)).overlap, c.overlap);
 }
 
@@ -205,10 +208,16 @@ TEST(CostModel, IsoRaysStopWhereTheyCrossTheValue) {
     const ViewWork plain(*src, cam, 0.5, occupied), w(*src, cam, 0.5, occupied, {}, &att);
     EXPECT_DOUBLE_EQ(w.samples(brickX(3)), plain.samples(brickX(3)));
     EXPECT_DOUBLE_EQ(w.reach(brickX(3)), 1.0);
+    // Every ray that reaches brick 3 crosses the value at the wall behind
+    // it: its hits are its rays (samples x step / its mean chord, 64/3).
+    EXPECT_NEAR(w.hits(brickX(3)), plain.samples(brickX(3)) * 0.5 / (2.0 * 32.0 / 3.0),
+                1e-6 * w.hits(brickX(3)));
+    EXPECT_EQ(plain.hits(brickX(3)), 0.0);  // composite's attenuation, or none: no hits
     for (int64_t x = 0; x < 3; ++x) {
       // Near, not equal: the prefix sums round.
       EXPECT_NEAR(w.samples(brickX(x)), 0.0, 1e-9 * plain.samples(brickX(x))) << "x-brick " << x;
       EXPECT_LT(w.reach(brickX(x)), kHiddenReach) << "x-brick " << x;
+      EXPECT_NEAR(w.hits(brickX(x)), 0.0, 1e-9 * w.hits(brickX(3))) << "x-brick " << x;
     }
   }
   {
@@ -222,6 +231,10 @@ TEST(CostModel, IsoRaysStopWhereTheyCrossTheValue) {
     EXPECT_NEAR(w.samples(brickX(2)), plain.samples(brickX(2)) * (1.0 - std::exp(-tau)) / tau,
                 1e-9 * plain.samples(brickX(2)));
     EXPECT_DOUBLE_EQ(w.reach(brickX(2)), 1.0);
+    // Light reaches brick 2 and not brick 3 behind it: every ray through
+    // brick 2 hits there; none before it, none beyond.
+    EXPECT_NEAR(w.hits(brickX(2)), plain.samples(brickX(2)) * 0.5 / (2.0 * 32.0 / 3.0), 1e-6 * w.hits(brickX(2)));
+    for (const int64_t x : {0, 1, 3}) EXPECT_NEAR(w.hits(brickX(x)), 0.0, 1e-9 * w.hits(brickX(2))) << x;
     EXPECT_NEAR(w.samples(brickX(3)), 0.0, 1e-9 * plain.samples(brickX(3)));
     EXPECT_GT(plain.samples(brickX(3)), 0.0);
     EXPECT_LT(w.reach(brickX(3)), kHiddenReach);

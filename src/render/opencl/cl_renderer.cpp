@@ -171,7 +171,8 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
         for (int64_t x = 0; x < g[0]; ++x) {
           if (empty[size_t(src.brickIndex({x, y, z}))]) continue;
           const Box3 b{{x, y, z}, {x + 1, y + 1, z + 1}};
-          all.samples += view->samples(b), all.skipped += view->skipped(b), all.disk_reads += view->diskReads(b);
+          all.samples += view->samples(b), all.skipped += view->skipped(b), all.hits += view->hits(b);
+          all.disk_reads += view->diskReads(b);
           all.bytes_read += uint64_t(view->diskBytes(b)), all.bytes_cached += uint64_t(view->cachedBytes(b));
         }
     all.bytes_uploaded = all.bytes_read + all.bytes_cached;

@@ -36,7 +36,8 @@ constexpr double kMinRefitWeight = 0.1;
 /// What `used` predicts for the blocks' per-ray, per-sample and per-skip work.
 double variableSeconds(const CostModel& used, const std::vector<BlockTiming>& blocks) {
   double work = 0.0;
-  for (const BlockTiming& b : blocks) work += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s;
+  for (const BlockTiming& b : blocks)
+    work += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s + b.hits * used.hit_s;
   return work;
 }
 
@@ -483,7 +484,7 @@ FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, 
 std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, double weight) {
   std::vector<CastSample> rows;
   for (const BlockTiming& b : blocks)
-    rows.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s, weight});
+    rows.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s, weight, b.hits});
   return rows;
 }
 
