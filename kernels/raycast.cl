@@ -72,48 +72,64 @@ CLVR_INLINE int iso_ray(VOLUME_PARAM, const ClvrBlock* blk, const ClvrShade* sh,
   }
   int n0, n1;
   if (!clvr_sample_range(o, d, slo, shi, blk->step, 0x7fffff00, &n0, &n1)) return 0;
-  int prev = n0 - 2;
+  int prev = n0 - 2;  /* the last sample taken, its value fprev */
   float fprev = 0.0f;
+  int passed = n0 - 2; /* the last sample known to lie in an empty cell (taken or not) */
   for (int n = n0; n <= n1; ++n) {
     float x[3];
     clvr_sample_position(o, d, n, blk->step, x);
     if (!clvr_owns(x, box_lo, box_hi, box_closed)) continue;
-    const float f = sample_value(vol, blk, x);
-    ++*taken;
-    if (prev == n - 1 && clvr_iso_brackets(fprev, f, sh->iso)) {
-      float ta = (float)(n - 1) * blk->step, tb = (float)n * blk->step, fa = fprev, xm[3];
-      for (int k = 0; k < CLVR_ISO_STEPS; ++k) {
-        const float tm = 0.5f * (ta + tb);
-        for (int a = 0; a < 3; ++a) xm[a] = o[a] + tm * d[a];
-        clvr_iso_bisect(&ta, &tb, &fa, tm, sample_value(vol, blk, xm), sh->iso);
-      }
-      const float th = 0.5f * (ta + tb);
-      for (int a = 0; a < 3; ++a) xm[a] = o[a] + th * d[a];
-      if (clvr_owns(xm, lo, hi, closed)) {
-        float g[3];
-        gradient_at(vol, blk, sh, xm, g);
-        rgba[0] = sh->iso_rgb.x;
-        rgba[1] = sh->iso_rgb.y;
-        rgba[2] = sh->iso_rgb.z;
-        rgba[3] = 1.0f;
-        clvr_shade(rgba, g, d, sh);
-#if defined(CLVR_ISO_OUT)
-        clvr_iso_out(CLVR_ISO_OUT, th, g, rgba);
-#endif
-        return 1;
-      }
-    }
-    prev = n;
-    fprev = f;
-    /* An owned sample in a cell whose range excludes the iso value: no
-     * segment between it and the cell's last sample can bracket the value,
-     * so the ray goes on from that last sample (taken, so that the segment
-     * out of the cell is tested). Samples outside the owned region have
-     * their base voxels outside the block's cells. */
+    /* A cell whose range excludes the iso value (of an owned sample: samples
+     * outside the owned region have their base voxels outside the block's
+     * cells) holds no crossing, and neither does a segment between two of
+     * its samples or between samples of two such cells: cells that touch
+     * share voxels, so they lie on one side of the value. Such samples are
+     * only taken where a segment needs them, from or into a cell that may
+     * hold the value. */
     int c[3];
-    if (!blk->macro_full && clvr_owns(x, lo, hi, closed) && !macro[macro_cell(blk, x, c)]) {
+    const int empty = !blk->macro_full && clvr_owns(x, lo, hi, closed) && !macro[macro_cell(blk, x, c)];
+    if (!empty && passed == n - 1 && prev != n - 1) {
+      float xp[3];
+      clvr_sample_position(o, d, n - 1, blk->step, xp);
+      fprev = sample_value(vol, blk, xp);
+      ++*taken;
+      prev = n - 1;
+    }
+    if (!empty || (prev == n - 1 && passed != n - 1)) {
+      const float f = sample_value(vol, blk, x);
+      ++*taken;
+      if (prev == n - 1 && clvr_iso_brackets(fprev, f, sh->iso)) {
+        float ta = (float)(n - 1) * blk->step, tb = (float)n * blk->step, fa = fprev, xm[3];
+        for (int k = 0; k < CLVR_ISO_STEPS; ++k) {
+          const float tm = 0.5f * (ta + tb);
+          for (int a = 0; a < 3; ++a) xm[a] = o[a] + tm * d[a];
+          clvr_iso_bisect(&ta, &tb, &fa, tm, sample_value(vol, blk, xm), sh->iso);
+        }
+        const float th = 0.5f * (ta + tb);
+        for (int a = 0; a < 3; ++a) xm[a] = o[a] + th * d[a];
+        if (clvr_owns(xm, lo, hi, closed)) {
+          float g[3];
+          gradient_at(vol, blk, sh, xm, g);
+          rgba[0] = sh->iso_rgb.x;
+          rgba[1] = sh->iso_rgb.y;
+          rgba[2] = sh->iso_rgb.z;
+          rgba[3] = 1.0f;
+          clvr_shade(rgba, g, d, sh);
+#if defined(CLVR_ISO_OUT)
+          clvr_iso_out(CLVR_ISO_OUT, th, g, rgba);
+#endif
+          return 1;
+        }
+      }
+      prev = n;
+      fprev = f;
+    }
+    if (empty) {
+      /* On to the cell's last sample, untaken: the next sample takes it if
+       * its segment out of the cell needs it. */
       const float to = fmin(cell_last_sample(blk, o, d, c), (float)n1);
-      if (to > (float)(n + 1)) n = (int)to - 1;
+      if (to > (float)n) n = (int)to;
+      passed = n;
     }
   }
   return 0;

@@ -280,7 +280,8 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
   int16 n = convert_int16(select((float16)0.0f, f0, hit));
   const int16 last = convert_int16(select((float16)0.0f, l0, hit));
   int16 active = hit;
-  int16 prev_in = 0;
+  int16 prev_in = 0;      /* the lane took its sample n - 1 (fprev) */
+  int16 prev_empty = 0;   /* its sample n - 1 lies in an empty cell, taken or not */
   float16 fprev = 0.0f;
   const float v = sh->iso;
   rgba16 acc = {0.0f, 0.0f, 0.0f, 0.0f};
@@ -288,10 +289,29 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
     const vec3x16 x = position(o, d, n, b->step);
     const int16 in = active & (x.x >= 0.0f) & (x.y >= 0.0f) & (x.z >= 0.0f) & (x.x <= sh->box_hi.x) &
                      (x.y <= sh->box_hi.y) & (x.z <= sh->box_hi.z);
-    const float16 f = sample16(vol, b, &x, in, 0);
-    *taken -= in;
+    /* iso_ray's cells that exclude the value: their samples are taken only
+     * where a segment from or into a cell that may hold it needs them. */
+    int16 empty = 0, cx = 0, cy = 0, cz = 0;
+    if (!b->macro_full) {
+      const int16 owned = in & owns(&x, b);
+      empty = owned & (GATHER16(uchar, macro, macro_cell16(b, &x, owned, &cx, &cy, &cz)) == 0.0f);
+    }
+    /* A lane out of an empty cell into one that may hold the value takes
+     * the empty cell's last sample first (n - 1, in this iteration's one
+     * gather) and comes back to n in the next. */
+    const int16 back = in & ~empty & prev_empty & ~prev_in;
+    vec3x16 xs = x;
+    if (any16(back)) {
+      const vec3x16 xp = position(o, d, n - 1, b->step);
+      xs.x = select(x.x, xp.x, back);
+      xs.y = select(x.y, xp.y, back);
+      xs.z = select(x.z, xp.z, back);
+    }
+    const int16 take = in & (~empty | (prev_in & ~prev_empty));
+    const float16 f = sample16(vol, b, &xs, take, 0);
+    *taken -= take;
     /* clvr_iso_brackets lane by lane. */
-    const int16 br = in & prev_in &
+    const int16 br = take & ~back & prev_in &
                      ((fprev == v) | ((fprev != f) & (((fprev <= v) & (f >= v)) | ((fprev >= v) & (f <= v)))));
     if (any16(br)) {
       float16 ta = convert_float16(n - 1) * b->step, tb = convert_float16(n) * b->step, fa = fprev;
@@ -332,21 +352,17 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
         active &= ~own;
       }
     }
-    prev_in = in;
-    fprev = f;
-    /* iso_ray's jump from an owned sample in a cell that excludes the iso
-     * value to the cell's last sample, with no segment tested between. */
-    int16 next = n + 1;
-    if (!b->macro_full) {
-      int16 cx, cy, cz;
-      const int16 owned = active & in & owns(&x, b);
-      const int16 empty = owned & (GATHER16(uchar, macro, macro_cell16(b, &x, owned, &cx, &cy, &cz)) == 0.0f);
-      if (any16(empty)) {
-        const float16 to = fmin(cell_last16(o, d, b, cx, cy, cz), convert_float16(last));
-        const int16 jump = empty & (to > convert_float16(n + 1));
-        next = select(next, convert_int16(to), jump);
-        prev_in &= ~jump;
-      }
+    /* A sample out of the box leaves both flags clear: no segment to it. */
+    fprev = select(fprev, f, take);
+    prev_in = take;
+    prev_empty = empty | back;
+    int16 next = select(n + 1, n, back);
+    if (any16(empty)) {
+      /* On to the cell's last sample, untaken (iso_ray). */
+      const float16 to = fmin(cell_last16(o, d, b, cx, cy, cz), convert_float16(last));
+      const int16 jump = empty & (to > convert_float16(n));
+      next = select(next, convert_int16(to) + 1, jump);
+      prev_in &= ~jump;
     }
     n = next;
     active &= n <= last;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "render/check/image_metrics.h"
 #include "render/check/reference_renderer.h"
@@ -198,9 +199,10 @@ TEST(ShadingOpenCL, IsoRaysJumpOverTheCellsThatExcludeTheValue) {
   // but the rays' own jumps saves samples): a ball of radius 18 whose
   // values fall 6 per voxel from 255 at the centre, and a noisy 0-40
   // around it. Only the cells round its surface hold 128: a ray crosses the
-  // others in a sample or two each, through the margin to the ball or past
-  // it, and its hit is the same, found in the same segment. (It still takes
-  // every sample of the cells it meets the surface in, up to 8 voxels deep.)
+  // others with a range lookup each (and a sample next to a cell that may
+  // hold the value), through the margin to the ball or past it, and its hit
+  // is the same, found in the same segment. (It still takes every sample of
+  // the cells it meets the surface in, up to 8 voxels deep.)
   const glm::dvec3 c(33.2, 30.7, 31.9);
   auto src = test::indexVolume({64, 64, 64}, DType::U8, 64, [&](int64_t i, int64_t j, int64_t k) {
     const double r = glm::length(glm::dvec3(double(i), double(j), double(k)) - c);
@@ -227,6 +229,41 @@ TEST(ShadingOpenCL, IsoRaysJumpOverTheCellsThatExcludeTheValue) {
     EXPECT_LE(maxAbsDifference(a, ref), 1e-5f);
     EXPECT_GT(test::meanAlpha(a), 0.1);
     EXPECT_LT(culled.samples * 2, full.samples);
+  }
+}
+
+TEST(ShadingOpenCL, IsoRaysTakeAnEmptyCellsSampleWhereASegmentOutOfOrIntoItNeedsIt) {
+  // A wall: 0 up to x = 24, 255 from x = 25, iso 128, so the surface lies at
+  // x ~ 24.5, in the cells [24, 32) that may hold the value, next to cells
+  // on either side that exclude it (voxels 16..24 all 0, 32..40 all 255).
+  // At a step of 0.95 voxel a ray's bracketing segment runs from a sample in
+  // an excluded cell to one past the surface, or from a sample before it
+  // into the excluded cell beyond: the rays jump over excluded cells and
+  // take their samples only where such a segment needs one, and the hit
+  // must be the reference's. From both sides, in one block and in many.
+  for (const int64_t brick : {int64_t(64), int64_t(16)}) {
+    auto src = test::indexVolume({64, 64, 64}, DType::U8, brick, [](int64_t i, int64_t j, int64_t k) {
+      return i <= 24 ? double((j + k) & 1) : 255.0 - double((j * 3 + k) & 3);
+    });
+    for (const double az : {20.0, 200.0}) {
+      RenderSettings s = test::baseSettings(40, 40);
+      s.tf.points = {{0, 1, 0.5, 0.2, 0}, {255, 1, 0.5, 0.2, 0}};
+      s.mode = RenderMode::Iso;
+      s.iso = 128.0;
+      s.step = 0.95;
+      s.camera = test::orbit(az, 25.0, 2.2);
+      ImageRGBA ref;
+      renderAllPaths(*src, s, [&](const char* name, const ImageRGBA& img, const RenderStats& st) {
+        if (std::string(name) == "reference") {
+          ref = img;
+          EXPECT_GT(test::meanAlpha(img), 0.2) << "the wall fills much of the image";
+          return;
+        }
+        EXPECT_LE(maxAbsDifference(img, ref), 1e-5f) << name << ", bricks of " << brick << ", azimuth " << az;
+        std::printf("  %s, bricks of %lld, azimuth %g: %llu samples\n", name, (long long)brick, az,
+                    (unsigned long long)st.samples);
+      });
+    }
   }
 }
 
