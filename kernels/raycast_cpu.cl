@@ -308,7 +308,8 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
       xs.z = select(x.z, xp.z, back);
     }
     const int16 take = in & (~empty | (prev_in & ~prev_empty));
-    const float16 f = sample16(vol, b, &xs, take, 0);
+    /* A packet whose lanes all cross empty cells gathers nothing. */
+    const float16 f = any16(take) ? sample16(vol, b, &xs, take, 0) : (float16)0.0f;
     *taken -= take;
     /* clvr_iso_brackets lane by lane. */
     const int16 br = take & ~back & prev_in &
