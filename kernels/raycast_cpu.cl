@@ -425,22 +425,24 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
     active &= n <= last;
   }
 #else
+  /* Each sample's macro-cell is looked up before its corners are fetched,
+   * so a sample in an empty cell is never gathered, and an iteration where
+   * every lane's next sample lies in one gathers nothing but the cell. */
   vec3x16 x = position(&o, &d, n, blk.step);
-  float16 value = sample16(vol, &blk, &x, active, 1);
+  int16 cx = 0, cy = 0, cz = 0;
+  int16 occ = blk.macro_full ? active : active & occupied16(macro, &blk, &x, active, &cx, &cy, &cz);
+  float16 value = any16(occ) ? sample16(vol, &blk, &x, occ, 1) : (float16)0.0f;
   while (any16(active)) {
-    int16 take = active;
+    const int16 take = occ;
     int16 next = n + 1;
-    if (!blk.macro_full) {
-      int16 cx, cy, cz;
-      take &= occupied16(macro, &blk, &x, active, &cx, &cy, &cz);
-      const int16 skip = active & ~take;
-      if (any16(skip)) next = skip_cell16(&o, &d, &blk, n, last, next, skip, cx, cy, cz);
-    }
+    const int16 skip = active & ~take;
+    if (any16(skip)) next = skip_cell16(&o, &d, &blk, n, last, next, skip, cx, cy, cz);
     /* The next sample's corners are fetched before this one is classified:
      * its gathers do not wait for the table lookups. */
     const int16 ahead = active & (next <= last);
     const vec3x16 xn = position(&o, &d, next, blk.step);
-    const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
+    const int16 occ_n = blk.macro_full ? ahead : ahead & occupied16(macro, &blk, &xn, ahead, &cx, &cy, &cz);
+    const float16 vn = any16(occ_n) ? sample16(vol, &blk, &xn, occ_n, 1) : (float16)0.0f;
     /* Where every lane is in an empty cell, there is nothing to classify. */
     if (any16(take)) {
       rgba16 c = classify16(tf, &blk, value);
@@ -452,6 +454,7 @@ __kernel void raycast_block(const ClvrCamera cam, const ClvrBlock blk, __global 
       composite16(&acc, &taken, &active, c, take, front, blk.ert);
     }
     active &= ahead;
+    occ = occ_n & active;
     n = next;
     x = xn;
     value = vn;
