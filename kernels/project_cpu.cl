@@ -56,27 +56,32 @@ __kernel void project_block(const ClvrCamera cam, const ClvrBlock blk, __global 
   int16 active = n <= last;
   float16 v = clvr_project_identity(PROJECT_MODE), count = 0.0f;
   int16 taken = 0;
-  vec3x16 x = position(&o, &d, n, blk.step);
-  float16 value = sample16(vol, &blk, &x, active, 1);
+  /* Each sample's cell is tested before its corners are fetched (as
+   * raycast_cpu.cl's composite loop): a lane whose cell cannot change its
+   * value is never gathered, and neither is a packet where no lane's is. */
+  int16 cx = 0, cy = 0, cz = 0;
+  const vec3x16 x = position(&o, &d, n, blk.step);
+  int16 take = active;
+  if (!blk.macro_full) {
+    const float16 cb = GATHER16(VOXEL_T, cells, macro_cell16(&blk, &x, active, &cx, &cy, &cz));
+    take &= ~cell_settled16(v, count, before_v, before_n, cb);
+  }
+  float16 value = any16(take) ? sample16(vol, &blk, &x, take, 1) : (float16)0.0f;
   while (any16(active)) {
-    int16 take = active;
     int16 next = n + 1;
-    if (!blk.macro_full) {
-      int16 cx, cy, cz;
-      const float16 cb = GATHER16(VOXEL_T, cells, macro_cell16(&blk, &x, active, &cx, &cy, &cz));
-      take &= ~cell_settled16(v, count, before_v, before_n, cb);
-      const int16 skip = active & ~take;
-      if (any16(skip)) next = skip_cell16(&o, &d, &blk, n, last, next, skip, cx, cy, cz);
-    }
-    const int16 ahead = active & (next <= last);
-    const vec3x16 xn = position(&o, &d, next, blk.step);
-    const float16 vn = sample16(vol, &blk, &xn, ahead, 1);
+    const int16 skip = active & ~take;
+    if (any16(skip)) next = skip_cell16(&o, &d, &blk, n, last, next, skip, cx, cy, cz);
     add16(&v, &count, value, take);
     taken -= take;
-    active = ahead & ~settled16(v, count, bound); /* project.cl's stop at the bound */
+    active &= (next <= last) & ~settled16(v, count, bound); /* project.cl's stop at the bound */
+    const vec3x16 xn = position(&o, &d, next, blk.step);
+    take = active;
+    if (!blk.macro_full) {
+      const float16 cb = GATHER16(VOXEL_T, cells, macro_cell16(&blk, &xn, active, &cx, &cy, &cz));
+      take &= ~cell_settled16(v, count, before_v, before_n, cb);
+    }
+    value = any16(take) ? sample16(vol, &blk, &xn, take, 1) : (float16)0.0f;
     n = next;
-    x = xn;
-    value = vn;
   }
 #define STORE(k) \
   if (inside.s##k) block_image[pixel.s##k] = (float4)(v.s##k, count.s##k, 0.0f, 0.0f);
