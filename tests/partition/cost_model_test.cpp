@@ -434,6 +434,14 @@ TEST(CostModel, RefinementMovesTheByteTermsTowardsWhatBlocksMeasured) {
     CostModel stale = used;  // a model refitted before the bound
     stale.read_op_s = 0.84;
     EXPECT_EQ(refinedCostModel(stale, used, large, 0.1).read_op_s, kMaxReadLatencyS);
+    // Faster than the bandwidth (hinted ahead: 128 MiB in 0.06 s against
+    // 0.134 s): no latency, and the bandwidth is what they took.
+    for (BlockTiming& b : large) b.io_s = 0.06;
+    CostModel had_latency = used;
+    had_latency.read_op_s = 4e-5;
+    const CostModel fast = refinedCostModel(had_latency, used, large, 0.5, &disk);
+    EXPECT_NEAR(disk, 0.06 / double(uint64_t(1) << 27), 1e-20);
+    EXPECT_NEAR(fast.read_op_s, 2e-5, 1e-15);
   }
   // Blocks mostly in the page cache (one brick of 20 on disk, a twentieth of
   // a read each) do not time the disk: their copies' excess over the

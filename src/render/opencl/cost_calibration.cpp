@@ -444,10 +444,20 @@ CostModel refinedCostModel(const CostModel& current, const CostModel& used, cons
       // and the rest the bandwidth's. Eight cold blocks of 128 MB, one read
       // each, had put 0.84 s on every read, and priced every smaller block's
       // reads by it.
-      const double excess = std::max(0.0, from_disk - read * used.read_byte_s);
-      per_read = std::min(excess / disk_reads, kMaxReadLatencyS);
-      const double rest = excess - per_read * disk_reads;
-      fit = rest > 0.0 ? used.read_byte_s + rest / read : 0.0;
+      // Reads that took less than the bandwidth alone (their bricks hinted
+      // to the disk ahead, their waits hidden behind other blocks' work)
+      // show no latency, and their speed is the bandwidth: Marschner-Lobb's
+      // 8 cold cubes read at 0.45x the O_DIRECT figure, which no frame
+      // moved, and their blocks' median error was 37-39%.
+      const double excess = from_disk - read * used.read_byte_s;
+      if (excess <= 0.0) {
+        per_read = 0.0;
+        fit = from_disk / read;
+      } else {
+        per_read = std::min(excess / disk_reads, kMaxReadLatencyS);
+        const double rest = excess - per_read * disk_reads;
+        fit = rest > 0.0 ? used.read_byte_s + rest / read : 0.0;
+      }
     }
     // Bounded also where it came from (a cache written before the bound).
     c.read_op_s = std::min((1.0 - weight) * c.read_op_s + weight * per_read, kMaxReadLatencyS);
