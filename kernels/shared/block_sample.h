@@ -46,11 +46,14 @@ CLVR_INLINE int footprint_ray(const ClvrCamera* cam, const ClvrBlock* blk, size_
   return 1;
 }
 
-/* Adds a work-item's samples to the block's sample counters (spread over
- * blk.counter_mask + 1 of them by work-group). */
+/* Adds a work-item's samples to the frame's sample counters (spread over
+ * blk.counter_mask + 1 of them by work-group) and to its block's own
+ * (CLVR_LEAF_COUNTERS from blk.counter_base). */
 CLVR_INLINE void count_taken(__global uint* counters, const ClvrBlock* blk, uint taken) {
+  if (!taken) return;
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
   atomic_add(&counters[group & blk->counter_mask], taken);
+  atomic_add(&counters[blk->counter_base + (group & (CLVR_LEAF_COUNTERS - 1))], taken);
 }
 
 /* A bound on the values fetch returns for voxels of value at most (`upper`)

@@ -100,13 +100,15 @@ INL int packet_rays(const ClvrCamera* cam, const ClvrBlock* b, int16* inside, in
   return 1;
 }
 
-/* Adds the samples the packet's lanes took to the block's sample counters
- * (spread over blk.counter_mask + 1 of them by work-group). */
+/* Adds the samples the packet's lanes took to the frame's sample counters
+ * and the block's own, as count_taken. */
 INL void count_taken16(__global uint* counters, const ClvrBlock* b, int16 taken) {
+  const uint n = (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 + taken.s5 + taken.s6 + taken.s7 + taken.s8 +
+                        taken.s9 + taken.sa + taken.sb + taken.sc + taken.sd + taken.se + taken.sf);
+  if (!n) return;
   const int group = get_group_id(1) * get_num_groups(0) + get_group_id(0);
-  atomic_add(&counters[group & b->counter_mask],
-             (uint)(taken.s0 + taken.s1 + taken.s2 + taken.s3 + taken.s4 + taken.s5 + taken.s6 + taken.s7 + taken.s8 +
-                    taken.s9 + taken.sa + taken.sb + taken.sc + taken.sd + taken.se + taken.sf));
+  atomic_add(&counters[group & b->counter_mask], n);
+  atomic_add(&counters[b->counter_base + (group & (CLVR_LEAF_COUNTERS - 1))], n);
 }
 
 /* clvr_sample_position for 16 rays. */

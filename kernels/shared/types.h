@@ -22,6 +22,10 @@ typedef struct alignas(16) { int32_t x, y, z, w; } clvr_int4;
 /* Camera, already reduced to what a pixel's ray needs (CONVENTIONS.md,
  * "Camera"): world-space eye, unit forward, and right/up scaled so that pixel
  * (px, py) looks along forward + u*right + v*up with u, v in [-1, 1]. */
+/* Each leaf's own sample counters (after the frame's counter_mask + 1):
+ * what --stats reports as a block's samples_taken. A power of two. */
+#define CLVR_LEAF_COUNTERS 4
+
 typedef struct {
   clvr_float4 eye;        /* perspective: ray origin; ortho: centre of the ray plane */
   clvr_float4 forward;    /* unit view direction */
@@ -49,11 +53,12 @@ typedef struct {
   float tf_lo;            /* data value at table entry 0 */
   float tf_scale;         /* (table_size - 1) / (tf_hi - tf_lo) */
   int tf_size;            /* entries in the transfer-function table */
-  int counter_mask;       /* sample counters - 1 (a power of two minus one) */
+  int counter_mask;       /* the frame's sample counters - 1 (a power of two minus one) */
   float ert;              /* stop a ray once its opacity reaches this */
   int leaf;               /* the block's index, for its contribution flag */
   int macro_full;         /* 1: no macro-cell is skipped (the kernels read none of them) */
-  int pad1, pad2, pad3;
+  int counter_base;       /* the first of the block's own CLVR_LEAF_COUNTERS counters, after the frame's */
+  int pad2, pad3;
 } ClvrBlock;
 
 #endif

@@ -126,6 +126,36 @@ TEST(Renderer, EachFramesBlocksArePredictedForItsOwnView) {
   EXPECT_GT(moved, 0) << "the views should differ in some block's rays";
 }
 
+TEST(Renderer, EachBlockCountsItsOwnSamples) {
+  // Blocks of 32^3 over a dense field, seen in parallel projection with a
+  // faint transfer function (no ray stops early, no cell is empty): the
+  // blocks' own counts add up to the frame's, and each block's count is the
+  // model's estimate, its owned volume over (step x a pixel's area), which
+  // is exact in the continuum limit; the rest is the pixels a footprint
+  // covers in part and the samples at its faces.
+  auto src = test::fieldVolume("marschner-lobb", 96, DType::U8, 16);
+  RenderSettings s = test::baseSettings(96, 96);
+  s.tf.points = {{0, 1, 1, 1, 0.01}, {255, 1, 1, 1, 0.01}};
+  s.camera = test::orbit(30.0, 20.0, 3.0, 70.0);
+  s.block_cost_s = 0.0;
+  s.cost = CostModel{1e-4, 1e-8, 4e-9, 1e-9, 1e-9, 1e-10, 1e-10};
+  s.partition = "uniform:32";
+  RenderStats st;
+  renderOpenCL(*src, test::testDevice(), s, &st);
+  ASSERT_EQ(st.block_times.size(), 27u);
+  uint64_t sum = 0;
+  double worst = 0.0;
+  for (const BlockTiming& b : st.block_times) {
+    sum += b.samples_taken;
+    EXPECT_NEAR(double(b.samples_taken), b.samples, 0.02 * b.samples) << "leaf " << b.leaf;
+    worst = std::max(worst, std::abs(double(b.samples_taken) / b.samples - 1.0));
+  }
+  std::printf("  %llu samples in %zu blocks; the worst block's count %.2f%% from its estimate\n",
+              (unsigned long long)st.samples, st.block_times.size(), 100.0 * worst);
+  EXPECT_EQ(sum, st.samples);
+  EXPECT_GT(st.samples, 0u);
+}
+
 TEST(Renderer, AFrameReadsWithTheThreadsItsWorkAsksForAndPricesThem) {
   // The same blocks under two fixed models: reads far dearer than casts
   // (page-cache bytes at 20 ns, a block term of 10 us), and casts far dearer

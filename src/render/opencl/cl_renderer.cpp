@@ -10,6 +10,7 @@
 
 #include "cache/page_residency.h"
 #include "cl/cl_error.h"
+#include "cl/shared_types.h"
 #include "cl/residency.h"
 #include "partition/alternatives.h"
 #include "partition/empty_space.h"
@@ -23,12 +24,13 @@
 namespace clvr {
 uint64_t fixedDeviceBytes(const BrickSource& src, const RenderSettings& s) {
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
-  // frame + block image, table, sample counters, one contribution flag and
-  // one occlusion answer per possible leaf (at most one per brick).
+  // frame + block image, table, sample counters, one contribution flag, one
+  // occlusion answer and CLVR_LEAF_COUNTERS sample counters per possible
+  // leaf (at most one per brick).
   const uint64_t table = s.classify == Classify::Preintegrated
                              ? uint64_t(s.preint_table_size) * uint64_t(s.preint_table_size)
                              : uint64_t(s.tf_table_size);
-  return 2 * pixels * 16 + table * 16 + kSampleCounters * 4 + uint64_t(src.brickCount()) * 8;
+  return 2 * pixels * 16 + table * 16 + kSampleCounters * 4 + uint64_t(src.brickCount()) * (8 + CLVR_LEAF_COUNTERS * 4);
 }
 
 uint64_t macroCellCount(const Box3& core) {

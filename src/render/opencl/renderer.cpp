@@ -29,6 +29,10 @@ namespace {
 
 constexpr int kCounters = kSampleCounters;
 
+/// The counters buffer's words: the frame's kCounters, then each possible
+/// leaf's own CLVR_LEAF_COUNTERS (at most one leaf per brick).
+uint64_t counterWords(uint64_t leaves) { return uint64_t(kCounters) + leaves * CLVR_LEAF_COUNTERS; }
+
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -287,7 +291,8 @@ void Renderer::Impl::allocateDevice() {
   frame = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, pixels * 16, "the frame");
   block_image = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, pixels * 16, "the block image");
   tf = LedgerBuffer(dev, ledger, CL_MEM_READ_ONLY, table.entries.size() * 16, "the transfer-function table");
-  counters = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, kCounters * 4, "the sample counters");
+  counters = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, counterWords(uint64_t(src.brickCount())) * 4,
+                          "the sample counters");
   // Contribution flags and occlusion answers, one per possible leaf (at most
   // one per brick; fixedDeviceBytes counts both).
   contributed = LedgerBuffer(dev, ledger, CL_MEM_READ_WRITE, uint64_t(src.brickCount()) * 4, "the contribution flags");
@@ -392,7 +397,7 @@ Renderer::Impl::Frame Renderer::Impl::beginFrame(const CameraSpec& camera, bool 
     q.enqueueNDRangeKernel(fill, cl::NullRange, coveringRange(size_t(window.w), size_t(window.h), groupEdge()),
                            cl::NDRange(groupEdge(), groupEdge()));
   }
-  q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, kCounters * 4);
+  q.enqueueFillBuffer(counters.get(), cl_uint(0), 0, counterWords(leaves) * 4);
   q.enqueueFillBuffer(contributed.get(), cl_uint(0), 0, leaves * 4);
   q.enqueueFillBuffer(visible.get(), cl_uint(0), 0, leaves * 4);
   f.st.blocks_total = int(leaves);
@@ -657,6 +662,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.tf_scale = table.scale;
   blk.tf_size = table.size;
   blk.counter_mask = kCounters - 1;
+  blk.counter_base = kCounters + t.leaf * CLVR_LEAF_COUNTERS;
   blk.ert = s.terminationOpacity();
   blk.leaf = t.leaf;
   blk.macro_full = bc.skip.empty();
@@ -735,8 +741,9 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats, const FrameW
                             {size_t(window.w) * pixel, size_t(window.h), 1}, size_t(s.width) * pixel, 0,
                             size_t(window.w) * pixel, 0, img.rgba.data());
   }
-  std::vector<cl_uint> counts(kCounters), contrib(leaves);
-  q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, kCounters * 4, counts.data());
+  std::vector<cl_uint> counts(kCounters), leaf_counts(leaves * CLVR_LEAF_COUNTERS), contrib(leaves);
+  q.enqueueReadBuffer(counters.get(), CL_TRUE, 0, counts.size() * 4, counts.data());
+  q.enqueueReadBuffer(counters.get(), CL_TRUE, counts.size() * 4, leaf_counts.size() * 4, leaf_counts.data());
   q.enqueueReadBuffer(contributed.get(), CL_TRUE, 0, leaves * 4, contrib.data());
   RenderStats& st = f.st;
   for (size_t i = 0; i < leaves; ++i)
@@ -752,6 +759,9 @@ ImageRGBA Renderer::Impl::finishFrame(Frame& f, RenderStats* stats, const FrameW
     b.t.composite_s = eventSeconds(f.composites[b.composite]);
     b.t.upload_s = b.upload >= 0 ? eventSeconds(f.uploads[size_t(b.upload)]) : 0.0;
     b.t.measured_s = b.t.kernel_s + b.t.composite_s + b.t.io_s + b.t.upload_s + b.t.host_s;
+    b.t.samples_taken = 0;
+    for (int c = 0; c < CLVR_LEAF_COUNTERS; ++c)
+      b.t.samples_taken += leaf_counts[size_t(b.t.leaf) * CLVR_LEAF_COUNTERS + size_t(c)];
     st.predicted_s += b.t.predicted_s;
     st.block_times.push_back(b.t);
   }
