@@ -146,6 +146,10 @@ bool inBox(const Box3& b, const Index3& c) {
   return true;
 }
 
+/// The mean chord of a box of extents `e`, 4 V / S (Cauchy): the depth a
+/// random ray travels in it.
+double meanChord(const glm::dvec3& e) { return 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)); }
+
 /// The share of brick `i`'s samples that rays take before they stop (see
 /// ViewWork): 1 without attenuation.
 /// `front` receives the optical depth between the brick and the eye (at
@@ -167,8 +171,7 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
                    : att.above[size_t(i)] > att.below[size_t(i)] ? 1
                    : att.below[size_t(i)] > att.above[size_t(i)] ? -1
                                                                  : 0;
-  // Mean chord of a box, 4 V / S (Cauchy): the depth a random ray travels in it.
-  const double chord = 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x));
+  const double chord = meanChord(e);
   const glm::dvec3 centre = 0.5 * (lo + hi);
   glm::dvec3 to_eye = cam.ortho() ? -cam.forward : cam.eye - centre;
   const double eye_distance = cam.ortho() ? std::numeric_limits<double>::infinity() : glm::length(to_eye);
@@ -253,7 +256,8 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
   // Each brick's own figures first (iso hits need the light that reaches
   // the brick behind), then their prefix sums.
   std::vector<std::array<double, 6>> own(bricks);  // taken, skipped, hits, disk, cached, reads
-  std::vector<double> rays(bricks, 0.0);           // through the brick: samples x step / mean chord
+  std::vector<double> rays(bricks, 0.0);           // iso: through the brick, samples x step / mean chord
+  std::vector<double> chords(bricks, 0.0);         // iso: the brick's mean chord
   for (int64_t z = 0; z < g[2]; ++z)
     for (int64_t y = 0; y < g[1]; ++y)
       for (int64_t x = 0; x < g[0]; ++x) {
@@ -266,9 +270,8 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
         const double s = all * (attenuation ? aliveFraction(src, cam, *attenuation, b.lo, &front) : 1.0);
         arrive_[i] = attenuation && front < attenuation->stop_depth ? float(std::exp(-front)) : attenuation ? 0.0f : 1.0f;
         if (iso) {
-          const glm::dvec3 e = hi - lo;
-          const double area = 2.0 * (e.x * e.y + e.y * e.z + e.z * e.x);
-          if (area > 0.0) rays[i] = all * step * area / (4.0 * e.x * e.y * e.z);
+          chords[i] = meanChord(glm::max(hi - lo, glm::dvec3(1e-12)));
+          rays[i] = all * step / chords[i];
         }
         const double f = occupied.empty() ? 1.0 : double(occupied[i]);
         // A constant brick is filled, never read (cache/block_assembly.h).
@@ -287,12 +290,9 @@ ViewWork::ViewWork(const BrickSource& src, const ResolvedCamera& cam, double ste
           const size_t i = size_t(src.brickIndex({x, y, z}));
           if (!(rays[i] > 0.0) || !(arrive_[i] > 0.0f)) continue;
           const int64_t j = brickBehind(src, cam, {x, y, z}, attenuation->region);
-          glm::dvec3 lo, hi;
-          ownedWorldBox(src, Box3{{x, y, z}, {x + 1, y + 1, z + 1}}, lo, hi);
-          const glm::dvec3 e = hi - lo;
-          const double chord = 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x));
-          const double behind = j >= 0 ? double(arrive_[size_t(j)])
-                                       : double(arrive_[i]) * std::exp(-double(attenuation->extinction[i]) * chord);
+          const double behind =
+              j >= 0 ? double(arrive_[size_t(j)])
+                     : double(arrive_[i]) * std::exp(-double(attenuation->extinction[i]) * chords[i]);
           own[i][2] = rays[i] * std::max(0.0, double(arrive_[i]) - behind);
         }
   }
