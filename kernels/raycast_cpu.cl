@@ -312,7 +312,7 @@ INL rgba16 iso16(__global const VOXEL_T* vol, const ClvrBlock* b, const ClvrShad
     const float16 f = any16(take) ? sample16(vol, b, &xs, take, 0) : (float16)0.0f;
     *taken -= take;
     /* clvr_iso_brackets lane by lane. */
-    const int16 br = take & ~back & prev_in &
+    const int16 br = take & prev_in &
                      ((fprev == v) | ((fprev != f) & (((fprev <= v) & (f >= v)) | ((fprev >= v) & (f <= v)))));
     if (any16(br)) {
       float16 ta = convert_float16(n - 1) * b->step, tb = convert_float16(n) * b->step, fa = fprev;

@@ -19,13 +19,13 @@ typedef struct alignas(16) { int32_t x, y, z, w; } clvr_int4;
 #define CLVR_INLINE inline
 #endif
 
-/* Camera, already reduced to what a pixel's ray needs (CONVENTIONS.md,
- * "Camera"): world-space eye, unit forward, and right/up scaled so that pixel
- * (px, py) looks along forward + u*right + v*up with u, v in [-1, 1]. */
 /* Each leaf's own sample counters (after the frame's counter_mask + 1):
  * what --stats reports as a block's samples_taken. A power of two. */
 #define CLVR_LEAF_COUNTERS 4
 
+/* Camera, already reduced to what a pixel's ray needs (CONVENTIONS.md,
+ * "Camera"): world-space eye, unit forward, and right/up scaled so that pixel
+ * (px, py) looks along forward + u*right + v*up with u, v in [-1, 1]. */
 typedef struct {
   clvr_float4 eye;        /* perspective: ray origin; ortho: centre of the ray plane */
   clvr_float4 forward;    /* unit view direction */

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "render/opencl/footprint.h"
 #include "store/brick_source.h"
@@ -150,6 +151,21 @@ bool inBox(const Box3& b, const Index3& c) {
 /// random ray travels in it.
 double meanChord(const glm::dvec3& e) { return 4.0 * e.x * e.y * e.z / (2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)); }
 
+/// The brick holding world point `p`, or nothing where `p` lies outside
+/// the volume's box: the step of the marches from a brick towards the eye
+/// (aliveFraction) and away from it (brickBehind).
+std::optional<Index3> brickAt(const BrickSource& src, const glm::dvec3& p) {
+  const VolumeInfo& v = src.info();
+  const Index3 g = src.brickGrid();
+  Index3 c;
+  for (int a = 0; a < 3; ++a) {
+    const double top = v.origin[a] + double(v.dims[a] - 1) * v.spacing[a];
+    if (p[a] < v.origin[a] || p[a] > top) return std::nullopt;
+    c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
+  }
+  return c;
+}
+
 /// The share of brick `i`'s samples that rays take before they stop (see
 /// ViewWork): 1 without attenuation.
 /// `front` receives the optical depth between the brick and the eye (at
@@ -157,7 +173,6 @@ double meanChord(const glm::dvec3& e) { return 4.0 * e.x * e.y * e.z / (2.0 * (e
 double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const Attenuation& att, const Index3& bi,
                      double* front) {
   *front = 0.0;
-  const Index3 g = src.brickGrid();
   const VolumeInfo& v = src.info();
   const int64_t i = src.brickIndex(bi);
   glm::dvec3 lo, hi;
@@ -179,15 +194,11 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
   to_eye = glm::normalize(to_eye);
   const double brick_world = double(src.brickSize()) * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
   const double h = 0.5 * brick_world;
-  glm::dvec3 vlo = v.origin, vhi;
-  for (int a = 0; a < 3; ++a) vhi[a] = v.origin[a] + double(v.dims[a] - 1) * v.spacing[a];
   double depth = 0.0;
   for (double t = 0.5 * h; t < eye_distance; t += h) {
-    const glm::dvec3 p = centre + t * to_eye;
-    if (glm::any(glm::lessThan(p, vlo)) || glm::any(glm::greaterThan(p, vhi))) break;  // left the box: nothing more in front
-    Index3 c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
+    const std::optional<Index3> at = brickAt(src, centre + t * to_eye);
+    if (!at) break;  // left the box: nothing more in front
+    const Index3 c = *at;
     if (c == bi) continue;
     if (!att.region.empty() && !inBox(att.region, c)) break;  // another rank's region: nothing in front of ours
     const size_t ci = size_t(src.brickIndex(c));
@@ -209,10 +220,6 @@ double aliveFraction(const BrickSource& src, const ResolvedCamera& cam, const At
   return std::clamp((att.stop_depth - depth) / (own_sigma * chord), 0.0, 1.0);
 }
 
-}  // namespace
-
-namespace {
-
 /// The brick behind brick `bi` seen from the camera (the first other brick
 /// along the ray from the eye through its centre), or -1 where that ray
 /// leaves the volume (or an MPI rank's `region`) first.
@@ -225,15 +232,10 @@ int64_t brickBehind(const BrickSource& src, const ResolvedCamera& cam, const Ind
   if (!(glm::length(away) > 0.0)) return -1;
   const glm::dvec3 dir = glm::normalize(away);
   const double h = 0.5 * double(src.brickSize()) * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
-  glm::dvec3 vhi;
-  for (int a = 0; a < 3; ++a) vhi[a] = v.origin[a] + double(v.dims[a] - 1) * v.spacing[a];
-  const Index3 g = src.brickGrid();
   for (double t = h; t < 4.0 * double(src.brickSize()) * glm::length(v.spacing); t += h) {
-    const glm::dvec3 p = centre + t * dir;
-    if (glm::any(glm::lessThan(p, v.origin)) || glm::any(glm::greaterThan(p, vhi))) return -1;
-    Index3 c;
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp<int64_t>(int64_t((p[a] - v.origin[a]) / v.spacing[a]) / src.brickSize(), 0, g[a] - 1);
+    const std::optional<Index3> at = brickAt(src, centre + t * dir);
+    if (!at) return -1;
+    const Index3 c = *at;
     if (c == bi) continue;
     if (!region.empty() && !inBox(region, c)) return -1;
     return src.brickIndex(c);

@@ -201,11 +201,12 @@ class ViewWork {
   double samples(const Box3& bricks) const { return sum(taken_, bricks); }
   double skipped(const Box3& bricks) const { return sum(skipped_, bricks); }
   /// Rays expected to meet the isosurface in the bricks in `bricks` (iso
-  /// mode's attenuation; 0 otherwise): each sample a ray takes in brick i
-  /// hits with chance extinction_i * step (Beer-Lambert), so a brick's hits
-  /// are its samples times that, the rays reaching it times
-  /// 1 - exp(-extinction_i * its chord). Additive over bricks, as a ray hits
-  /// once.
+  /// mode's attenuation; 0 otherwise): a brick's hits are the rays through
+  /// it (its samples x step / its mean chord) times the light that reaches
+  /// it less the light that reaches the brick behind it (past the volume:
+  /// its own exp(-extinction x chord)), so a brick in front of a wall of the
+  /// other side takes every arriving ray's hit. Additive over bricks, as a
+  /// ray hits once.
   double hits(const Box3& bricks) const { return sum(hits_, bricks); }
   /// Bytes of the bricks in `bricks` (ghosts included) on disk, and in the page cache.
   double diskBytes(const Box3& bricks) const { return sum(disk_, bricks); }

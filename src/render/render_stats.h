@@ -25,7 +25,7 @@ struct BlockTiming {
   /// of the CLVR_LEAF_COUNTERS wraps past 2^32, some 17 G samples a block).
   uint64_t samples_taken = 0;
   uint64_t bytes_read = 0, bytes_cached = 0, bytes_uploaded = 0;  ///< predicted bytes (0 when resident)
-  double disk_reads = 0.0;  ///< predicted reads from disk, runs of contiguous bricks (0 when resident)
+  double disk_reads = 0.0;  ///< predicted reads from disk: the share of its bricks on disk (0 when resident)
   uint64_t bytes = 0;
 };
 
