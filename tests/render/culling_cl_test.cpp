@@ -8,6 +8,9 @@
 
 #include "io/procedural.h"
 #include "render/check/reference_renderer.h"
+#include "render/opencl/cl_renderer.h"
+#include "render/scene/preintegration.h"
+#include "store/memory_source.h"
 #include "support/scenes.h"
 #include "support/test_device.h"
 
@@ -97,6 +100,42 @@ TEST(Culling, SparseSceneIsLosslessAndReadsOnlyContributingBlocks) {
   EXPECT_LE(ratio, 1.2) << "bytes read per frame must stay within 1.2x of the contributing blocks";
   EXPECT_LT(c.samples * 4, p.all_stats.samples) << "macro-cells should skip most empty samples";
   EXPECT_LT(c.bytes_read * 4, p.all_stats.bytes_read);
+}
+
+TEST(Culling, BricksWhoseEveryCellIsTransparentAreNeverRead) {
+  // Two bricks along x: 200 (opaque) in the first, 0 (transparent) in the
+  // second. The second brick's range spans 0-200, as its low ghosts are the
+  // first brick's last voxels; no sample it owns interpolates them (its
+  // cells' ranges are 0-0), so it takes no sample and is culled unread.
+  VolumeInfo v;
+  v.dims = {64, 32, 32};
+  std::vector<std::byte> data(size_t(v.dims[0] * v.dims[1] * v.dims[2]));
+  for (size_t i = 0; i < data.size(); ++i) data[i] = std::byte(int64_t(i) % v.dims[0] < 32 ? 200 : 0);
+  MemorySource src(std::move(data), v, 32, 2);
+  ASSERT_EQ(src.brickCount(), 2);
+  ASSERT_TRUE(src.brick(1).has_range);
+  ASSERT_EQ(src.brick(1).vmax, 200.0f) << "the scene's premise: the ghosts put 200 in the second brick's range";
+  RenderSettings s = test::baseSettings(64, 64);
+  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.05}, {255, 1, 0.5, 0.2, 0.2}};
+  s.camera.azimuth = 35;
+  s.camera.elevation = 25;
+  const TfTable table = classificationTable(s, s.stepFor(v.spacing));
+  EXPECT_EQ(cullBricks(src, s, table, 0).empty, (std::vector<uint8_t>{0, 1}));
+  EXPECT_EQ(cullBricks(src, s, table, 1).empty, (std::vector<uint8_t>{0, 0}))
+      << "a coarser level's filter mixes the bricks' values";
+  s.classify = Classify::Preintegrated;
+  EXPECT_EQ(cullBricks(src, s, classificationTable(s, s.stepFor(v.spacing)), 0).empty, (std::vector<uint8_t>{0, 0}))
+      << "a pre-integrated segment spans the values between its samples";
+  s.classify = Classify::Post;
+  s.partition = "uniform:32";  // one block a brick, whatever the model
+  const Pair p = renderBoth(src, s);
+  const ImageRGBA ref = renderReference(src, s);
+  EXPECT_EQ(p.culled_stats.blocks_rendered, 1);
+  EXPECT_EQ(p.culled_stats.blocks_culled.at("empty"), 1);
+  EXPECT_EQ(p.culled_stats.bytes_read, src.brick(0).bytes) << "only the first brick is read";
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
+  EXPECT_LE(maxAbsDifference(p.culled, ref), test::kOneLevel);
+  EXPECT_GT(test::meanAlpha(ref), 0.05);
 }
 
 TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {

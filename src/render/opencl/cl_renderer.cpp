@@ -68,6 +68,19 @@ BrickCulling cullBricks(const BrickSource& src, const RenderSettings& s, const T
   c.occupied = isProjection(s.mode) || !s.cull ? std::vector<float>(size_t(src.brickCount()), 1.0f)
                : s.mode == RenderMode::Iso   ? brickIsoOccupancy(src, c.empty, s.iso)
                                              : brickOccupancy(src, c.empty, table);
+  // A brick whose every macro-cell the transfer function makes transparent
+  // takes no sample: the kernel skips those cells by the same ranges and
+  // rule (macroOccupancy), so it is culled unread like a transparent one.
+  // Its range may still meet the table's opaque values: it spans the
+  // brick's ghosts, and the two low ghost layers (and the second high one)
+  // are corners of no sample it owns, so empty bricks beside an object
+  // failed the range test (on Colin27, 1 cold block in 8 took no sample).
+  // Not under pre-integration, whose segments span the values between two
+  // cells, nor where a coarser level's tent filter mixes the cells'
+  // neighbours in.
+  if (s.cull && s.mode == RenderMode::Composite && !table.preintegrated && coarsest_level == 0)
+    for (size_t i = 0; i < c.empty.size(); ++i)
+      if (c.occupied[i] == 0.0f) c.empty[i] = 1;
   return c;
 }
 

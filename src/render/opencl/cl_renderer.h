@@ -44,7 +44,9 @@ struct RenderPlan {
 
 /// What a render reads and samples of each brick, before any view: the
 /// bricks culled unread (1 each: those the transfer function makes
-/// transparent, or in iso mode isoExcludedBricks) and the share of each
+/// transparent, by their range or, in composite mode without pre-integration
+/// or coarser levels, by every one of their macro-cells; in iso mode
+/// isoExcludedBricks) and the share of each
 /// brick's samples the rays take (the rest they jump over). The partition
 /// and, under MPI, the ranks' regions are priced by these.
 struct BrickCulling {
