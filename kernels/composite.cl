@@ -12,17 +12,6 @@ __kernel void composite_under(const int4 footprint, const int width, __global co
   frame[i] = front + (1.0f - front.w) * block_image[i];
 }
 
-/* Occlusion test before a block is read: clears nothing, sets visible[index]
- * when any footprint pixel of the frame is below `threshold` opacity (so the
- * block could still show). Launch: 2D over footprint.zw. */
-__kernel void footprint_visible(const int4 footprint, const int width, const float threshold,
-                                __global const float4* frame, __global uint* visible, const int index) {
-  const int gx = get_global_id(0), gy = get_global_id(1);
-  if (gx >= footprint.z || gy >= footprint.w) return;
-  const size_t i = (size_t)(footprint.y + gy) * (size_t)width + (size_t)(footprint.x + gx);
-  if (frame[i].w < threshold) visible[index] = 1u;
-}
-
 /* Fills a window of the frame with `value` (the empty pixel: 0, or a
  * projection's empty accumulator): a frame of which only that window is
  * read back (an MPI rank's footprint) need not be cleared elsewhere.

@@ -13,7 +13,7 @@ namespace {
 
 TEST(KernelSources, LineMarkersNameFilesRelativeToTheProjectRoot) {
   for (const char* name :
-       {"raycast", "raycast_cpu", "composite", "project", "project_cpu", "project_merge", "layout_probe"}) {
+       {"raycast", "raycast_cpu", "composite", "occlusion", "project", "project_cpu", "project_merge", "layout_probe"}) {
     const std::string text = kernelSource(name);
     EXPECT_EQ(text.rfind(std::string("#line 1 \"kernels/") + name + ".cl\"", 0), 0u) << name;
     int markers = 0;

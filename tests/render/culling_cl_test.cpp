@@ -167,6 +167,39 @@ TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
   EXPECT_GT(test::meanAlpha(p.all), 0.99);
 }
 
+TEST(Culling, WhatHidesABlockIsTheFrameWhereItsRaysGoNotItsWholeFootprint) {
+  // The opaque slab at x < 20 again, seen in perspective down the x axis
+  // with the camera rolled 45 degrees: the slab's face is a diamond on a
+  // background, and every ray that reaches a block behind it crosses the
+  // slab first. The blocks at the diamond's edges have footprint rectangles
+  // whose corners lie on the background, where no ray meets their boxes:
+  // they are hidden all the same, and are never read.
+  VolumeInfo v;
+  v.dims = {128, 128, 128};
+  const auto field = [](double x, double y, double z) {
+    return x < -1.0 + 2.0 * 20 / 127 ? 1.0 : 0.5 + 0.3 * std::sin(5 * y) * std::cos(4 * z);
+  };
+  MemorySource src(sampleField(v, field), v, 32, 2);
+  RenderSettings s = test::baseSettings(96, 96);
+  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+  s.partition = "uniform:32";  // 16 blocks hold the slab, 48 lie behind it
+  s.camera.eye = glm::dvec3(-400, 63.5, 63.5);
+  s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
+  s.camera.up = glm::dvec3(0, 1, 1);
+  s.device_mem = test::budgetForBlocks(src, s, 36 * 36 * 36 + 200);
+  const Pair p = renderBoth(src, s);
+  const auto& c = p.culled_stats;
+  const int occluded = c.blocks_culled.count("occluded") ? c.blocks_culled.at("occluded") : 0;
+  std::printf("  blocks %d: rendered %d, occluded %d; bytes read %llu of %llu\n", c.blocks_total, c.blocks_rendered,
+              occluded, (unsigned long long)c.bytes_read, (unsigned long long)p.all_stats.bytes_read);
+  EXPECT_EQ(occluded, 48);
+  EXPECT_EQ(c.blocks_rendered, 16);
+  EXPECT_LE(maxAbsDifference(p.culled, p.all), test::kOneLevel);
+  const double mean = test::meanAlpha(p.all);
+  EXPECT_GT(mean, 0.3) << "the diamond";
+  EXPECT_LT(mean, 0.9) << "and the background round it";
+}
+
 /// An opaque slab at x < 20 of a 128^3 volume and, beyond it, small opaque
 /// beads in empty space, rendered with `s` (its mode and transfer function)
 /// and the view-dependent cost model (fixed costs) from both sides. Looking

@@ -212,7 +212,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   openCaches();
   findSaturating();
   composite = cl::Kernel(dev.program("composite", ""), "composite_under");
-  occlusion = cl::Kernel(dev.program("composite", ""), "footprint_visible");
+  occlusion = cl::Kernel(dev.program("occlusion", ""), "footprint_visible");
   fill = cl::Kernel(dev.program("composite", ""), "fill_window");
   if (isProjection(s.mode)) {
     checkProjectionSettings(s);  // (the flag parser already has: this is for the C++ API)
@@ -238,12 +238,16 @@ void Renderer::Impl::warmUpCompositing() {
   composite.setArg(1, cl_int(s.width));
   composite.setArg(2, block_image.get());
   composite.setArg(3, frame.get());
-  occlusion.setArg(0, none);
-  occlusion.setArg(1, cl_int(s.width));
-  occlusion.setArg(2, cl_float(1.0f));
-  occlusion.setArg(3, frame.get());
-  occlusion.setArg(4, visible.get());
-  occlusion.setArg(5, cl_int(0));
+  const cl_float4 origin{{0.0f, 0.0f, 0.0f, 0.0f}};
+  occlusion.setArg(0, ClvrCamera{});
+  occlusion.setArg(1, origin);
+  occlusion.setArg(2, origin);
+  occlusion.setArg(3, cl_float(1.0f));
+  occlusion.setArg(4, none);
+  occlusion.setArg(5, cl_float(1.0f));
+  occlusion.setArg(6, frame.get());
+  occlusion.setArg(7, visible.get());
+  occlusion.setArg(8, cl_int(0));
   fill.setArg(0, none);
   fill.setArg(1, cl_int(s.width));
   fill.setArg(2, cl_float4{{0.0f, 0.0f, 0.0f, 0.0f}});
@@ -709,13 +713,17 @@ void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
     projection->testNeeded(block_cam, t.own_lo, t.own_hi, float(step), t.fp, t.bound, frame.get(), visible.get(),
                            int(k));
   } else {
+    // Only the pixels whose rays reach the block's box can reveal it.
     const size_t local = groupEdge();
-    occlusion.setArg(0, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
-    occlusion.setArg(1, cl_int(s.width));
-    occlusion.setArg(2, cl_float(s.terminationOpacity()));
-    occlusion.setArg(3, frame.get());
-    occlusion.setArg(4, visible.get());
-    occlusion.setArg(5, cl_int(k));
+    occlusion.setArg(0, t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info()));
+    occlusion.setArg(1, cl_float4{{t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f}});
+    occlusion.setArg(2, cl_float4{{t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f}});
+    occlusion.setArg(3, cl_float(step));
+    occlusion.setArg(4, cl_int4{{t.fp.x0, t.fp.y0, t.fp.w, t.fp.h}});
+    occlusion.setArg(5, cl_float(s.terminationOpacity()));
+    occlusion.setArg(6, frame.get());
+    occlusion.setArg(7, visible.get());
+    occlusion.setArg(8, cl_int(k));
     q.enqueueNDRangeKernel(occlusion, cl::NullRange,
                            coveringRange(size_t(t.fp.w), size_t(t.fp.h), local),
                            cl::NDRange(local, local));
