@@ -17,9 +17,6 @@ __kernel void footprint_visible(const ClvrCamera cam, const float4 lo4, const fl
   if (gx >= footprint.z || gy >= footprint.w) return;
   const int px = footprint.x + gx, py = footprint.y + gy;
   if (!(frame[(size_t)py * (size_t)cam.width + (size_t)px].w < threshold)) return;
-  float o[3], d[3];
-  clvr_pixel_ray(&cam, px, py, o, d);
   const float lo[3] = {lo4.x, lo4.y, lo4.z}, hi[3] = {hi4.x, hi4.y, hi4.z};
-  int n0, n1;
-  if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1)) visible[index] = 1u;
+  if (clvr_pixel_meets_box(&cam, px, py, lo, hi, step)) visible[index] = 1u;
 }

@@ -34,11 +34,8 @@ __kernel void project_needed(const ClvrCamera cam, const float4 lo4, const float
   const int px = footprint.x + gx, py = footprint.y + gy;
   const float4 f = frame[(size_t)py * (size_t)cam.width + (size_t)px];
   if (clvr_project_settled(PROJECT_MODE, f.x, f.y, bound)) return;
-  float o[3], d[3];
-  clvr_pixel_ray(&cam, px, py, o, d);
   const float lo[3] = {lo4.x, lo4.y, lo4.z}, hi[3] = {hi4.x, hi4.y, hi4.z};
-  int n0, n1;
-  if (clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1)) needed[index] = 1u;
+  if (clvr_pixel_meets_box(&cam, px, py, lo, hi, step)) needed[index] = 1u;
 }
 
 /* Turns each accumulator into its premultiplied colour through the

@@ -94,6 +94,17 @@ CLVR_INLINE int clvr_sample_range(const float* o, const float* d, const float* l
   return 1;
 }
 
+/* Whether the ray of pixel (px, py) may take a sample in the box [lo, hi]
+ * (clvr_sample_range): the cull tests made before a block is read count only
+ * the pixels whose rays meet the block, not its whole footprint rectangle. */
+CLVR_INLINE int clvr_pixel_meets_box(const ClvrCamera* cam, int px, int py, const float* lo, const float* hi,
+                                     float step) {
+  float o[3], d[3];
+  clvr_pixel_ray(cam, px, py, o, d);
+  int n0, n1;
+  return clvr_sample_range(o, d, lo, hi, step, 0x7fffff00, &n0, &n1);
+}
+
 /* Whether position x lies in the half-open region [lo, hi) (closed at hi on
  * the axes where closed[a] is set: the blocks touching the volume's upper
  * faces own those faces). */

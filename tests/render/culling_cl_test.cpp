@@ -138,25 +138,40 @@ TEST(Culling, BricksWhoseEveryCellIsTransparentAreNeverRead) {
   EXPECT_GT(test::meanAlpha(ref), 0.05);
 }
 
-TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
-  // A slab of opaque data fills x < 20 of a 128^3 volume; rays along +x meet
-  // it first and saturate to alpha 1 exactly, so blocks behind are hidden.
+/// 128^3: opaque data at x < 20 (it saturates setSlabTf's points to alpha 1 exactly)
+/// and a faint pattern beyond.
+std::unique_ptr<MemorySource> opaqueSlabVolume() {
   VolumeInfo v;
   v.dims = {128, 128, 128};
   const auto field = [](double x, double y, double z) {
     return x < -1.0 + 2.0 * 20 / 127 ? 1.0 : 0.5 + 0.3 * std::sin(5 * y) * std::cos(4 * z);
   };
-  MemorySource src(sampleField(v, field), v, 32, 2);
-  RenderSettings s = test::baseSettings(64, 64);
+  return std::make_unique<MemorySource>(sampleField(v, field), v, 32, 2);
+}
+
+/// The opaque slab's points on the settings' transfer function.
+void setSlabTf(RenderSettings& s) {
   s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+}
+
+int culledCount(const RenderStats& st, const char* why) {
+  return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0;
+}
+
+TEST(Culling, BlocksBehindAnOpaqueFrontAreNeverRead) {
+  // Rays along +x meet the opaque slab first and saturate to alpha 1
+  // exactly, so blocks behind are hidden.
+  const auto src = opaqueSlabVolume();
+  RenderSettings s = test::baseSettings(64, 64);
+  setSlabTf(s);
   s.camera.eye = glm::dvec3(-400, 63.5, 63.5);
   s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
   s.camera.up = glm::dvec3(0, 0, 1);
   s.camera.ortho_half_height = 63.5;  // the volume's face fills the image
-  s.device_mem = test::budgetForBlocks(src, s, 36 * 68 * 68 + 200);
-  const Pair p = renderBoth(src, s);
+  s.device_mem = test::budgetForBlocks(*src, s, 36 * 68 * 68 + 200);
+  const Pair p = renderBoth(*src, s);
   const auto& c = p.culled_stats;
-  const int occluded = c.blocks_culled.count("occluded") ? c.blocks_culled.at("occluded") : 0;
+  const int occluded = culledCount(c, "occluded");
   const double ratio = double(c.bytes_read) / double(std::max<uint64_t>(1, c.bytes_contributing));
   std::printf("  blocks %d: rendered %d, occluded %d; bytes read %llu of %llu, ratio to contributing %.3f\n",
               c.blocks_total, c.blocks_rendered, occluded, (unsigned long long)c.bytes_read,
@@ -174,22 +189,17 @@ TEST(Culling, WhatHidesABlockIsTheFrameWhereItsRaysGoNotItsWholeFootprint) {
   // slab first. The blocks at the diamond's edges have footprint rectangles
   // whose corners lie on the background, where no ray meets their boxes:
   // they are hidden all the same, and are never read.
-  VolumeInfo v;
-  v.dims = {128, 128, 128};
-  const auto field = [](double x, double y, double z) {
-    return x < -1.0 + 2.0 * 20 / 127 ? 1.0 : 0.5 + 0.3 * std::sin(5 * y) * std::cos(4 * z);
-  };
-  MemorySource src(sampleField(v, field), v, 32, 2);
+  const auto src = opaqueSlabVolume();
   RenderSettings s = test::baseSettings(96, 96);
-  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+  setSlabTf(s);
   s.partition = "uniform:32";  // 16 blocks hold the slab, 48 lie behind it
   s.camera.eye = glm::dvec3(-400, 63.5, 63.5);
   s.camera.center = glm::dvec3(63.5, 63.5, 63.5);
   s.camera.up = glm::dvec3(0, 1, 1);
-  s.device_mem = test::budgetForBlocks(src, s, 36 * 36 * 36 + 200);
-  const Pair p = renderBoth(src, s);
+  s.device_mem = test::budgetForBlocks(*src, s, 36 * 36 * 36 + 200);
+  const Pair p = renderBoth(*src, s);
   const auto& c = p.culled_stats;
-  const int occluded = c.blocks_culled.count("occluded") ? c.blocks_culled.at("occluded") : 0;
+  const int occluded = culledCount(c, "occluded");
   std::printf("  blocks %d: rendered %d, occluded %d; bytes read %llu of %llu\n", c.blocks_total, c.blocks_rendered,
               occluded, (unsigned long long)c.bytes_read, (unsigned long long)p.all_stats.bytes_read);
   EXPECT_EQ(occluded, 48);
@@ -223,9 +233,6 @@ void expectHiddenBlocksWaitAndVisibleOnesDoNot(RenderSettings s) {
   s.camera.up = glm::dvec3(0, 0, 1);
   s.camera.ortho_half_height = 63.5;
   s.device_mem = test::budgetForBlocks(src, s, 36 * 68 * 68 + 200);
-  const auto culledCount = [](const RenderStats& st, const char* why) {
-    return st.blocks_culled.count(why) ? st.blocks_culled.at(why) : 0;
-  };
 
   s.camera.eye = glm::dvec3(-400, 63.5, 63.5);  // the slab in front
   Pair p = renderBoth(src, s);
@@ -250,7 +257,7 @@ void expectHiddenBlocksWaitAndVisibleOnesDoNot(RenderSettings s) {
 TEST(Culling, BlocksTheModelExpectsVisibleAreReadWithoutWaitingAndHiddenOnesStillWait) {
   // Composite: early termination stops rays in the slab, and a bead is opaque.
   RenderSettings s = test::baseSettings(64, 64);
-  s.tf.points = {{0, 0, 0, 0, 0}, {100, 0.3, 0.3, 0.8, 0.2}, {250, 1, 0.5, 0.2, 0.6}, {255, 1, 0.9, 0.7, 1.0}};
+  setSlabTf(s);
   expectHiddenBlocksWaitAndVisibleOnesDoNot(s);
 }
 
