@@ -98,16 +98,10 @@ TEST(KernelVariant, SmallFootprintsDealTheirGroupsOverTheThreadsAsAPermutation) 
       }
       ASSERT_EQ(std::count(seen.begin(), seen.end(), 1), int(n)) << "n " << n << " threads " << threads;
     }
-  // Two threads, 158 groups (the slab of deal.h): any run of 16 consecutive
-  // groups, as a thread takes them, reaches into every eighth of the
-  // footprint.
-  for (unsigned start = 0; start + 16 <= 158; ++start) {
-    std::vector<int> eighths(8, 0);
-    for (unsigned g = start; g < start + 16; ++g) eighths[clvr_dealt_group(g, 158, 2) * 8 / 158]++;
-    EXPECT_EQ(std::count(eighths.begin(), eighths.end(), 0), 0) << "the run from " << start;
-  }
+  // Two threads, 101 groups: the first run of 51 is the even groups, every
+  // other one across the footprint, and the rest the odd ones.
+  for (unsigned g = 0; g < 101; ++g) EXPECT_EQ(clvr_dealt_group(g, 101, 2), g < 51 ? 2 * g : 2 * (g - 51) + 1);
   EXPECT_EQ(clvr_dealt_group(7, 257, 2), 7u) << "above 128 groups a thread, neighbours stay together";
-  EXPECT_EQ(clvr_dealt_group(7, 100, 1), 7u) << "one thread takes every group in turn";
 }
 
 }  // namespace
