@@ -2,8 +2,7 @@
  * the 16 rays of a 4x4 pixel packet as the lanes of float16/int16 values.
  * - pixel_rays, position, owns: clvr_pixel_ray, clvr_sample_position and
  *   clvr_owns lane by lane, the same float operations; packet_rays, a
- *   work-item's packet of footprint pixels (dealt over the device's threads,
- *   dealt_packet) and their rays; count_taken16,
+ *   work-item's packet of footprint pixels and their rays; count_taken16,
  *   the samples a packet took into the block's counters.
  * - owned_interval: per ray the exact interval [first, last] of owned sample
  *   indices, found once: positions o + ((float)n*step)*d are monotone in n on
@@ -23,7 +22,6 @@
 
 #include "shared/types.h"
 #include "shared/sampling.h"
-#include "shared/deal.h"
 
 #define INL inline __attribute__((always_inline))
 #define LANES 16
@@ -86,18 +84,6 @@ INL void pixel_rays(const ClvrCamera* cam, int16 px, int16 py, vec3x16* o, vec3x
   d->z = wd.z * cam->inv_spacing.z;
 }
 
-/* Which packet of the footprint this work-item casts (x, y in packets):
- * its group dealt over the device's threads (shared/deal.h). */
-#ifndef CLVR_CPU_THREADS
-#define CLVR_CPU_THREADS 1
-#endif
-INL void dealt_packet(int* x, int* y) {
-  const uint ngx = get_num_groups(0);
-  const uint p = clvr_dealt_group(get_group_id(1) * ngx + get_group_id(0), ngx * get_num_groups(1), CLVR_CPU_THREADS);
-  *x = (int)((p % ngx) * get_local_size(0) + get_local_id(0));
-  *y = (int)((p / ngx) * get_local_size(1) + get_local_id(1));
-}
-
 /* This work-item's 4x4 packet of the block's footprint (one work-item per
  * packet, global = ceil(footprint.zw / 4)): which lanes lie in the
  * footprint, their pixels' frame indices (0 for the others) and their rays.
@@ -105,9 +91,7 @@ INL void dealt_packet(int* x, int* y) {
 INL int packet_rays(const ClvrCamera* cam, const ClvrBlock* b, int16* inside, int16* pixel, vec3x16* o,
                     vec3x16* d) {
   const int16 lane = (int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  int qx, qy;
-  dealt_packet(&qx, &qy);
-  const int16 gx = qx * 4 + (lane & 3), gy = qy * 4 + (lane >> 2);
+  const int16 gx = (int)get_global_id(0) * 4 + (lane & 3), gy = (int)get_global_id(1) * 4 + (lane >> 2);
   *inside = (gx < b->footprint.z) & (gy < b->footprint.w);
   if (!any16(*inside)) return 0;
   const int16 px = b->footprint.x + gx, py = b->footprint.y + gy;

@@ -3,11 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <vector>
-
 #include "cl/device_context.h"
-#include "shared/deal.h"
 #include "util/error.h"
 
 namespace clvr {
@@ -73,9 +69,8 @@ TEST(KernelVariant, AnEmptyFootprintIsLaunchedAsOneGroup) {
 }
 
 TEST(KernelVariant, DefinesSelectTheStorageOnlyForTheGpuVariant) {
-  const std::string cpu = kernelDefines(KernelVariant::Cpu, DType::F32, Storage::Buffer, false, true, 3, 4);
+  const std::string cpu = kernelDefines(KernelVariant::Cpu, DType::F32, Storage::Buffer, false, true, 3);
   EXPECT_NE(cpu.find("-DVOXEL_T=float"), std::string::npos);
-  EXPECT_NE(cpu.find("-DCLVR_CPU_THREADS=4"), std::string::npos) << "the threads its packets are dealt over";
   EXPECT_NE(cpu.find("-DVOXEL_IS_FLOAT"), std::string::npos);
   EXPECT_NE(cpu.find("-DCLASSIFY_PREINTEGRATED"), std::string::npos);
   EXPECT_EQ(cpu.find("STORAGE"), std::string::npos);
@@ -83,25 +78,6 @@ TEST(KernelVariant, DefinesSelectTheStorageOnlyForTheGpuVariant) {
   EXPECT_NE(gpu.find("-DSTORAGE_IMAGE"), std::string::npos);
   EXPECT_NE(gpu.find("-DFILTER_LINEAR"), std::string::npos);
   EXPECT_NE(gpu.find("-DMACRO_SHIFT=3"), std::string::npos);
-  EXPECT_EQ(gpu.find("CLVR_CPU_THREADS"), std::string::npos);
-}
-
-TEST(KernelVariant, SmallFootprintsDealTheirGroupsOverTheThreadsAsAPermutation) {
-  // Every group of the footprint is cast once, whatever the counts.
-  for (unsigned threads = 1; threads <= 8; ++threads)
-    for (unsigned n = 1; n <= 128 * threads + 3; ++n) {
-      std::vector<int> seen(n, 0);
-      for (unsigned g = 0; g < n; ++g) {
-        const unsigned p = clvr_dealt_group(g, n, threads);
-        ASSERT_LT(p, n) << "n " << n << " threads " << threads;
-        ++seen[p];
-      }
-      ASSERT_EQ(std::count(seen.begin(), seen.end(), 1), int(n)) << "n " << n << " threads " << threads;
-    }
-  // Two threads, 101 groups: the first run of 51 is the even groups, every
-  // other one across the footprint, and the rest the odd ones.
-  for (unsigned g = 0; g < 101; ++g) EXPECT_EQ(clvr_dealt_group(g, 101, 2), g < 51 ? 2 * g : 2 * (g - 51) + 1);
-  EXPECT_EQ(clvr_dealt_group(7, 257, 2), 7u) << "above 128 groups a thread, neighbours stay together";
 }
 
 }  // namespace

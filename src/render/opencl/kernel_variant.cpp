@@ -58,11 +58,10 @@ const char* kernelProgram(KernelVariant v) { return v == KernelVariant::Cpu ? "r
 const char* projectionProgram(KernelVariant v) { return v == KernelVariant::Cpu ? "project_cpu" : "project"; }
 
 std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter_linear, bool preintegrated,
-                          int macro_shift, unsigned compute_units) {
+                          int macro_shift) {
   std::string d = fmt("-DVOXEL_T=", voxelType(t), " -DMACRO_SHIFT=", macro_shift);
   if (preintegrated) d += " -DCLASSIFY_PREINTEGRATED";
-  if (v == KernelVariant::Cpu)
-    return d + (t == DType::F32 ? " -DVOXEL_IS_FLOAT" : "") + fmt(" -DCLVR_CPU_THREADS=", std::max(1u, compute_units));
+  if (v == KernelVariant::Cpu) return d + (t == DType::F32 ? " -DVOXEL_IS_FLOAT" : "");
   d += storage == Storage::Image ? " -DSTORAGE_IMAGE" : " -DSTORAGE_BUFFER";
   if (filter_linear) d += " -DFILTER_LINEAR";
   return d;

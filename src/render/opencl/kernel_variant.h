@@ -38,10 +38,9 @@ const char* kernelProgram(KernelVariant v);
 /// -DPROJECT_MODE, same launch shape.
 const char* projectionProgram(KernelVariant v);
 /// Build defines for a variant and the render's data type, storage, filter
-/// and classification; the CPU variant's also the device's compute units,
-/// over which it deals small footprints' packets (packet16.h, dealt_packet).
+/// and classification.
 std::string kernelDefines(KernelVariant v, DType t, Storage storage, bool filter_linear, bool preintegrated,
-                          int macro_shift, unsigned compute_units = 1);
+                          int macro_shift);
 /// The largest block (voxels) a variant indexes: the CPU variant uses 32-bit
 /// voxel indices.
 uint64_t maxBlockVoxels(KernelVariant v);

@@ -217,8 +217,7 @@ Renderer::Impl::Impl(std::vector<const BrickSource*> lv, DeviceContext& d, const
   if (isProjection(s.mode)) {
     checkProjectionSettings(s);  // (the flag parser already has: this is for the C++ API)
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
-    const std::string defines = kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift,
-                                              dev.limits().compute_units);
+    const std::string defines = kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, false, kMacroShift);
     projection = std::make_unique<ProjectionPass>(dev, s.mode, plan.kernel, defines);
   }
   // PoCL builds a kernel's work-group function at its first launch with each
@@ -639,8 +638,7 @@ bool Renderer::Impl::prepareCast() {
   if (!projection) {
     const bool linear = plan.storage == Storage::Image && s.filter == Filter::Hardware;
     const std::string defines =
-        kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, table.preintegrated, kMacroShift,
-                      dev.limits().compute_units) +
+        kernelDefines(plan.kernel, src.info().dtype, plan.storage, linear, table.preintegrated, kMacroShift) +
         shadingDefines(s);
     raycast = cl::Kernel(dev.program(kernelProgram(plan.kernel), defines), "raycast_block");
   }
