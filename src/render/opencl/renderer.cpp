@@ -185,6 +185,8 @@ struct Renderer::Impl {
   void timeBlock(Frame& f, const BlockTask& t, const Staged& b, bool uploaded) const;
   void compositeBlock(Frame& f, const BlockTask& t);
   void testOcclusion(Frame& f, size_t k, Prefetcher& pf);
+  /// The frame's camera in the voxel coordinates of the level block `t` is drawn from.
+  ClvrCamera blockCamera(const Frame& f, const BlockTask& t) const;
   ImageRGBA finishFrame(Frame& f, RenderStats* stats, const FrameWindow& window);
 };
 
@@ -670,7 +672,7 @@ void Renderer::Impl::castBlock(Frame& f, const BlockTask& t, cl::Memory& mem, co
   blk.ert = s.terminationOpacity();
   blk.leaf = t.leaf;
   blk.macro_full = bc.skip.empty();
-  const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+  const ClvrCamera block_cam = blockCamera(f, t);
   if (projection) {
     f.kernels.emplace_back();
     projection->cast(block_cam, blk, mem, t.bound, frame.get(), macro.get(), block_image.get(), counters.get(),
@@ -700,22 +702,26 @@ void Renderer::Impl::compositeBlock(Frame& f, const BlockTask& t) {
                                    cl::NDRange(local, local), nullptr, &f.composites.back());
 }
 
+ClvrCamera Renderer::Impl::blockCamera(const Frame& f, const BlockTask& t) const {
+  return t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
+}
+
 void Renderer::Impl::testOcclusion(Frame& f, size_t k, Prefetcher& pf) {
   // Blocks come front to back, so a footprint the frame already covers at
   // the termination opacity hides block k. (1.0 is reached exactly by a
   // saturating transfer function.) The answer is read without blocking.
   const BlockTask& t = f.tasks[k];
   cl::CommandQueue& q = dev.queue();
+  const ClvrCamera block_cam = blockCamera(f, t);
   if (projection) {
     // The projection's value test: is any pixel whose ray meets the block
     // not yet settled against the block's bound?
-    const ClvrCamera block_cam = t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info());
     projection->testNeeded(block_cam, t.own_lo, t.own_hi, float(step), t.fp, t.bound, frame.get(), visible.get(),
                            int(k));
   } else {
     // Only the pixels whose rays reach the block's box can reveal it.
     const size_t local = groupEdge();
-    occlusion.setArg(0, t.level == 0 ? f.cam : toDevice(f.rc, levels[size_t(t.level)]->info()));
+    occlusion.setArg(0, block_cam);
     occlusion.setArg(1, cl_float4{{t.own_lo[0], t.own_lo[1], t.own_lo[2], 0.0f}});
     occlusion.setArg(2, cl_float4{{t.own_hi[0], t.own_hi[1], t.own_hi[2], 0.0f}});
     occlusion.setArg(3, cl_float(step));
