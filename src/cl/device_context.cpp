@@ -55,6 +55,7 @@ DeviceLimits readLimits(const cl::Device& d) {
     l.image3d_max[2] = d.getInfo<CL_DEVICE_IMAGE3D_MAX_DEPTH>();
   }
   l.max_work_group = d.getInfo<CL_DEVICE_MAX_WORK_GROUP_SIZE>();
+  l.compute_units = std::max<cl_uint>(1, d.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>());
   l.correctly_rounded_sqrt =
       (d.getInfo<CL_DEVICE_SINGLE_FP_CONFIG>() & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
   return l;

@@ -24,6 +24,7 @@ struct DeviceLimits {
   uint64_t max_alloc = 0;
   size_t image3d_max[3] = {0, 0, 0};
   size_t max_work_group = 1;
+  unsigned compute_units = 1;  ///< CL_DEVICE_MAX_COMPUTE_UNITS (PoCL's CPU device: its threads)
   bool correctly_rounded_sqrt = false;
 };
 

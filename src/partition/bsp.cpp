@@ -104,6 +104,7 @@ BlockWork leafWork(const BrickSource& src, const PartitionLimits& limits, const 
   *reach = limits.view && limits.view->attenuated() ? limits.view->reach(bricks) : -1.0;
   // As the renderer gates it (composite mode, where reach is known).
   w.gated = *reach >= 0.0 && *reach < kHiddenReach;
+  if (limits.view) w.spread = limits.view->castSpread(bricks, limits.cost, limits.cast);
   return w;
 }
 

@@ -71,6 +71,11 @@ struct PartitionLimits {
   /// The read-ahead's threads (readAheadThreads for the view's non-empty
   /// bricks, as the renderer chooses them for a frame's blocks).
   int read_threads = 1;
+  /// How the device deals a cast's work-groups to its threads: with
+  /// limits.view, leaves are priced with their spread over them
+  /// (ViewWork::castSpread). The greedy planes score blocks without it (it
+  /// is O(bricks) a box); the frames the tree is chosen by include it.
+  CastSchedule cast;
 };
 
 /// A leaf block: the bricks it covers, the samples it owns and stores.
@@ -140,7 +145,8 @@ double reuploadSeconds(const BspTree& tree, const PartitionLimits& limits);
 BlockWork blockWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks);
 /// blockWork of a leaf, gated as the renderer gates it: `reach` receives
 /// ViewWork::reach of its bricks where limits.view knows attenuation (else
-/// -1), and the work is gated when that is below kHiddenReach.
+/// -1), and the work is gated when that is below kHiddenReach; with
+/// limits.view, its spread over limits.cast's threads.
 BlockWork leafWork(const BrickSource& src, const PartitionLimits& limits, const Box3& bricks, double* reach);
 /// Fills every non-empty leaf's `work`, `predicted_s` and `reach` (any
 /// partition; buildBsp's leaves come predicted).

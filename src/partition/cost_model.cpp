@@ -18,8 +18,28 @@ double readSeconds(const CostModel& c, const BlockWork& w) {
 }
 
 double castSeconds(const CostModel& c, const BlockWork& w) {
-  return c.block_s + w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s + w.hits * c.hit_s +
-         double(w.bytes_uploaded) * c.upload_byte_s;
+  const double work = w.rays * c.ray_s + w.samples * c.sample_s + w.skipped * c.skip_s + w.hits * c.hit_s;
+  return c.block_s + w.spread * work + double(w.bytes_uploaded) * c.upload_byte_s;
+}
+
+double scheduledSpread(const std::vector<double>& group_work, int threads) {
+  if (threads <= 1 || group_work.empty()) return 1.0;
+  std::vector<double> prefix(group_work.size() + 1, 0.0);
+  for (size_t i = 0; i < group_work.size(); ++i) prefix[i + 1] = prefix[i] + group_work[i];
+  const double total = prefix.back();
+  if (!(total > 0.0)) return 1.0;
+  const size_t t = size_t(threads);
+  std::vector<double> busy(t, 0.0);  // when each thread comes free
+  size_t dealt = 0;
+  while (dealt < group_work.size()) {
+    const size_t remaining = group_work.size() - dealt;
+    const size_t limit = remaining <= 256 * t * t ? 32 * t : 256 * t;
+    const size_t run = std::min(limit, (remaining + t - 1) / t);
+    double& free = *std::min_element(busy.begin(), busy.end());
+    free += prefix[dealt + run] - prefix[dealt];
+    dealt += run;
+  }
+  return std::max(1.0, *std::max_element(busy.begin(), busy.end()) * double(threads) / total);
 }
 
 double predictSeconds(const CostModel& c, const BlockWork& w) { return readSeconds(c, w) + castSeconds(c, w); }
@@ -334,6 +354,44 @@ double ViewWork::reach(const Box3& bricks) const {
       for (int64_t x = bricks.lo[0]; x < bricks.hi[0]; ++x)
         most = std::max(most, arrive_[size_t(src_.brickIndex({x, y, z}))]);
   return double(most);
+}
+
+double ViewWork::castSpread(const Box3& bricks, const CostModel& c, const CastSchedule& schedule) const {
+  if (schedule.threads <= 1 || schedule.group_pixels <= 0) return 1.0;
+  glm::dvec3 lo, hi;
+  ownedWorldBox(src_, bricks, lo, hi);
+  const Footprint f = blockFootprint(cam_, lo, hi);
+  if (f.w <= 0 || f.h <= 0) return 1.0;
+  const int g = schedule.group_pixels;
+  const int gx = (f.w + g - 1) / g, gy = (f.h + g - 1) / g;
+  std::vector<double> work(size_t(gx) * size_t(gy), 0.0);
+  // The pixels of [x0, x1) x [y0, y1) (footprint coordinates) in each group,
+  // times `per_pixel`, added to the groups' work.
+  const auto spreadOver = [&](int x0, int x1, int y0, int y1, double per_pixel) {
+    for (int ty = y0 / g; ty * g < y1; ++ty) {
+      const int rows = std::min(y1, (ty + 1) * g) - std::max(y0, ty * g);
+      for (int tx = x0 / g; tx * g < x1; ++tx) {
+        const int cols = std::min(x1, (tx + 1) * g) - std::max(x0, tx * g);
+        work[size_t(ty) * size_t(gx) + size_t(tx)] += per_pixel * double(rows * cols);
+      }
+    }
+  };
+  spreadOver(0, f.w, 0, f.h, c.ray_s);
+  for (int64_t z = bricks.lo[2]; z < bricks.hi[2]; ++z)
+    for (int64_t y = bricks.lo[1]; y < bricks.hi[1]; ++y)
+      for (int64_t x = bricks.lo[0]; x < bricks.hi[0]; ++x) {
+        const Box3 b{{x, y, z}, {x + 1, y + 1, z + 1}};
+        const double seconds = sum(taken_, b) * c.sample_s + sum(skipped_, b) * c.skip_s + sum(hits_, b) * c.hit_s;
+        if (!(seconds > 0.0)) continue;
+        glm::dvec3 blo, bhi;
+        ownedWorldBox(src_, b, blo, bhi);
+        const Footprint bf = blockFootprint(cam_, blo, bhi);
+        const int x0 = std::max(bf.x0, f.x0) - f.x0, x1 = std::min(bf.x0 + bf.w, f.x0 + f.w) - f.x0;
+        const int y0 = std::max(bf.y0, f.y0) - f.y0, y1 = std::min(bf.y0 + bf.h, f.y0 + f.h) - f.y0;
+        if (x1 <= x0 || y1 <= y0) continue;
+        spreadOver(x0, x1, y0, y1, seconds / (double(x1 - x0) * double(y1 - y0)));
+      }
+  return scheduledSpread(work, schedule.threads);
 }
 
 double ViewWork::rays(const Box3& bricks) const {

@@ -5,6 +5,7 @@
 // + samples   * sample_s           samples taken in occupied macro-cells
 // + skipped   * skip_s             samples jumped over in empty macro-cells
 // + hits      * hit_s              isosurface hits: bisection, gradient, shading (iso mode)
+// (the four work terms times the block's spread over the device's threads)
 // + bytes_read * read_byte_s       bytes read from disk
 // + bytes_cached * cache_byte_s    bytes read from the page cache
 // + bytes_uploaded * upload_byte_s bytes copied to the device
@@ -65,7 +66,31 @@ struct BlockWork {
   /// Its read waits for the block in front to be cast (and tested for
   /// occlusion): the model expects it hidden (reach below kHiddenReach).
   bool gated = false;
+  /// How much longer than an even share over the device's threads its
+  /// rays, samples, skips and hits take (ViewWork::castSpread; 1: even).
+  double spread = 1.0;
 };
+
+/// How a device deals a cast's work-groups to its threads, for the spread
+/// of a block's work over them. PoCL's CPU device (pthread, 3.x) hands each
+/// thread that comes free the next contiguous run of flat group indices,
+/// min(32 T, ceil(remaining / T)) of them for T threads (256 T while more
+/// than 256 T^2 remain), so a block whose work lies in a few rows of its
+/// footprint keeps one thread busy while the others idle: shell + core's
+/// thin slabs (158 groups, their occupied rows in the first run) cast 1.14x
+/// faster on two threads than on one, a large block 1.76x.
+/// threads <= 1: not modelled (one thread, or a GPU, whose compute units
+/// take groups one at a time).
+struct CastSchedule {
+  int threads = 0;
+  int group_pixels = 8;  ///< a work-group's edge in pixels
+};
+
+/// The cast's time over an even share, total / T, when `threads` take the
+/// groups of `group_work` (seconds each, in flat index order) by
+/// CastSchedule's rule, each thread that comes free taking the next run:
+/// 1 for no work or one thread.
+double scheduledSpread(const std::vector<double>& group_work, int threads);
 
 /// Below this much light reaching any of its bricks (ViewWork::reach), a
 /// block is expected hidden: in composite mode its read waits for an
@@ -82,7 +107,7 @@ double predictSeconds(const CostModel& c, const BlockWork& w);
 /// What the read-ahead threads do for `w`: disk and page-cache bytes, read latency.
 double readSeconds(const CostModel& c, const BlockWork& w);
 /// What the cast loop and the device do for `w`: the block term, rays,
-/// samples, skips, hits and the upload.
+/// samples, skips and hits (times w.spread) and the upload.
 double castSeconds(const CostModel& c, const BlockWork& w);
 
 /// The renderer's read-ahead (render/opencl/prefetcher.h) as the frame's
@@ -218,6 +243,13 @@ class ViewWork {
   /// stop before the brick (1 without attenuation). Near 0, the mean field
   /// expects what lies in front to hide the block. O(bricks in the box).
   double reach(const Box3& bricks) const;
+  /// The spread of a block's cast over the threads of `schedule`
+  /// (scheduledSpread): each brick's taken, skipped and hit work priced by
+  /// `c` and spread evenly over the part of its footprint inside the
+  /// block's, each pixel of the block's footprint one ray, summed per
+  /// work-group. 1 where the schedule is not modelled. O(bricks in the box
+  /// x the groups each covers).
+  double castSpread(const Box3& bricks, const CostModel& c, const CastSchedule& schedule) const;
   /// Whether the estimate includes early termination (an Attenuation was given).
   bool attenuated() const { return attenuated_; }
   const ResolvedCamera& camera() const { return cam_; }

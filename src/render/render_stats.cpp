@@ -42,7 +42,7 @@ nlohmann::json RenderStats::toJson() const {
                      {"kernel_s", b.kernel_s}, {"composite_s", b.composite_s}, {"io_s", b.io_s},
                      {"read_at_s", {b.read_from_s, b.read_to_s}},
                      {"upload_s", b.upload_s}, {"rays", b.rays}, {"samples", b.samples}, {"skipped", b.skipped},
-                     {"hits", b.hits}, {"samples_taken", b.samples_taken},
+                     {"hits", b.hits}, {"spread", b.spread}, {"samples_taken", b.samples_taken},
                      {"disk_reads", b.disk_reads}, {"bytes_read", b.bytes_read}, {"bytes_cached", b.bytes_cached},
                      {"bytes_uploaded", b.bytes_uploaded}, {"bytes", b.bytes}});
     measured += b.measured_s;

@@ -21,6 +21,7 @@ struct BlockTiming {
   double kernel_s = 0.0, composite_s = 0.0, io_s = 0.0, upload_s = 0.0;
   double read_from_s = 0.0, read_to_s = 0.0;  ///< when its bricks were read and copied, from the frame's start (0, 0: resident)
   double rays = 0.0, samples = 0.0, skipped = 0.0, hits = 0.0;  ///< predicted work (hits: iso mode)
+  double spread = 1.0;  ///< predicted spread of that work over the device's threads (BlockWork::spread)
   /// The samples the kernel counted for the block (its own counters; each
   /// of the CLVR_LEAF_COUNTERS wraps past 2^32, some 17 G samples a block).
   uint64_t samples_taken = 0;

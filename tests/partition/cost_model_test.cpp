@@ -241,6 +241,83 @@ TEST(CostModel, IsoRaysStopWhereTheyCrossTheValue) {
   }
 }
 
+TEST(CostModel, PoclDealsEachThreadThatComesFreeTheNextRunOfGroups) {
+  // Two threads, 144 groups: runs of min(64, ceil(remaining / 2)): 64 to
+  // the first, 40 to the second, then 20, 10, 5, 3, 1, 1 to whichever is free.
+  std::vector<double> even(144, 1.0);
+  EXPECT_DOUBLE_EQ(scheduledSpread(even, 2), 1.0);  // 64 + 5 + 3 against 40 + 20 + 10 + 1 + 1
+  std::vector<double> front(144, 0.0);
+  for (size_t g = 0; g < 72; ++g) front[g] = 1.0;
+  // The first run holds 64 of the 72: 64 against an even share of 36.
+  EXPECT_DOUBLE_EQ(scheduledSpread(front, 2), 64.0 / 36.0);
+  std::vector<double> heavy(144, 1.0);
+  for (size_t g = 0; g < 72; ++g) heavy[g] = 9.0;
+  // 576 in the first run; the second thread takes 8 x 9 + 32 and then all the rest (40).
+  EXPECT_DOUBLE_EQ(scheduledSpread(heavy, 2), 576.0 / 360.0);
+  std::vector<double> back(144, 0.0);
+  for (size_t g = 72; g < 144; ++g) back[g] = 1.0;
+  // 8 in the second's first run, the rest dealt in halving runs: 36 against 36.
+  EXPECT_DOUBLE_EQ(scheduledSpread(back, 2), 1.0);
+  // Beyond 256 T^2 groups the runs are 256 T: one thread takes the first 512.
+  std::vector<double> many(2048, 0.0);
+  for (size_t g = 0; g < 512; ++g) many[g] = 1.0;
+  EXPECT_DOUBLE_EQ(scheduledSpread(many, 2), 2.0);
+  EXPECT_DOUBLE_EQ(scheduledSpread(front, 1), 1.0);
+  EXPECT_DOUBLE_EQ(scheduledSpread(std::vector<double>(144, 0.0), 2), 1.0);
+}
+
+TEST(CostModel, ABlocksWorkInTheRowsItLaunchesFirstKeepsOneThreadBusy) {
+  // 257 x 65 x 17 samples in 16^3 bricks (the last brick on each axis owns
+  // only the face), seen from above at one world unit a pixel: the block's
+  // footprint is 256 x 64 pixels, 32 x 8 groups of 8 x 8, two group rows a
+  // brick row. Two threads take the groups in runs of 64, 64, 64, 32, 16, ...
+  VolumeInfo v;
+  v.dims = {257, 65, 17};
+  v.dtype = DType::U8;
+  const MemorySource src(std::vector<std::byte>(size_t(v.voxelCount()), std::byte(1)), v, 16, 2);
+  const ResolvedCamera cam = orthoView(v, {0, 0, 100}, {0, 1, 0}, 256);
+  const Box3 all{{0, 0, 0}, src.brickGrid()};
+  glm::dvec3 lo, hi;
+  ownedWorldBox(src, all, lo, hi);
+  const Footprint f = blockFootprint(cam, lo, hi);
+  ASSERT_EQ(f.w, 256);
+  ASSERT_EQ(f.h, 64);
+  // The brick row whose pixels the launch starts with, and the one it ends with.
+  int64_t first = -1, last = -1;
+  for (int64_t y = 0; y < 4; ++y) {
+    ownedWorldBox(src, Box3{{0, y, 0}, {16, y + 1, 1}}, lo, hi);
+    const Footprint r = blockFootprint(cam, lo, hi);
+    ASSERT_EQ(r.h, 16);
+    if (r.y0 == f.y0) first = y;
+    if (r.y0 + r.h == f.y0 + f.h) last = y;
+  }
+  ASSERT_GE(first, 0);
+  ASSERT_GE(last, 0);
+  const auto spreadWithWorkIn = [&](int64_t row, const CostModel& c, int threads) {
+    std::vector<float> occupied(size_t(src.brickCount()), 0.0f);
+    for (int64_t x = 0; x < 16; ++x) occupied[size_t(src.brickIndex({x, row, 0}))] = 1.0f;
+    const ViewWork w(src, cam, 0.5, occupied);
+    return w.castSpread(all, c, CastSchedule{threads, 8});
+  };
+  CostModel samples_only;
+  samples_only.sample_s = 1e-9;
+  // In the first run of 64 groups (two rows): one thread does it all.
+  EXPECT_NEAR(spreadWithWorkIn(first, samples_only, 2), 2.0, 1e-9);
+  // In the last two rows, dealt 32 (one row) to one thread and 16 + 8 + 4
+  // + 2 + 1 + 1 to the other: an even share.
+  EXPECT_NEAR(spreadWithWorkIn(last, samples_only, 2), 1.0, 1e-9);
+  // Rays alone are even over the footprint; one thread has no spread.
+  CostModel rays_only;
+  rays_only.ray_s = 1e-9;
+  EXPECT_NEAR(spreadWithWorkIn(first, rays_only, 2), 1.0, 1e-9);
+  EXPECT_DOUBLE_EQ(spreadWithWorkIn(first, samples_only, 1), 1.0);
+  // The model prices the spread work: castSeconds scales the four work terms.
+  BlockWork work;
+  work.samples = 1000.0, work.bytes_uploaded = 10, work.spread = 2.0;
+  samples_only.upload_byte_s = 1.0;
+  EXPECT_DOUBLE_EQ(castSeconds(samples_only, work), samples_only.block_s + 2.0 * 1e-6 + 10.0);
+}
+
 TEST(CostModel, AFrameOverlapsEachBlocksReadWithTheCastsInFrontOfIt) {
   // Reads of 1, 4 and 1 ms (page-cache bytes at 1 ns), casts of 3, 2 and 5 ms
   // (samples at 1 ns). One reader (the renderer's beside a CPU device when

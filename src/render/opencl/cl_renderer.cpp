@@ -175,6 +175,7 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
   // largest block's shape within what the blocks may use (macro-cells aside).
   pl.resident_budget = block_budget;
   pl.host_mem = s.host_mem;
+  pl.cast = castSchedule(plan.kernel, lim);
   // The threads the frames will read with: by the view's non-empty bricks'
   // bytes and samples (what any partition of them reads and casts, without
   // the block and ray terms, which depend on the partition).
@@ -241,11 +242,12 @@ RenderPlan planRender(const BrickSource& src, DeviceContext& dev, const RenderSe
       if (view) {
         std::vector<Box3> boxes;
         for (const BspLeaf& leaf : plan.tree.leaves) boxes.push_back(leaf.empty ? Box3{} : leaf.bricks);
-        plan.leaf_work = [&src, boxes, occupied, att, attenuated,
-                          step = s.stepFor(v.spacing)](const ResolvedCamera& cam) {
+        plan.leaf_work = [&src, boxes, occupied, att, attenuated, step = s.stepFor(v.spacing), cost = pl.cost,
+                          cast = pl.cast](const ResolvedCamera& cam) {
           const ViewWork frame_view(src, cam, step, occupied, brickBytesOnDisk(src), attenuated ? &att : nullptr);
           PartitionLimits l;
           l.view = &frame_view;
+          l.cost = cost, l.cast = cast;  // the spread's relative prices and the device's threads
           std::vector<BlockWork> work(boxes.size());
           double reach = 0.0;
           for (size_t i = 0; i < boxes.size(); ++i)

@@ -37,7 +37,7 @@ constexpr double kMinRefitWeight = 0.1;
 double variableSeconds(const CostModel& used, const std::vector<BlockTiming>& blocks) {
   double work = 0.0;
   for (const BlockTiming& b : blocks)
-    work += b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s + b.hits * used.hit_s;
+    work += b.spread * (b.rays * used.ray_s + b.samples * used.sample_s + b.skipped * used.skip_s + b.hits * used.hit_s);
   return work;
 }
 
@@ -492,9 +492,12 @@ FrameSample frameSample(const std::vector<BlockTiming>& blocks, double frame_s, 
 }
 
 std::vector<CastSample> castSamples(const std::vector<BlockTiming>& blocks, double weight) {
+  // The work as the threads spread it (BlockWork::spread): the terms are
+  // fitted as the seconds of work evenly shared.
   std::vector<CastSample> rows;
   for (const BlockTiming& b : blocks)
-    rows.push_back({b.rays, b.samples, b.skipped, b.kernel_s + b.composite_s + b.host_s, weight, b.hits});
+    rows.push_back({b.spread * b.rays, b.spread * b.samples, b.spread * b.skipped,
+                    b.kernel_s + b.composite_s + b.host_s, weight, b.spread * b.hits});
   return rows;
 }
 

@@ -83,4 +83,9 @@ KernelLaunch kernelLaunch(KernelVariant v, int w, int h, size_t local) {
   return {coveringRange(pw, ph, kCpuGroup), cl::NDRange(kCpuGroup, kCpuGroup)};
 }
 
+CastSchedule castSchedule(KernelVariant v, const DeviceLimits& device) {
+  if (v != KernelVariant::Cpu || !device.is_cpu) return {};
+  return {int(device.compute_units), int(kPacket * kCpuGroup)};
+}
+
 }  // namespace clvr

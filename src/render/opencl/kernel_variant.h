@@ -9,6 +9,7 @@
 #include "cl/opencl.h"
 #include "cl/residency.h"
 #include "io/volume_info.h"
+#include "partition/cost_model.h"
 
 namespace clvr {
 
@@ -60,5 +61,11 @@ struct KernelLaunch {
 /// The GPU variant runs one work-item per pixel in `local` x `local` groups;
 /// the CPU variant one per packet of 4x4 pixels (kernels/raycast_cpu.cl).
 KernelLaunch kernelLaunch(KernelVariant v, int w, int h, size_t local);
+
+/// How `device` deals a variant's work-groups to its threads, for the cost
+/// model: the CPU variant's groups (2x2 packets, 8x8 pixels) to a CPU
+/// device's compute units by PoCL's rule (CastSchedule); not modelled for
+/// the GPU variant.
+CastSchedule castSchedule(KernelVariant v, const DeviceLimits& device);
 
 }  // namespace clvr

@@ -620,6 +620,7 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   timed.t.leaf = t.leaf;
   timed.t.predicted_s = predictSeconds(plan.cost, w);
   timed.t.rays = w.rays, timed.t.samples = w.samples, timed.t.skipped = w.skipped, timed.t.hits = w.hits;
+  timed.t.spread = w.spread;
   timed.t.bytes_read = w.bytes_read, timed.t.bytes_cached = w.bytes_cached, timed.t.bytes_uploaded = w.bytes_uploaded;
   timed.t.disk_reads = w.disk_reads;
   timed.work = w;
