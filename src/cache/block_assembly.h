@@ -22,7 +22,11 @@ int64_t assembleBlock(BrickCache& cache, const BrickSource& src, const Box3& dat
 /// own bricks and nothing else, so its ghost ring costs no extra brick reads.
 /// `data_box` must lie within those bricks' data boxes (a block's core grown
 /// by at most the ghost width); overlapping ghosts hold equal samples.
-/// Constant bricks are filled, not read, as in assembleBlock.
+/// Constant bricks are filled, not read, as in assembleBlock. From a source
+/// that holds the whole volume in memory (BrickSource::residentSamples) the
+/// data box is one copy, in rows of its own width, not brick by brick
+/// through the cache; the cache counts the bricks as read (constant ones as
+/// filled) all the same.
 int64_t assembleBlockFromBricks(BrickCache& cache, const BrickSource& src, const Box3& bricks, const Box3& data_box,
                                 std::byte* out);
 

@@ -172,6 +172,12 @@ uint64_t BrickCache::cachedBytes() const {
 uint64_t BrickCache::liveBytes() const { return acct_->live.load(); }
 uint64_t BrickCache::peakBytes() const { return acct_->peak.load(); }
 
+void BrickCache::countResidentCopy(uint64_t bytes) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  bytes_read_ += bytes;
+  ++misses_;
+}
+
 uint64_t BrickCache::bytesRead() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return bytes_read_;

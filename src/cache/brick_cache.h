@@ -54,6 +54,10 @@ class BrickCache {
   uint64_t peakBytes() const;
   /// Bytes read from the source.
   uint64_t bytesRead() const;
+  /// Counts a brick of `bytes` copied straight from a source held in memory
+  /// (BrickSource::residentSamples) as read: a miss of `bytes`, as get()
+  /// would have read it.
+  void countResidentCopy(uint64_t bytes);
   /// Seconds spent in BrickSource::readBrick.
   double ioSeconds() const;
   /// get() calls answered from the cache, and those that read.

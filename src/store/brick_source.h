@@ -71,6 +71,10 @@ class BrickSource {
   /// brick without one (has_range false) holds no value at all: every
   /// sample of its data box is NaN. False where ranges are unknown.
   virtual bool rangesRecorded() const { return false; }
+  /// All samples (x fastest over the whole volume) where the source holds
+  /// them in memory (MemorySource), else null: a block is then copied from
+  /// them in one pass (assembleBlockFromBricks) rather than brick by brick.
+  virtual const std::byte* residentSamples() const { return nullptr; }
 };
 
 /// Whether every sample of brick `b`'s data box holds one value, known from

@@ -39,6 +39,7 @@ class MemorySource : public BrickSource {
   const std::vector<std::byte>& data() const { return reader_.data(); }
   /// Where the samples are (the viewed memory for a view).
   const std::byte* samples() const { return reader_.samples(); }
+  const std::byte* residentSamples() const override { return samples(); }
 
  private:
   void computeRanges();

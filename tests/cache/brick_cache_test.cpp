@@ -154,25 +154,40 @@ namespace {
 TEST(BlockAssembly, BlocksReadOnlyTheirOwnBricksGhostsIncluded) {
   const VolumeInfo v = test::makeInfo(70, 45, 33, DType::U16);
   const auto data = test::randomVolume(v, 31);
-  const MemorySource src(data, v, 16, 2);
-  const Index3 g = src.brickGrid();
-  // Every box of bricks up to 2 per axis, each with its data box.
-  for (int64_t z0 = 0; z0 < g[2]; ++z0)
-    for (int64_t y0 = 0; y0 < g[1]; ++y0)
-      for (int64_t x0 = 0; x0 < g[0]; ++x0) {
-        const Box3 bricks{{x0, y0, z0}, {std::min(x0 + 2, g[0]), std::min(y0 + 2, g[1]), std::min(z0 + 1, g[2])}};
-        Box3 core;
-        for (int a = 0; a < 3; ++a) {
-          core.lo[a] = bricks.lo[a] * 16;
-          core.hi[a] = std::min(v.dims[a], bricks.hi[a] * 16);
+  // In memory, a block is one copy of its data box (residentSamples); from
+  // a store, brick by brick through the cache. Both count its own bricks.
+  const MemorySource memory(data, v, 16, 2);
+  ASSERT_NE(memory.residentSamples(), nullptr);
+  test::TempDir dir;
+  convertToStore(MemoryRegionReader(data, v), dir.file("s"), ConvertOptions{16, 2, 1u << 20});
+  const StoreSource store(dir.file("s"));
+  ASSERT_EQ(store.residentSamples(), nullptr);
+  for (const BrickSource* source : {static_cast<const BrickSource*>(&memory), static_cast<const BrickSource*>(&store)}) {
+    const BrickSource& src = *source;
+    const Index3 g = src.brickGrid();
+    // Every box of bricks up to 2 per axis, each with its data box.
+    for (int64_t z0 = 0; z0 < g[2]; ++z0)
+      for (int64_t y0 = 0; y0 < g[1]; ++y0)
+        for (int64_t x0 = 0; x0 < g[0]; ++x0) {
+          const Box3 bricks{{x0, y0, z0}, {std::min(x0 + 2, g[0]), std::min(y0 + 2, g[1]), std::min(z0 + 1, g[2])}};
+          Box3 core;
+          for (int a = 0; a < 3; ++a) {
+            core.lo[a] = bricks.lo[a] * 16;
+            core.hi[a] = std::min(v.dims[a], bricks.hi[a] * 16);
+          }
+          const Box3 box = growClamped(core, 2, v.dims);
+          BrickCache cache(src, 1u << 24);
+          std::vector<std::byte> got(size_t(box.count()) * 2);
+          assembleBlockFromBricks(cache, src, bricks, box, got.data());
+          ASSERT_TRUE(got == test::extractBox(data, v, box));
+          EXPECT_EQ(cache.misses(), bricks.count()) << "read exactly the block's own bricks";
+          uint64_t own = 0;
+          for (int64_t z = bricks.lo[2]; z < bricks.hi[2]; ++z)
+            for (int64_t y = bricks.lo[1]; y < bricks.hi[1]; ++y)
+              for (int64_t x = bricks.lo[0]; x < bricks.hi[0]; ++x) own += src.brick(src.brickIndex({x, y, z})).bytes;
+          EXPECT_EQ(cache.bytesRead(), own);
         }
-        const Box3 box = growClamped(core, 2, v.dims);
-        BrickCache cache(src, 1u << 24);
-        std::vector<std::byte> got(size_t(box.count()) * 2);
-        assembleBlockFromBricks(cache, src, bricks, box, got.data());
-        ASSERT_TRUE(got == test::extractBox(data, v, box));
-        EXPECT_EQ(cache.misses(), bricks.count()) << "read exactly the block's own bricks";
-      }
+  }
 }
 
 // A volume of random samples with one value (a 16-bit sample `fill`)
