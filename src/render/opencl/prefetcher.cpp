@@ -10,7 +10,7 @@ namespace {
 /// Staging buffers that pools left behind (see StagingPool), with their sizes.
 struct SpareBuffers {
   std::mutex mutex;
-  std::vector<std::pair<size_t, std::unique_ptr<std::byte[]>>> list;
+  std::vector<std::pair<size_t, LargeBuffer>> list;
   size_t bytes = 0;
 };
 SpareBuffers& spareBuffers() {
@@ -38,7 +38,7 @@ uint64_t StagingPool::allocatedBytes() const {
 
 std::byte* StagingPool::data() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (arena_) return arena_.get();
+  if (arena_) return arena_.data();
   {
     // A spare of exactly this size: a larger one would hold more than the
     // pool's share of --host-mem allows.
@@ -49,11 +49,11 @@ std::byte* StagingPool::data() {
         arena_ = std::move(s.list[k].second);
         s.bytes -= capacity_;
         s.list.erase(s.list.begin() + long(k));
-        return arena_.get();
+        return arena_.data();
       }
   }
-  arena_.reset(new std::byte[capacity_]);  // default-initialised: not zeroed
-  return arena_.get();
+  arena_ = LargeBuffer(capacity_);
+  return arena_.data();
 }
 
 struct Prefetcher::Slot {

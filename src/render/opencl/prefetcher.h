@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cl/opencl.h"
+#include "util/large_buffer.h"
 
 namespace clvr {
 
@@ -51,7 +52,7 @@ class StagingPool {
   std::byte* data();
 
  private:
-  std::unique_ptr<std::byte[]> arena_;
+  LargeBuffer arena_;  ///< huge pages where the system has them: a fresh arena's first touch is most of a cold block's copy
   size_t capacity_;
   mutable std::mutex mutex_;
 };
