@@ -76,9 +76,9 @@ struct BlockWork {
 /// thread that comes free the next contiguous run of flat group indices,
 /// min(32 T, ceil(remaining / T)) of them for T threads (256 T while more
 /// than 256 T^2 remain), so a block whose work lies in a few rows of its
-/// footprint keeps one thread busy while the others idle: shell + core's
-/// thin slabs (158 groups, their occupied rows in the first run) cast 1.14x
-/// faster on two threads than on one, a large block 1.76x.
+/// footprint keeps one thread busy while the others idle (tools/schedule_probe:
+/// 144 groups with their work in the first quarter took 1.94x an even share
+/// on two threads, the rule 2.00; in the second half 0.97x, the rule 1.00).
 /// threads <= 1: not modelled (one thread, or a GPU, whose compute units
 /// take groups one at a time).
 struct CastSchedule {
