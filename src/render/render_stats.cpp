@@ -40,7 +40,7 @@ nlohmann::json RenderStats::toJson() const {
   for (const BlockTiming& b : block_times) {
     times.push_back({{"leaf", b.leaf}, {"predicted_s", b.predicted_s}, {"measured_s", b.measured_s}, {"host_s", b.host_s},
                      {"kernel_s", b.kernel_s}, {"composite_s", b.composite_s}, {"io_s", b.io_s},
-                     {"read_at_s", {b.read_from_s, b.read_to_s}},
+                     {"read_at_s", {b.read_from_s, b.read_to_s}}, {"hinted_at_s", b.hinted_at_s},
                      {"upload_s", b.upload_s}, {"rays", b.rays}, {"samples", b.samples}, {"skipped", b.skipped},
                      {"hits", b.hits}, {"spread", b.spread}, {"samples_taken", b.samples_taken},
                      {"disk_reads", b.disk_reads}, {"bytes_read", b.bytes_read}, {"bytes_cached", b.bytes_cached},

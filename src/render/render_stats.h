@@ -20,6 +20,7 @@ struct BlockTiming {
   double host_s = 0.0;       ///< the cast loop's own time on the block (staging hand-over, enqueues)
   double kernel_s = 0.0, composite_s = 0.0, io_s = 0.0, upload_s = 0.0;
   double read_from_s = 0.0, read_to_s = 0.0;  ///< when its bricks were read and copied, from the frame's start (0, 0: resident)
+  double hinted_at_s = 0.0;  ///< when its bricks were hinted to the source (the read before it, or its own read's start)
   double rays = 0.0, samples = 0.0, skipped = 0.0, hits = 0.0;  ///< predicted work (hits: iso mode)
   double spread = 1.0;  ///< predicted spread of that work over the device's threads (BlockWork::spread)
   /// The samples the kernel counted for the block (its own counters; each

@@ -37,17 +37,26 @@ TEST(Renderer, TurntableFramesEqualFreshRendersAndLaterFramesReadNothing) {
     EXPECT_EQ(st.blocks_rendered, fresh_st.blocks_rendered);
     // Each block read this frame says when (from the frame's start): its
     // read's seconds, inside the frame; a resident block read nothing.
-    for (const BlockTiming& b : st.block_times) {
+    // Its bricks were hinted before the read: during the read of the block
+    // before it where nothing gates it (so blocks hinted ahead exist), or at
+    // its own read's start.
+    int hinted_ahead = 0;
+    for (size_t i = 0; i < st.block_times.size(); ++i) {
+      const BlockTiming& b = st.block_times[i];
       if (k == 0) {
         EXPECT_GE(b.read_from_s, 0.0) << "leaf " << b.leaf;
         EXPECT_LE(b.read_to_s, st.total_s) << "leaf " << b.leaf;
         EXPECT_NEAR(b.read_to_s - b.read_from_s, b.io_s, 1e-9) << "leaf " << b.leaf;
+        EXPECT_GE(b.hinted_at_s, 0.0) << "leaf " << b.leaf;
+        EXPECT_LE(b.hinted_at_s, b.read_from_s) << "leaf " << b.leaf;
+        hinted_ahead += i > 0 && b.hinted_at_s < st.block_times[i - 1].read_to_s;
       } else {
         EXPECT_EQ(b.read_from_s, 0.0) << "frame " << k << " leaf " << b.leaf;
         EXPECT_EQ(b.read_to_s, 0.0) << "frame " << k << " leaf " << b.leaf;
       }
     }
     if (k == 0) {
+      EXPECT_GT(hinted_ahead, 0);
       // Its program load is the frame's one-time set-up, kept out of the
       // blocks' times (which refine the cost model).
       EXPECT_GT(st.setup_s, 0.0);

@@ -104,6 +104,7 @@ struct Renderer::Impl {
     int read_threads = 1;         ///< the read-ahead's threads (Impl::readThreads)
     RenderStats st;
     std::chrono::steady_clock::time_point start;
+    std::vector<std::atomic<int64_t>> hinted_ns;  ///< per task: when its bricks were hinted, ns from start (-1: never)
     uint64_t read0 = 0, uploaded0 = 0;
     double io0 = 0.0;
   };
@@ -629,6 +630,9 @@ void Renderer::Impl::timeBlock(Frame& f, const BlockTask& t, const Staged& b, bo
   if (uploaded) {
     timed.t.read_from_s = std::chrono::duration<double>(b.assembled_from - f.start).count();
     timed.t.read_to_s = std::chrono::duration<double>(b.assembled_to - f.start).count();
+    const size_t k = size_t(&t - f.tasks.data());
+    const int64_t hinted = k < f.hinted_ns.size() ? f.hinted_ns[k].load() : -1;
+    timed.t.hinted_at_s = hinted >= 0 ? 1e-9 * double(hinted) : timed.t.read_from_s;
   }
   timed.kernel = f.kernels.size() - 1;
   timed.composite = f.composites.size() - 1;
@@ -855,9 +859,14 @@ ImageRGBA Renderer::render(const CameraSpec& camera, RenderStats* stats, const F
   // Each block's bricks are hinted to the source once, before its read; the
   // next block's too when it will surely be read (no occlusion test to wait
   // for), so they reach the page cache while this one is assembled.
-  std::vector<std::atomic<bool>> hinted(f.tasks.size());
-  const auto hintOnce = [&r, &f, &hinted](size_t k) {
-    if (!hinted[k].exchange(true)) r.hintBlock(f.tasks[k]);
+  // When each block was hinted (ns from the frame's start; -1: not yet),
+  // for its stats: a read hinted early finds part of its bricks in the page cache.
+  f.hinted_ns = std::vector<std::atomic<int64_t>>(f.tasks.size());
+  for (std::atomic<int64_t>& h : f.hinted_ns) h.store(-1);
+  const auto hintOnce = [&r, &f](size_t k) {
+    int64_t none = -1;
+    const auto now = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - f.start);
+    if (f.hinted_ns[k].compare_exchange_strong(none, int64_t(now.count()))) r.hintBlock(f.tasks[k]);
   };
   pp.work = [&r, &f, &hintOnce](size_t i, std::byte* out, Staged& staged) {
     hintOnce(i);
