@@ -82,6 +82,19 @@ cl::Memory oneVoxelBlockMemory(DeviceContext& dev, Storage s, DType t) {
   return cl::Buffer(dev.context(), CL_MEM_READ_ONLY, size_t(dtypeBytes(t) + kBufferSlotPadding));
 }
 
+namespace {
+
+SpareBuffers& spareSlots() {
+  static SpareBuffers* s = new SpareBuffers(kSpareSlotBytes);  // never destroyed, as spareArenas()
+  return *s;
+}
+
+}  // namespace
+
+bool hostBackedSlots(const DeviceLimits& limits, Storage storage, uint64_t slot_bytes) {
+  return limits.is_cpu && storage == Storage::Buffer && slot_bytes >= kHostBackedSlotBytes;
+}
+
 ResidencyManager::ResidencyManager(DeviceContext& dev, DeviceMemoryLedger& ledger, Storage storage, DType dtype,
                                    const SlotShape& shape, int max_slots)
     : dev_(dev),
@@ -90,12 +103,24 @@ ResidencyManager::ResidencyManager(DeviceContext& dev, DeviceMemoryLedger& ledge
       dtype_(dtype),
       shape_(shape),
       max_slots_(max_slots),
-      slot_bytes_(slotBytes(storage, dtype, shape)) {
+      slot_bytes_(slotBytes(storage, dtype, shape)),
+      host_backed_(hostBackedSlots(dev.limits(), storage, slot_bytes_)) {
   CLVR_CHECK(max_slots >= 1);
 }
 
 ResidencyManager::~ResidencyManager() {
-  for (size_t i = 0; i < slots_.size(); ++i) ledger_.release(slot_bytes_);
+  // The device may still read host-backed slots for commands in flight.
+  if (host_backed_ && !slots_.empty()) {
+    try {
+      dev_.queue().finish();
+    } catch (const cl::Error&) {  // a destructor: the memory is freed after the buffers either way
+    }
+  }
+  for (Slot& s : slots_) {
+    ledger_.release(slot_bytes_);
+    s.buffer = cl::Buffer();
+    spareSlots().give(std::move(s.host));
+  }
 }
 
 int ResidencyManager::takeSlot() {
@@ -106,8 +131,16 @@ int ResidencyManager::takeSlot() {
       if (storage_ == Storage::Image)
         s.image = cl::Image3D(dev_.context(), CL_MEM_READ_ONLY, imageFormat(dtype_), size_t(shape_.dims[0]),
                             size_t(shape_.dims[1]), size_t(shape_.dims[2]));
-      else
+      else if (host_backed_) {
+        s.host = spareSlots().take(size_t(slot_bytes_));
+        s.buffer = cl::Buffer(dev_.context(), CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, size_t(slot_bytes_), s.host.data());
+      } else
         s.buffer = cl::Buffer(dev_.context(), CL_MEM_READ_ONLY, size_t(slot_bytes_));
+    } catch (const std::bad_alloc&) {
+      ledger_.release(slot_bytes_);
+      if (slots_.empty()) throw;
+      max_slots_ = int(slots_.size());  // out of host memory with slots in hand: use those
+      return takeSlot();
     } catch (const cl::Error& e) {
       ledger_.release(slot_bytes_);
       // Out of device memory with slots already in hand: use those instead.

@@ -13,6 +13,7 @@
 
 #include "cl/device_context.h"
 #include "io/volume_info.h"
+#include "util/large_buffer.h"
 
 namespace clvr {
 
@@ -75,6 +76,23 @@ uint64_t slotBytes(Storage s, DType t, const SlotShape& shape);
 /// Bytes a buffer slot holds past its last voxel: the CPU ray caster reads a
 /// voxel and its +x neighbour as one 32-bit word (kernels/raycast_cpu.cl).
 constexpr uint64_t kBufferSlotPadding = 4;
+/// Buffer slots of at least this many bytes on a CPU device live in our own
+/// memory, mapped with huge pages (LargeBuffer) and handed to the device as
+/// CL_MEM_USE_HOST_PTR, which PoCL uses in place. A slot's first upload
+/// touches it: into PoCL's own fresh allocation an 11.5 MB block's upload
+/// took 8.7-11 ms in core, against 1.8-2.2 ms for a 16.8 MB block whose
+/// memory glibc happened to hand out touched before (host-backed: 2.3 and
+/// 2.7 ms). Smaller slots stay PoCL's: a huge page rounds each slot up by
+/// up to 2 MiB (25% here at most).
+constexpr uint64_t kHostBackedSlotBytes = uint64_t(8) << 20;
+/// Host-backed slots' memory kept between managers, for a later renderer's
+/// slots of the same size (SpareBuffers): a fresh 8.5 MB slot made Colin27's
+/// cold frames upload in 6-7 ms against 3 ms into memory that glibc had
+/// recycled.
+constexpr size_t kSpareSlotBytes = size_t(256) << 20;
+/// Whether slots of `slot_bytes` in `storage` on a device of `limits` are host-backed (above).
+bool hostBackedSlots(const DeviceLimits& limits, Storage storage, uint64_t slot_bytes);
+
 /// A one-voxel block memory of `s` and `t`, for a kernel launch that reads
 /// no voxel (a launch on an empty footprint, made to build the kernel).
 cl::Memory oneVoxelBlockMemory(DeviceContext& dev, Storage s, DType t);
@@ -114,6 +132,7 @@ class ResidencyManager {
 
  private:
   struct Slot {
+    LargeBuffer host;   // a buffer slot's memory on a CPU device (host_backed_), freed after the buffer
     cl::Image3D image;  // the slot's memory when storage is Image ...
     cl::Buffer buffer;  // ... or Buffer
     int block = -1;
@@ -129,6 +148,7 @@ class ResidencyManager {
   SlotShape shape_;
   int max_slots_;
   uint64_t slot_bytes_;
+  bool host_backed_;  ///< buffer slots in our own huge-page memory (hostBackedSlots)
   std::vector<Slot> slots_;
   std::list<int> lru_;  // slot indices, most recently used first
   std::unordered_map<int, int> slot_of_block_;

@@ -47,4 +47,31 @@ void LargeBuffer::release() {
   size_ = mapped_ = 0;
 }
 
+LargeBuffer SpareBuffers::take(size_t size) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (size_t k = 0; k < list_.size(); ++k)
+      if (list_[k].size() == size) {
+        LargeBuffer b = std::move(list_[k]);
+        list_.erase(list_.begin() + long(k));
+        bytes_ -= size;
+        return b;
+      }
+  }
+  return LargeBuffer(size);
+}
+
+void SpareBuffers::give(LargeBuffer b) {
+  if (!b) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (bytes_ + b.size() > limit_) return;  // freed on return
+  bytes_ += b.size();
+  list_.push_back(std::move(b));
+}
+
+size_t SpareBuffers::bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bytes_;
+}
+
 }  // namespace clvr

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <cstddef>
+#include <mutex>
+#include <vector>
 
 namespace clvr {
 
@@ -32,6 +34,27 @@ class LargeBuffer {
   std::byte* data_ = nullptr;
   size_t size_ = 0;    ///< asked for
   size_t mapped_ = 0;  ///< rounded up to whole huge pages
+};
+
+/// Buffers that their owners left behind, kept for a later owner of the same
+/// size: a fresh buffer's first touch costs page faults, and renderers made
+/// one after another (one per frame, as the in-core benchmark and a script
+/// may do) would otherwise pay them in every first frame, or not, as glibc's
+/// reuse of freed memory happened to go. At most `limit` bytes in all.
+class SpareBuffers {
+ public:
+  explicit SpareBuffers(size_t limit) : limit_(limit) {}
+  /// A spare of exactly `size` bytes, else a new buffer (LargeBuffer's throws).
+  LargeBuffer take(size_t size);
+  /// Keeps `b` while the spares stay within the limit; frees it otherwise.
+  void give(LargeBuffer b);
+  size_t bytes() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<LargeBuffer> list_;
+  size_t bytes_ = 0;
+  size_t limit_;
 };
 
 }  // namespace clvr

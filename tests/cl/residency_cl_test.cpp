@@ -60,6 +60,42 @@ TEST(Residency, ImageSlotsHoldSmallerBlocks) {
   EXPECT_EQ(ledger.live(), 10u * 9u * 8u * 2u);
 }
 
+TEST(Residency, LargeBufferSlotsOnACpuDeviceAreOurHugePagesAndHoldTheirBlocks) {
+  // The rule: CPU devices' buffer slots from kHostBackedSlotBytes up.
+  DeviceLimits cpu, gpu;
+  cpu.is_cpu = true;
+  EXPECT_TRUE(hostBackedSlots(cpu, Storage::Buffer, kHostBackedSlotBytes));
+  EXPECT_FALSE(hostBackedSlots(cpu, Storage::Buffer, kHostBackedSlotBytes - 1));
+  EXPECT_FALSE(hostBackedSlots(cpu, Storage::Image, kHostBackedSlotBytes));
+  EXPECT_FALSE(hostBackedSlots(gpu, Storage::Buffer, kHostBackedSlotBytes));
+
+  DeviceContext& dev = test::testDevice();
+  for (const bool large : {true, false}) {
+    const Index3 dims = large ? Index3{256, 256, 128} : Index3{64, 64, 64};
+    const SlotShape shape{dims, uint64_t(dims[0] * dims[1] * dims[2])};
+    const uint64_t slot = slotBytes(Storage::Buffer, DType::U8, shape);
+    DeviceMemoryLedger ledger(2 * slot);
+    ResidencyManager rm(dev, ledger, Storage::Buffer, DType::U8, shape, 2);
+    std::vector<std::byte> data(size_t(shape.voxels));
+    const auto acquire = [&](int id) -> cl::Memory& {
+      return rm.acquire(id, dims, [&] {
+        for (size_t i = 0; i < data.size(); ++i) data[i] = std::byte((i * 7 + size_t(id) * 13) & 0xff);
+        return data.data();
+      }, nullptr);
+    };
+    acquire(0);
+    acquire(1);
+    cl::Memory& mem = acquire(2);  // evicts 0: slot reused
+    EXPECT_EQ(rm.evictions(), 1);
+    EXPECT_EQ(mem.getInfo<CL_MEM_HOST_PTR>() != nullptr, hostBackedSlots(dev.limits(), Storage::Buffer, slot))
+        << (large ? "large" : "small") << " slots";
+    std::vector<std::byte> back(data.size());
+    dev.queue().enqueueReadBuffer(cl::Buffer(mem(), true), CL_TRUE, 0, back.size(), back.data());
+    EXPECT_EQ(back, data) << (large ? "large" : "small") << " slots";
+    EXPECT_LE(ledger.peak(), ledger.limit());
+  }
+}
+
 TEST(DeviceMemoryLedger, RefusesToPassItsLimit) {
   DeviceMemoryLedger ledger(1000);
   ledger.allocate(600, "a");

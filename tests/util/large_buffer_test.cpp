@@ -29,5 +29,25 @@ TEST(LargeBuffer, HoldsItsBytesZeroedAndHandsThemOnWhenMoved) {
   EXPECT_FALSE(LargeBuffer(0));
 }
 
+TEST(SpareBuffers, HandBackABufferOfTheSameSizeWithinTheirLimit) {
+  SpareBuffers spares(3 << 20);
+  LargeBuffer a = spares.take(1 << 20);  // none kept yet: a new one
+  ASSERT_TRUE(a);
+  a.data()[5] = std::byte(42);
+  const std::byte* where = a.data();
+  spares.give(std::move(a));
+  EXPECT_EQ(spares.bytes(), size_t(1) << 20);
+  EXPECT_NE(spares.take(2 << 20).data(), where) << "only a spare of the very size is handed back";
+  LargeBuffer again = spares.take(1 << 20);
+  EXPECT_EQ(again.data(), where);
+  EXPECT_EQ(again.data()[5], std::byte(42)) << "a spare keeps its pages (touched: no fresh faults)";
+  EXPECT_EQ(spares.bytes(), 0u);
+  spares.give(LargeBuffer(2 << 20));
+  spares.give(LargeBuffer(2 << 20));  // past the limit: freed
+  EXPECT_EQ(spares.bytes(), size_t(2) << 20);
+  spares.give(LargeBuffer());  // nothing to keep
+  EXPECT_EQ(spares.bytes(), size_t(2) << 20);
+}
+
 }  // namespace
 }  // namespace clvr

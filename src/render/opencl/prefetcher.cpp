@@ -7,29 +7,17 @@ namespace clvr {
 
 namespace {
 
-/// Staging buffers that pools left behind (see StagingPool), with their sizes.
-struct SpareBuffers {
-  std::mutex mutex;
-  std::vector<std::pair<size_t, LargeBuffer>> list;
-  size_t bytes = 0;
-};
-SpareBuffers& spareBuffers() {
+/// Staging arenas that pools left behind (see StagingPool).
+SpareBuffers& spareArenas() {
   // Never destroyed: a pool destroyed during static destruction (a renderer
   // held by a global) still finds it.
-  static SpareBuffers* s = new SpareBuffers;
+  static SpareBuffers* s = new SpareBuffers(kSpareStagingBytes);
   return *s;
 }
 
 }  // namespace
 
-StagingPool::~StagingPool() {
-  SpareBuffers& s = spareBuffers();
-  std::lock_guard<std::mutex> lock(s.mutex);
-  if (arena_ && s.bytes + capacity_ <= kSpareStagingBytes) {
-    s.bytes += capacity_;
-    s.list.emplace_back(capacity_, std::move(arena_));
-  }
-}
+StagingPool::~StagingPool() { spareArenas().give(std::move(arena_)); }
 
 uint64_t StagingPool::allocatedBytes() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -38,21 +26,9 @@ uint64_t StagingPool::allocatedBytes() const {
 
 std::byte* StagingPool::data() {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (arena_) return arena_.data();
-  {
-    // A spare of exactly this size: a larger one would hold more than the
-    // pool's share of --host-mem allows.
-    SpareBuffers& s = spareBuffers();
-    std::lock_guard<std::mutex> spare_lock(s.mutex);
-    for (size_t k = 0; k < s.list.size(); ++k)
-      if (s.list[k].first == capacity_) {
-        arena_ = std::move(s.list[k].second);
-        s.bytes -= capacity_;
-        s.list.erase(s.list.begin() + long(k));
-        return arena_.data();
-      }
-  }
-  arena_ = LargeBuffer(capacity_);
+  // A spare of exactly this size: a larger one would hold more than the
+  // pool's share of --host-mem allows.
+  if (!arena_) arena_ = spareArenas().take(capacity_);
   return arena_.data();
 }
 
