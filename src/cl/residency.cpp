@@ -89,6 +89,16 @@ SpareBuffers& spareSlots() {
   return *s;
 }
 
+/// Memory for a host-backed slot, out of memory reported as PoCL reports its
+/// own allocation's (so takeSlot falls back to the slots in hand either way).
+LargeBuffer hostSlotMemory(size_t bytes) {
+  try {
+    return spareSlots().take(bytes);
+  } catch (const std::bad_alloc&) {
+    throw cl::Error(CL_OUT_OF_HOST_MEMORY, "a block slot's host memory");
+  }
+}
+
 }  // namespace
 
 bool hostBackedSlots(const DeviceLimits& limits, Storage storage, uint64_t slot_bytes) {
@@ -132,15 +142,10 @@ int ResidencyManager::takeSlot() {
         s.image = cl::Image3D(dev_.context(), CL_MEM_READ_ONLY, imageFormat(dtype_), size_t(shape_.dims[0]),
                             size_t(shape_.dims[1]), size_t(shape_.dims[2]));
       else if (host_backed_) {
-        s.host = spareSlots().take(size_t(slot_bytes_));
+        s.host = hostSlotMemory(size_t(slot_bytes_));
         s.buffer = cl::Buffer(dev_.context(), CL_MEM_READ_ONLY | CL_MEM_USE_HOST_PTR, size_t(slot_bytes_), s.host.data());
       } else
         s.buffer = cl::Buffer(dev_.context(), CL_MEM_READ_ONLY, size_t(slot_bytes_));
-    } catch (const std::bad_alloc&) {
-      ledger_.release(slot_bytes_);
-      if (slots_.empty()) throw;
-      max_slots_ = int(slots_.size());  // out of host memory with slots in hand: use those
-      return takeSlot();
     } catch (const cl::Error& e) {
       ledger_.release(slot_bytes_);
       // Out of device memory with slots already in hand: use those instead.

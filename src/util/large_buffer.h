@@ -1,5 +1,5 @@
 // Large host buffers that live long and are reused (the read-ahead's staging
-// arena): mapped directly and, on Linux, advised to transparent huge pages,
+// arena, a CPU device's large block slots): mapped directly and, on Linux, advised to transparent huge pages,
 // so that their first touch faults 2 MiB at a time. Fresh 4 KiB pages cost
 // more than the copy into them: an 11.5 MB block assembled into a fresh
 // arena took 8.8 ms against 1.6 ms into one touched before, and touching
